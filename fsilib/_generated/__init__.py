@@ -1,0 +1,1 @@
+"""Generated code only: every module here is written by `python -m derivations`. Do not edit."""
