@@ -1,0 +1,228 @@
+"""Command line: ``python -m fsilib {solve,response,kernel,sweep,reproduce} ...``.
+
+Every command validates its arguments; a bad argument ends with exit code 2 and one line on stderr
+naming the argument (never a traceback). ``--json`` prints one JSON object on stdout. With
+``--digits D`` numbers are computed with mpmath at D digits and printed as strings carrying them.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+__all__ = ["main"]
+
+FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
+
+
+class UsageError(Exception):
+    """A bad command-line argument (exit code 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2, no usage dump
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def _floats(text, name):
+    try:
+        return [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise UsageError(f"--{name} = {text!r} is not a comma-separated list of numbers") from None
+
+
+def _number(x, digits):
+    """JSON value: a float in double precision, a string with all digits at high precision."""
+    import mpmath
+
+    if digits is None:
+        return float(x)
+    return mpmath.nstr(mpmath.mpf(x), digits, min_fixed=-3, max_fixed=3)
+
+
+def _fluid(args):
+    from . import fluids
+
+    if args.fluid == "vacuo":
+        return fluids.InVacuo()
+    if args.fluid == "potential":
+        return fluids.Potential(args.alpha, args.gamma)
+    if args.fluid == "viscous":
+        if args.beta is None:
+            raise UsageError("--beta is required for --fluid viscous (Stokes number, > 0)")
+        return fluids.Viscous(args.alpha, args.gamma, args.beta)
+    if args.Omega is None:
+        raise UsageError("--Omega is required for --fluid acoustic (compressibility number, > 0)")
+    return fluids.Acoustic(args.alpha, args.gamma, args.Omega)
+
+
+def _model_arguments(p, with_W=True):
+    p.add_argument("--fluid", required=True, choices=FLUIDS, help="fluid model")
+    if with_W:
+        p.add_argument("--W", type=float, required=True, help="dimensionless frequency (Eq. 3), > 0")
+        p.add_argument("--M", type=float, required=True, help="density ratio rho_f/rho_s (Eq. 3), >= 0")
+    p.add_argument("--alpha", type=float, default=2.0, help="confinement ratio R2/R1 (> 1)")
+    p.add_argument("--gamma", type=float, default=0.2, help="aspect ratio R1/L (> 0)")
+    p.add_argument("--beta", type=float, help="Stokes number (viscous model), > 0")
+    p.add_argument("--Omega", type=float, help="compressibility number (acoustic model), > 0")
+    p.add_argument("--modes", type=int, default=6, help="number of beam modes N (default 6)")
+    p.add_argument("--fluid-modes", type=int, default=None, help="vertical fluid modes Q (default: automatic)")
+    p.add_argument("--digits", type=int, default=None, help="mpmath precision in digits (default: double)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def _cmd_solve(args):
+    from .responses import solve_shock
+
+    fluid = _fluid(args)
+    res = solve_shock(fluid, args.W, args.M, N=args.modes, t_max=args.t_max, digits=args.digits, Q=args.fluid_modes)
+    d = args.digits
+    out = {
+        "fluid": args.fluid,
+        "max_tip_displacement": _number(res.max_tip_displacement, d),
+        "time_of_max_tip_displacement": _number(res.time_of_max_displacement, d),
+        "max_tip_acceleration_ratio": _number(res.max_tip_acceleration_ratio, d),
+        "time_of_max_tip_acceleration": _number(res.time_of_max_acceleration, d),
+        "t_max": _number(res.t_max, d),
+        "modes": res.modes,
+        "fluid_modes": res.fluid_modes,
+        "method": res.method,
+        "digits": d,
+        "error_estimate": {k: float(v) for k, v in res.error_estimate.items()},
+        "parameters": {k: getattr(args, k) for k in ("W", "M", "alpha", "gamma", "beta", "Omega")},
+    }
+    if args.history:
+        _write_history(args, fluid, res)
+    _emit(out, args.json)
+
+
+def _write_history(args, fluid, res):
+    import os
+    import tempfile
+
+    import numpy as np
+
+    from .excitations import SineShock
+    from .modal import ModalSolution
+
+    t = np.linspace(0.0, float(res.t_max), 2001)
+    sol = ModalSolution(fluid, args.modes, args.W, args.M, Q=args.fluid_modes)
+    exc = SineShock()
+    x = sol.tip(sol.modal_response(exc, t, 0))
+    a = sol.tip(sol.modal_response(exc, t, 2)) + exc.acceleration(t)
+    directory = os.path.dirname(os.path.abspath(args.history))
+    with tempfile.NamedTemporaryFile("w", dir=directory, delete=False, suffix=".tmp") as fh:
+        fh.write("t_dimensionless,tip_displacement_dimensionless,tip_absolute_acceleration_dimensionless\n")
+        for row in zip(t, x, a):
+            fh.write(",".join(repr(float(v)) for v in row) + "\n")
+    os.replace(fh.name, args.history)
+
+
+def _cmd_response(args):
+    import numpy as np
+
+    from .responses import response_functions
+
+    t = _floats(args.t, "t")
+    n = args.n
+    if not 1 <= n <= args.modes:
+        raise UsageError(f"--n = {n} is out of range: --n must be between 1 and --modes = {args.modes}")
+    H = response_functions(_fluid(args), args.W, args.M, np.array(t), N=args.modes, digits=args.digits, Q=args.fluid_modes)
+    out = {"n": n, "t": t, "H": [_number(v, args.digits) for v in H[:, n - 1]], "modes": args.modes}
+    _emit(out, args.json)
+
+
+def _cmd_kernel(args):
+    raise UsageError("kernel: time-domain fluid kernels are not available yet in this version")
+
+
+def _cmd_sweep(args):
+    import numpy as np
+
+    from .responses import solve_shock
+
+    if args.param != "W":
+        raise UsageError(f"--param = {args.param!r}: only W sweeps are available in this version")
+    values = np.geomspace(args.start, args.stop, args.points) if args.log else np.linspace(args.start, args.stop, args.points)
+    fluid = _fluid(args)
+    results = []
+    for W in values:
+        res = solve_shock(fluid, float(W), args.M, N=args.modes, digits=args.digits, Q=args.fluid_modes)
+        results.append(_number(getattr(res, args.quantity), args.digits))
+    _emit({"param": args.param, "values": [float(v) for v in values], "quantity": args.quantity, "results": results}, args.json)
+
+
+def _cmd_reproduce(args):
+    from .reproduce import reproduce
+
+    reproduce(out=args.out, quick=args.quick)
+
+
+def _emit(out, as_json):
+    if as_json:
+        print(json.dumps(out))
+    else:
+        for k, v in out.items():
+            print(f"{k}: {v}")
+
+
+def build_parser():
+    parser = _Parser(prog="python -m fsilib", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("solve", help="sine-wave shock (Eqs. 63-64): tip maxima")
+    _model_arguments(p)
+    p.add_argument("--t-max", type=float, default=None, help="end of the window (default 2pi + 3 periods of mode 1)")
+    p.add_argument("--history", default=None, help="write the tip history to this CSV file")
+    p.set_defaults(run=_cmd_solve)
+
+    p = sub.add_parser("response", help="response functions H_n(t) (Eq. 42)")
+    _model_arguments(p)
+    p.add_argument("--n", type=int, required=True, help="mode number n (1..modes)")
+    p.add_argument("--t", required=True, help="comma-separated times")
+    p.set_defaults(run=_cmd_response)
+
+    p = sub.add_parser("kernel", help="fluid kernels c_i(t), C_m^n(t) (Eqs. 47, 54-56, 62)")
+    _model_arguments(p, with_W=False)
+    p.add_argument("--name", required=True, choices=("c_i", "C"), help="which kernel")
+    p.add_argument("--m", type=int, default=None)
+    p.add_argument("--n", type=int, default=None)
+    p.add_argument("--t", required=True, help="comma-separated times")
+    p.set_defaults(run=_cmd_kernel)
+
+    p = sub.add_parser("sweep", help="design curve: a quantity over a swept parameter")
+    _model_arguments(p, with_W=False)
+    p.add_argument("--W", type=float, default=None)
+    p.add_argument("--M", type=float, required=True)
+    p.add_argument("--param", required=True, choices=("W", "beta", "Omega"))
+    p.add_argument("--from", dest="start", type=float, required=True)
+    p.add_argument("--to", dest="stop", type=float, required=True)
+    p.add_argument("--points", type=int, required=True)
+    p.add_argument("--log", action="store_true")
+    p.add_argument("--quantity", default="max_tip_acceleration_ratio",
+                   choices=("max_tip_acceleration_ratio", "max_tip_displacement"))
+    p.add_argument("--out", default=None, help="NetCDF output file")
+    p.set_defaults(run=_cmd_sweep)
+
+    p = sub.add_parser("reproduce", help="regenerate the paper's figures, data and REPORT.md")
+    p.add_argument("--out", default="out", help="output folder (default out/)")
+    p.add_argument("--quick", action="store_true", help="coarser grids (CI)")
+    p.set_defaults(run=_cmd_reproduce)
+    return parser
+
+
+def main(argv=None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+        args.run(args)
+        return 0
+    except UsageError as exc:
+        print(str(exc).splitlines()[0], file=sys.stderr)
+        return 2
+    except ValueError as exc:  # validation errors name the parameter and its range
+        print(f"python -m fsilib: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

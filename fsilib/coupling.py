@@ -1,0 +1,112 @@
+"""The coupled Laplace-domain modal system (paper §4.1, Eqs. 36–42).
+
+Substituting the fluid forces of Eq. (36) into the modal equations (8) and taking Laplace transforms
+with the beam at rest at t = 0 gives, for the first N modes,
+
+    [s² (I + M Ĉ(s)) + diag(ω_n²)] x̂(s) = (M Ĉ_i(s) − φ⁰) ẍ̂_i(s),
+
+which is Eq. (39) multiplied row by row by the denominators of Eq. (37). (Eq. 39 as printed is the
+transpose: χ_m^n belongs at row n, column m — DESIGN.md errata. Here the system is assembled from
+Eqs. 8 and 36 directly.) The response functions of Eq. (42) are
+
+    Ĥ(s) = [s² (I + M Ĉ(s)) + diag(ω_n²)]⁻¹ (M Ĉ_i(s) − φ⁰),
+
+so that x̂_n(s) = Ĥ_n(s) ẍ̂_i(s). The fluid kernels depend on (alpha, gamma, beta, Omega), s, N and Q
+but not on W or M: pass the same :class:`~fsilib.fluids.base.FluidKernels` to every W of a sweep.
+"""
+from __future__ import annotations
+
+import contextlib
+from dataclasses import dataclass
+
+import mpmath
+import numpy as np
+
+from . import beam
+from .validation import check_digits, check_int, check_real
+
+__all__ = ["ModalSystem"]
+
+
+@dataclass(frozen=True)
+class ModalSystem:
+    """Ĥ(s) of Eq. (42) for a fluid model, N beam modes, W and M.
+
+    Parameters
+    ----------
+    fluid : a :class:`~fsilib.fluids.base.FluidModel`
+    N : int, number of beam modes (the paper uses three to nine)
+    W : float, dimensionless frequency (Eq. 3); ω_n = W λ_n²
+    M : float, density ratio ρ_f/ρ_s (Eq. 3)
+    Q : int or None, vertical fluid modes (None: chosen by the fluid model)
+    digits : None (double precision) or mpmath decimal digits
+    """
+
+    fluid: object
+    N: int
+    W: float
+    M: float
+    Q: int | None = None
+    digits: int | None = None
+
+    def __post_init__(self):
+        check_int("N", self.N, lo=1, what="number of beam modes")
+        check_real("W", self.W, lo=0, lo_open=True, what="dimensionless frequency")
+        check_real("M", self.M, lo=0, what="density ratio")
+        if self.digits is not None:
+            check_digits(self.digits)
+
+    @property
+    def omega(self):
+        """ω_n = W λ_n², n = 1..N."""
+        return beam.frequencies(self.N, self.W, digits=self.digits)
+
+    def kernels(self, s):
+        """The fluid kernels on the s-grid (compute once, reuse for every W and M)."""
+        return self.fluid.kernels(s, self.N, Q=self.Q, digits=self.digits)
+
+    def response_functions(self, s, kernels=None):
+        """Ĥ(s), array (len(s), N): the transforms of H_n(t) of Eq. (42).
+
+        ``kernels`` — the fluid kernels on this s-grid (from :meth:`kernels`), to reuse across W, M.
+        """
+        s = np.atleast_1d(np.asarray(s))
+        if kernels is None:
+            kernels = self.kernels(s)
+        if kernels.C.shape[0] != s.size or kernels.C.shape[1] != self.N:
+            raise ValueError(
+                f"kernels were computed for {kernels.C.shape[0]} samples and N = {kernels.C.shape[1]}: "
+                f"they must match s ({s.size} samples) and N = {self.N}"
+            )
+        phi0 = beam.phi0(self.N, digits=self.digits)
+        omega2 = self.omega ** 2
+        if self.digits is None:
+            s2 = (s * s)[:, None, None]
+            system = s2 * (np.eye(self.N) + self.M * kernels.C) + np.diag(omega2)[None]
+            rhs = self.M * kernels.C_i - phi0[None, :]
+            return np.linalg.solve(system, rhs[..., None])[..., 0]
+        out = np.empty((s.size, self.N), dtype=object)
+        with mpmath.workdps(self.digits):
+            eye = mpmath.eye(self.N)
+            for k, sk in enumerate(s):
+                C = mpmath.matrix(kernels.C[k].tolist())
+                system = sk * sk * (eye + self.M * C) + mpmath.diag(list(omega2))
+                rhs = mpmath.matrix([self.M * kernels.C_i[k, n] - phi0[n] for n in range(self.N)])
+                out[k] = list(mpmath.lu_solve(system, rhs))
+        return out
+
+    def instantaneous_gain(self, kernels_at_infinity):
+        """lim_{s→∞} s² Ĥ(s) = (I + M Ĉ(∞))⁻¹ (M Ĉ_i(∞) − φ⁰), given the kernels' limits.
+
+        The part of the relative acceleration that follows ẍ_i(t) instantly; subtract it before
+        inverting s² Ĥ(s) ẍ̂_i(s), whose transform otherwise decays only like s⁻² (DESIGN.md).
+        """
+        C_inf, C_i_inf = kernels_at_infinity
+        phi0 = beam.phi0(self.N, digits=self.digits)
+        ctx = mpmath.workdps(self.digits) if self.digits is not None else contextlib.nullcontext()
+        with ctx:
+            if self.digits is None:
+                return np.linalg.solve(np.eye(self.N) + self.M * C_inf, self.M * C_i_inf - phi0)
+            sol = mpmath.lu_solve(mpmath.eye(self.N) + self.M * mpmath.matrix(C_inf.tolist()),
+                                  mpmath.matrix([self.M * C_i_inf[n] - phi0[n] for n in range(self.N)]))
+            return np.array(list(sol), dtype=object)

@@ -1,0 +1,199 @@
+"""Exact modal solution for fluids without memory (in vacuo and potential flow).
+
+When Ĉ does not depend on s (Eqs. 47, in vacuo Ĉ = 0), the truncated system of Eqs. (37)–(40) is
+the second-order ODE system
+
+    (I + M A) ẍ + diag(ω_n²) x = b ẍ_i(t),      b = M Ĉ_i − φ⁰   ( = (M − 1) φ⁰ for potential flow),
+
+with A the added-mass matrix of Eq. (46). The generalised eigenproblem
+diag(ω²) ψ_k = Ω_k² (I + M A) ψ_k, normalised ψ_kᵀ(I + M A)ψ_k = 1, decouples it: each coupled mode
+obeys η̈_k + Ω_k² η_k = (ψ_kᵀ b) ẍ_i(t). The response function of Eq. (42) is then exact,
+
+    H_n(t) = Σ_k ψ_nk (ψ_kᵀ b) sin(Ω_k t) / Ω_k,
+
+and so are the Duhamel integrals of the sine-shock pieces (written in a form that stays exact when
+Ω_k → 1, the shock frequency). No Laplace inversion: this is the yardstick for the inversion methods.
+"""
+from __future__ import annotations
+
+import contextlib
+from dataclasses import dataclass
+
+import mpmath
+import numpy as np
+import scipy.linalg
+
+from . import beam
+from .validation import check_digits, check_int, check_real
+
+__all__ = ["ModalSolution"]
+
+
+def _funcs(digits):
+    """Vectorised sin, cos, sinc (sin x / x) for float arrays or mpmath object arrays."""
+    if digits is None:
+        return np.sin, np.cos, lambda x: np.sinc(np.asarray(x) / np.pi)
+    sin, cos = np.frompyfunc(mpmath.sin, 1, 1), np.frompyfunc(mpmath.cos, 1, 1)
+    return sin, cos, np.frompyfunc(mpmath.sinc, 1, 1)
+
+
+def _sine_duhamel(Omega, t, derivative, digits):
+    """∫₀ᵗ sin(Ω(t−τ)) sin τ dτ / Ω and its time derivatives 1–3, exact also for Ω → 1.
+
+    With δ = Ω − 1, sin(δt)/δ = t sinc(δt) and 2 sin²(δt/2)/δ = (δt²/2) sinc²(δt/2) remove the
+    0/0 of (Ω sin t − sin Ωt)/(Ω(Ω² − 1)) at the resonance Ω = 1.
+    """
+    sin, cos, sinc = _funcs(digits)
+    d = Omega - 1
+    st, ct = sin(t), cos(t)
+    s1 = t * sinc(d * t)                     # sin(δt)/δ
+    s2 = (d * t * t / 2) * sinc(d * t / 2) ** 2  # 2 sin²(δt/2)/δ = (1 − cos δt)/δ
+    c_dt = 1 - d * s2                        # cos δt
+    if derivative == 0:   # (Ω sin t − sin Ωt)/(Ω(Ω²−1))
+        return (st * (1 + s2) - ct * s1) / ((2 + d) * Omega)
+    if derivative == 1:   # (cos t − cos Ωt)/(Ω²−1)
+        return (ct * s2 + st * s1) / (2 + d)
+    if derivative == 2:   # (Ω sin Ωt − sin t)/(Ω²−1)
+        return (-st * s2 + st * c_dt + (1 + d) * ct * s1) / (2 + d)
+    if derivative == 3:   # (Ω² cos Ωt − cos t)/(Ω²−1) = cos t + Ω² (cos Ωt − cos t)/(Ω²−1)
+        return ct - Omega**2 * (ct * s2 + st * s1) / (2 + d)
+    raise ValueError(f"derivative = {derivative!r} is out of range: derivative must be 0, 1, 2 or 3")
+
+
+def _delta_response(Omega, t, derivative, digits):
+    """sin(Ωt)/Ω and its time derivatives (response of η̈ + Ω²η = δ(t))."""
+    sin, cos, _ = _funcs(digits)
+    x = Omega * t
+    return [sin(x) / Omega, cos(x), -Omega * sin(x), -Omega**2 * cos(x)][derivative]
+
+
+@dataclass(frozen=True)
+class ModalSolution:
+    """The exact solution of the truncated system for a fluid model without memory.
+
+    Parameters
+    ----------
+    fluid : FluidModel with ``instantaneous = True`` (``InVacuo`` or ``Potential``)
+    N : number of beam modes
+    W, M : dimensionless frequency and density ratio (Eq. 3)
+    Q : vertical fluid modes (None: the fluid model's automatic choice)
+    digits : None for double precision, else mpmath digits
+    """
+
+    fluid: object
+    N: int
+    W: float
+    M: float
+    Q: int | None = None
+    digits: int | None = None
+
+    def __post_init__(self):
+        if not getattr(self.fluid, "instantaneous", False):
+            raise ValueError(
+                f"fluid = {self.fluid!r} has memory (Ĉ depends on s): the exact modal solution applies "
+                "only to InVacuo and Potential; use a Laplace inversion method ('dehoog' or 'talbot')"
+            )
+        check_int("N", self.N, lo=1, what="number of beam modes")
+        check_real("W", self.W, lo=0, lo_open=True, what="dimensionless frequency")
+        check_real("M", self.M, lo=0, what="density ratio")
+        if self.digits is not None:
+            check_digits(self.digits)
+        object.__setattr__(self, "_data", self._decompose())
+
+    def _decompose(self):
+        N, digits = self.N, self.digits
+        probe = np.array([1.0]) if digits is None else np.array([mpmath.mpc(1)], dtype=object)
+        kern = self.fluid.kernels(probe, N, Q=self.Q, digits=digits)
+        phi0 = beam.phi0(N, digits=digits)
+        omega = beam.frequencies(N, self.W, digits=digits)
+        tip = np.array([beam.mode_shape(n, 1.0, digits=digits) for n in range(1, N + 1)],
+                       dtype=object if digits is not None else float)
+        if digits is None:
+            mass = np.eye(N) + self.M * np.real(kern.C[0])
+            b = self.M * np.real(kern.C_i[0]) - phi0
+            Omega2, psi = scipy.linalg.eigh(np.diag(omega**2), mass)
+            Omega = np.sqrt(Omega2)
+            p = psi.T @ b
+            R = psi * p  # R[n, k] = ψ_nk (ψ_kᵀ b)
+            inst = np.linalg.solve(mass, b)
+        else:
+            with mpmath.workdps(digits + 10):
+                mass = mpmath.eye(N) + self.M * mpmath.matrix([[mpmath.re(kern.C[0, i, j]) for j in range(N)] for i in range(N)])
+                b = mpmath.matrix([self.M * mpmath.re(kern.C_i[0, i]) - phi0[i] for i in range(N)])
+                L = mpmath.cholesky(mass)
+                Linv = mpmath.inverse(L)
+                Kt = Linv * mpmath.diag([w**2 for w in omega]) * Linv.T
+                Kt = (Kt + Kt.T) / 2
+                E, Qm = mpmath.eigsy(Kt)
+                psi = Linv.T * Qm
+                order = sorted(range(N), key=lambda k: E[k])
+                Omega = np.array([mpmath.sqrt(E[k]) for k in order], dtype=object)
+                psi = np.array([[psi[i, k] for k in order] for i in range(N)], dtype=object)
+                bv = np.array([b[i] for i in range(N)], dtype=object)
+                p = psi.T.dot(bv)
+                R = psi * p
+                inst = np.array(list(mpmath.lu_solve(mass, b)), dtype=object)
+        return dict(Omega=Omega, R=R, tip=tip, instantaneous=inst, Q=kern.Q, tail=kern.tail_estimate)
+
+    # -- public quantities ------------------------------------------------------------------
+    @property
+    def coupled_frequencies(self):
+        """Ω_k, the natural frequencies of the fluid-loaded beam (ascending)."""
+        return self._data["Omega"]
+
+    @property
+    def fluid_modes(self):
+        """Number of vertical fluid modes used in the added-mass matrix."""
+        return self._data["Q"]
+
+    @property
+    def instantaneous_gain(self):
+        """lim_{s→∞} s² H(s) = (I + M A)⁻¹ b: the part of ẍ that follows ẍ_i instantly."""
+        return self._data["instantaneous"]
+
+    def response_function(self, t, derivative=0):
+        """H_n(t) of Eq. (42) (and its time derivatives), array (len(t), N)."""
+        with self._precision():
+            t = self._times(t)
+            Omega, R = self._data["Omega"], self._data["R"]
+            basis = np.stack([_delta_response(Om, t, derivative, self.digits) for Om in Omega], axis=-1)
+            return basis.dot(R.T)
+
+    def modal_response(self, excitation, t, derivative=0):
+        """x_n(t) (derivative 0), ẋ_n, ẍ_n (relative), array (len(t), N), for an Excitation."""
+        with self._precision():
+            return self._modal_response(excitation, t, derivative)
+
+    def _modal_response(self, excitation, t, derivative):
+        t = self._times(t)
+        Omega, R = self._data["Omega"], self._data["R"]
+        zero = 0 if self.digits is None else mpmath.mpf(0)
+        total = np.zeros((t.size, self.N), dtype=t.dtype) + zero
+        for piece in excitation.pieces:
+            tau = t - piece.delay
+            on = tau >= 0
+            if not np.any(on):
+                continue
+            if piece.kind == "sine":
+                basis = np.stack([_sine_duhamel(Om, tau[on], derivative, self.digits) for Om in Omega], axis=-1)
+            elif piece.kind == "delta":
+                basis = np.stack([_delta_response(Om, tau[on], derivative, self.digits) for Om in Omega], axis=-1)
+            else:
+                raise ValueError(f"excitation piece kind = {piece.kind!r} is not supported by the modal solution")
+            total[on] = total[on] + piece.amplitude * basis.dot(R.T)
+        return total
+
+    def tip(self, modal_values):
+        """x(1, t) = Σ_n φ_n(1) x_n(t) (Eq. 41) from modal values (len(t), N)."""
+        return modal_values.dot(self._data["tip"])
+
+    def _precision(self):
+        return mpmath.workdps(self.digits) if self.digits is not None else contextlib.nullcontext()
+
+    def _times(self, t):
+        t = np.atleast_1d(np.asarray(t, dtype=object if self.digits is not None else float))
+        if self.digits is not None:
+            t = np.array([mpmath.mpf(x) for x in t.flat], dtype=object)
+        if np.any(t < 0):
+            raise ValueError("t contains negative times: every t must be >= 0")
+        return t
