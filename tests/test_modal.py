@@ -1,0 +1,87 @@
+"""Exact modal solution and the Laplace-domain modal system, against closed forms and each other."""
+import mpmath
+import numpy as np
+import pytest
+import scipy.integrate
+
+from fsilib import beam
+from fsilib.coupling import ModalSystem
+from fsilib.excitations import Impulse, SineShock
+from fsilib.fluids import InVacuo
+from fsilib.modal import ModalSolution
+
+N = 5
+
+
+def test_in_vacuo_response_function_is_the_closed_form():
+    # below Eq. (38): H_n(t) = -phi_n^0 sin(omega_n t) / omega_n
+    W = 0.7
+    t = np.linspace(0, 40, 401)
+    H = ModalSolution(InVacuo(), N, W, 0.125).response_function(t)
+    omega, phi0 = beam.frequencies(N, W), beam.phi0(N)
+    expected = -phi0 * np.sin(np.outer(t, omega)) / omega
+    assert np.max(np.abs(H - expected)) < 1e-14
+
+
+def test_in_vacuo_sine_shock_matches_duhamel_quadrature():
+    # x_n(t) = -phi_n^0/omega_n ∫_0^t sin(omega_n (t - tau)) xdd_i(tau) dtau, by adaptive quadrature
+    W = 0.3
+    sol = ModalSolution(InVacuo(), N, W, 0.125)
+    exc = SineShock()
+    omega, phi0 = beam.frequencies(N, W), beam.phi0(N)
+    for t in (1.0, 2 * np.pi, 9.5, 31.0):
+        x = sol.modal_response(exc, [t])[0]
+        for n in range(N):
+            f = lambda tau: np.sin(omega[n] * (t - tau)) * exc.acceleration(np.array([tau]))[0]
+            quad, _ = scipy.integrate.quad(f, 0, min(t, 2 * np.pi), limit=400, epsabs=1e-15, epsrel=1e-12)
+            assert abs(x[n] - (-phi0[n] / omega[n] * quad)) < 1e-12
+
+
+def test_resonant_mode_is_exact():
+    # omega_1 = 1 (the shock frequency): eta'' + eta = sin t from rest is (sin t - t cos t)/2
+    W = 1 / beam.eigenvalue(1) ** 2
+    sol = ModalSolution(InVacuo(), 1, W, 0.0)
+    t = np.linspace(0, 2 * np.pi, 50)
+    x = sol.modal_response(SineShock(), t)[:, 0]
+    expected = -beam.phi0(1)[0] * 0.5 * (np.sin(t) - t * np.cos(t)) / 2
+    assert np.max(np.abs(x - expected)) < 1e-13
+
+
+def test_derivatives_are_consistent():
+    # velocity and acceleration against centred differences of the displacement
+    sol = ModalSolution(InVacuo(), N, 0.5, 0.125)
+    exc = SineShock()
+    t = np.array([0.7, 3.0, 8.0, 15.0])
+    h = 1e-4
+    for d in (1, 2):
+        num = (sol.modal_response(exc, t + h, d - 1) - sol.modal_response(exc, t - h, d - 1)) / (2 * h)
+        assert np.max(np.abs(num - sol.modal_response(exc, t, d))) < 1e-6
+
+
+def test_high_precision_agrees_with_double():
+    sol = ModalSolution(InVacuo(), 3, 0.4, 0.125)
+    sol30 = ModalSolution(InVacuo(), 3, 0.4, 0.125, digits=30)
+    t = [0.5, 4.0, 12.0]
+    a = sol.modal_response(SineShock(), t)
+    b = sol30.modal_response(SineShock(30), t)
+    assert np.max(np.abs(a - b.astype(float))) < 1e-13
+
+
+def test_laplace_system_in_vacuo_is_the_closed_form():
+    W = 0.8
+    s = np.array([0.3 + 2j, 1e-2 + 40j, 5.0, -0.5 + 3j])
+    H = ModalSystem(InVacuo(), N, W, 0.125).response_functions(s)
+    omega, phi0 = beam.frequencies(N, W), beam.phi0(N)
+    expected = -phi0[None, :] / (s[:, None] ** 2 + omega[None, :] ** 2)
+    assert np.max(np.abs(H - expected) / np.abs(expected)) < 1e-13
+
+
+def test_bad_arguments_are_named():
+    with pytest.raises(ValueError, match="W"):
+        ModalSolution(InVacuo(), 3, -1.0, 0.1)
+    with pytest.raises(ValueError, match="N"):
+        ModalSystem(InVacuo(), 0, 1.0, 0.1)
+    with pytest.raises(ValueError, match="M"):
+        ModalSystem(InVacuo(), 3, 1.0, float("nan"))
+    with pytest.raises(ValueError, match="t"):
+        ModalSolution(InVacuo(), 3, 1.0, 0.1).response_function([-1.0])
