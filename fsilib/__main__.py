@@ -139,17 +139,32 @@ def _cmd_kernel(args):
 def _cmd_sweep(args):
     import numpy as np
 
-    from .responses import solve_shock
+    from .sweeps import sweep
 
-    if args.param != "W":
-        raise UsageError(f"--param = {args.param!r}: only W sweeps are available in this version")
-    values = np.geomspace(args.start, args.stop, args.points) if args.log else np.linspace(args.start, args.stop, args.points)
-    fluid = _fluid(args)
-    results = []
-    for W in values:
-        res = solve_shock(fluid, float(W), args.M, N=args.modes, digits=args.digits, Q=args.fluid_modes)
-        results.append(_number(getattr(res, args.quantity), args.digits))
-    _emit({"param": args.param, "values": [float(v) for v in values], "quantity": args.quantity, "results": results}, args.json)
+    if args.points < 1:
+        raise UsageError(f"--points = {args.points} is out of range: --points must be >= 1")
+    if args.param == "W" and args.W is not None:
+        raise UsageError("--W is the swept parameter: give --from/--to instead of --W")
+    if args.param != "W" and args.W is None:
+        raise UsageError(f"--W is required when sweeping --param {args.param}")
+    if args.log:
+        if args.start <= 0 or args.stop <= 0:
+            raise UsageError("--log needs --from > 0 and --to > 0")
+        values = np.geomspace(args.start, args.stop, args.points)
+    else:
+        values = np.linspace(args.start, args.stop, args.points)
+    curve = sweep(args.fluid, args.param, values, W=args.W, M=args.M, alpha=args.alpha, gamma=args.gamma,
+                  beta=args.beta, Omega=args.Omega, N=args.modes, quantity=args.quantity)
+    if args.out:
+        import os
+        import tempfile
+
+        fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(args.out)), suffix=".tmp")
+        os.close(fd)
+        curve.to_netcdf(tmp)
+        os.replace(tmp, args.out)
+    _emit({"param": args.param, "values": [float(v) for v in values], "quantity": args.quantity,
+           "results": [float(v) for v in curve.values], "attrs": {k: str(v) for k, v in curve.attrs.items()}}, args.json)
 
 
 def _cmd_reproduce(args):

@@ -26,7 +26,7 @@ import scipy.linalg
 from . import beam
 from .validation import check_digits, check_int, check_real
 
-__all__ = ["ModalSolution"]
+__all__ = ["ModalSolution", "instantaneous_kernels"]
 
 
 def _funcs(digits):
@@ -67,6 +67,12 @@ def _delta_response(Omega, t, derivative, digits):
     return [sin(x) / Omega, cos(x), -Omega * sin(x), -Omega**2 * cos(x)][derivative]
 
 
+def instantaneous_kernels(fluid, N, Q=None, digits=None):
+    """The (s-independent) kernels Ĉ_i, Ĉ of a fluid without memory, evaluated once at s = 1."""
+    probe = np.array([1.0 + 0j]) if digits is None else np.array([mpmath.mpc(1)], dtype=object)
+    return fluid.kernels(probe, N, Q=Q, digits=digits)
+
+
 @dataclass(frozen=True)
 class ModalSolution:
     """The exact solution of the truncated system for a fluid model without memory.
@@ -78,6 +84,8 @@ class ModalSolution:
     W, M : dimensionless frequency and density ratio (Eq. 3)
     Q : vertical fluid modes (None: the fluid model's automatic choice)
     digits : None for double precision, else mpmath digits
+    kernels : optional FluidKernels of this fluid for N modes (any single s: they do not depend on
+        s); pass them to reuse one added-mass computation across a W or M sweep
     """
 
     fluid: object
@@ -86,6 +94,7 @@ class ModalSolution:
     M: float
     Q: int | None = None
     digits: int | None = None
+    kernels: object = None
 
     def __post_init__(self):
         if not getattr(self.fluid, "instantaneous", False):
@@ -102,8 +111,7 @@ class ModalSolution:
 
     def _decompose(self):
         N, digits = self.N, self.digits
-        probe = np.array([1.0]) if digits is None else np.array([mpmath.mpc(1)], dtype=object)
-        kern = self.fluid.kernels(probe, N, Q=self.Q, digits=digits)
+        kern = self.kernels if self.kernels is not None else instantaneous_kernels(self.fluid, N, self.Q, digits)
         phi0 = beam.phi0(N, digits=digits)
         omega = beam.frequencies(N, self.W, digits=digits)
         tip = np.array([beam.mode_shape(n, 1.0, digits=digits) for n in range(1, N + 1)],

@@ -66,7 +66,7 @@ def _modal_tip_maxima(sol, excitation, t_max, digits):
     return max_abs(disp, t_max, n, digits=digits), max_abs(acc, t_max, n, digits=digits)
 
 
-def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None):
+def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, kernels=None):
     """The sine-wave shock of Eqs. (63)–(64): tip maxima over 0 ≤ t ≤ t_max.
 
     Parameters
@@ -79,6 +79,8 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None):
     Q : vertical fluid modes (None: automatic)
     method : "modal" (exact, fluids without memory; the default for them) or a Laplace inversion
         method of :mod:`fsilib.laplace`
+    kernels : precomputed fluid kernels to reuse across a sweep (for "modal": the s-independent
+        kernels of :func:`fsilib.modal.instantaneous_kernels`)
 
     Returns
     -------
@@ -96,7 +98,7 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None):
     if method is None:
         method = "modal" if fluid.instantaneous else "dehoog"
     if method == "modal":
-        sol = ModalSolution(fluid, N, W, M, Q=Q, digits=digits)
+        sol = ModalSolution(fluid, N, W, M, Q=Q, digits=digits, kernels=kernels)
         (xd, td), (xa, ta) = _modal_tip_maxima(sol, excitation, t_max, digits)
         # second setting for the error estimate: twice the fluid modes (the only truncation here)
         err = {}
