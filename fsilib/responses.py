@@ -111,7 +111,16 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
             err = {"max_tip_displacement": eps * xd, "max_tip_acceleration_ratio": eps * xa / excitation.peak}
         return ShockResult(xd, td, xa / excitation.peak, ta, t_max, N, sol.fluid_modes, "modal", err, digits,
                            settings={"coupled_frequencies": [float(w) for w in sol.coupled_frequencies]})
-    raise NotImplementedError(f"method = {method!r}: Laplace-inversion shock solutions are not wired yet")
+    sol = InvertedSolution(fluid, N, W, M, t_max, Q=Q, digits=digits, method=method)
+    n = _samples(max(float(sol.omega_max), 1.0), t_max, minimum=1000)
+    if digits is not None:
+        n = min(n, 2000)
+    xd, td = max_abs(lambda t: sol.tip_displacement(t).values, t_max, n, digits=digits)
+    xa, ta = max_abs(lambda t: sol.tip_acceleration(t).values, t_max, n, digits=digits)
+    err = {"max_tip_displacement": float(np.max(sol.tip_displacement([td]).error_estimate)),
+           "max_tip_acceleration_ratio": float(np.max(sol.tip_acceleration([ta]).error_estimate)) / float(excitation.peak)}
+    return ShockResult(xd, td, xa / excitation.peak, ta, t_max, N, sol.fluid_modes, method, err, digits,
+                       settings={"max_frequency": float(sol.omega_max), "samples": sol.samples_drawn})
 
 
 def response_functions(fluid, W, M, t, N=6, digits=None, Q=None, method=None):
@@ -120,4 +129,116 @@ def response_functions(fluid, W, M, t, N=6, digits=None, Q=None, method=None):
         method = "modal" if fluid.instantaneous else "dehoog"
     if method == "modal":
         return ModalSolution(fluid, N, W, M, Q=Q, digits=digits).response_function(t)
-    raise NotImplementedError(f"method = {method!r}: Laplace-inversion response functions are not wired yet")
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    sol = InvertedSolution(fluid, N, W, M, float(t.max()) if t.max() > 0 else 1.0, Q=Q, digits=digits, method=method)
+    return sol.response_functions(t).values
+
+
+def _kernels_at_infinity(fluid, N, Q, digits):
+    """(Ĉ(∞), Ĉ_i(∞)): the instantaneous part of the fluid kernels (Eqs. 47, 54–56, 62)."""
+    if hasattr(fluid, "kernels_at_infinity"):
+        return fluid.kernels_at_infinity(N, Q=Q, digits=digits)
+    zero = 0.0 if digits is None else mpmath.mpf(0)
+    if fluid.name == "viscous":  # Ĉ → A, Ĉ_i = φ⁰: the potential part
+        from .fluids import Potential
+
+        A = Potential(fluid.alpha, fluid.gamma).added_mass(N, Q=Q, digits=digits)
+        return np.asarray(A), beam.phi0(N, digits=digits)
+    if fluid.name == "acoustic":  # Ĉ ~ 1/(Ω s) → 0, ĉ_i ~ −1/(Ω s) → 0
+        return np.full((N, N), zero, dtype=object if digits else float), np.full(N, zero, dtype=object if digits else float)
+    kern = fluid.kernels(np.array([1.0 + 0j]), N, Q=Q, digits=digits)
+    return kern.C[0], kern.C_i[0]
+
+
+class InvertedSolution:
+    """Responses of the coupled system obtained by numerical Laplace inversion (Eq. 40).
+
+    One object per (fluid, N, W, M, window): the transforms are memoised per s-array, so that the
+    max refinement and every quantity reuse the same samples of the fluid kernels.
+
+    * tip displacement x(1, t) = L⁻¹[φ(1)ᵀ Ĥ(s) ẍ̂_i(s)];
+    * absolute tip acceleration ẍ_a(1, t) = L⁻¹[φ(1)ᵀ (s² Ĥ(s) − G∞) ẍ̂_i(s)] + (φ(1)ᵀ G∞ + 1) ẍ_i(t),
+      G∞ = lim s² Ĥ(s), subtracted analytically so that the transform inverted decays (DESIGN.md);
+    * the sine shock as two delayed pieces (never e^{−2πs} inside a series).
+    """
+
+    def __init__(self, fluid, N, W, M, t_max, Q=None, digits=None, method="dehoog"):
+        from .coupling import ModalSystem
+
+        self.system = ModalSystem(fluid, N, W, M, Q=Q, digits=digits)
+        self.fluid, self.N, self.digits, self.method = fluid, N, digits, method
+        self.t_max = float(t_max)
+        self.excitation = SineShock(digits)
+        self.omega_max = max(float(self.system.omega[-1]), 1.0)
+        self.tip_shape = np.array([beam.mode_shape(n, 1.0, digits=digits) for n in range(1, N + 1)],
+                                  dtype=object if digits is not None else float)
+        C_inf, C_i_inf = _kernels_at_infinity(fluid, N, Q, digits)
+        G_inf = self.system.instantaneous_gain((C_inf, C_i_inf))
+        self.G_inf = np.real(G_inf) if digits is None else np.array([mpmath.re(g) for g in G_inf], dtype=object)
+        self._memo = {}
+        self.samples_drawn = 0
+        self.fluid_modes = None
+
+    def _H(self, s):
+        key = s.tobytes() if s.dtype != object else tuple((x.real, x.imag) for x in s)
+        if key not in self._memo:
+            kern = self.system.kernels(s)
+            self.fluid_modes = kern.Q
+            self._memo[key] = self.system.response_functions(s, kern)
+            self.samples_drawn += s.size
+        return self._memo[key]
+
+    def _settings(self):
+        kw = {"max_frequency": self.omega_max}
+        if self.method != "talbot":
+            kw["t_max"] = self.t_max
+        return kw
+
+    def _pieces(self, transform):
+        return [(p.delay, (lambda s, p=p: transform(s) * p.transform(s)[:, None])) for p in self.excitation.pieces]
+
+    def _invert(self, pieces, t):
+        from .laplace import invert_delayed
+
+        return invert_delayed(pieces, t, method=self.method, digits=self.digits, **self._settings())
+
+    @staticmethod
+    def _from_rest(res, t):
+        """The system starts from rest: every quantity inverted here vanishes at t = 0 exactly.
+
+        (A Fourier series returns the mid-value of its periodic extension at t = 0, not f(0+).)
+        """
+        at0 = np.asarray(t, dtype=float) == 0
+        if np.any(at0):
+            values, err = res.values.copy(), res.error_estimate.copy()
+            values[at0] = 0 if values.dtype != object else mpmath.mpf(0)
+            err[at0] = 0.0
+            res = type(res)(values, err, res.method, res.settings)
+        return res
+
+    def response_functions(self, t):
+        """H_n(t) (Eq. 42), an Inversion with values (len(t), N)."""
+        from .laplace import invert
+
+        t = np.atleast_1d(t)
+        return self._from_rest(invert(self._H, t, method=self.method, digits=self.digits, **self._settings()), t)
+
+    def tip_displacement(self, t):
+        """x(1, t): an Inversion with values (len(t),)."""
+        t = np.atleast_1d(t)
+        res = self._from_rest(self._invert(self._pieces(lambda s: self._H(s).dot(self.tip_shape)[:, None]), t), t)
+        return type(res)(res.values[:, 0], res.error_estimate[:, 0], res.method, res.settings)
+
+    def tip_acceleration(self, t):
+        """ẍ_a(1, t) = ẍ(1, t) + ẍ_i(t): an Inversion with values (len(t),)."""
+        g_tip = self.G_inf.dot(self.tip_shape)
+
+        def relative(s):
+            s2 = (s * s)[:, None]
+            return (s2 * self._H(s) - self.G_inf[None, :]).dot(self.tip_shape)[:, None]
+
+        t = np.atleast_1d(t)
+        res = self._from_rest(self._invert(self._pieces(relative), t), t)
+        t_arr = np.asarray(t, dtype=object if self.digits is not None else float)
+        extra = (g_tip + 1) * self.excitation.acceleration(t_arr)
+        return type(res)(res.values[:, 0] + extra, res.error_estimate[:, 0], res.method, res.settings)
