@@ -1,0 +1,288 @@
+"""The viscous boundary-layer fluid model (paper §3.2.3 and §4.3, Eqs. 48–56).
+
+A laminar boundary layer of thickness O(β^{−1/2}) on the beam, matched to the potential flow of
+:class:`fsilib.fluids.potential.Potential`. The Laplace-domain kernels of Eq. (36) are
+
+* Ĉ_i^n(s) = φ_n^0                                     (Eq. 54, no viscous correction),
+* Ĉ_n^n(s) = A_nn + (2/√(βs)) (1 + A_nn)               (Eq. 55),
+* Ĉ_m^n(s) = (1 + 2/√(βs)) A_mn,  m ≠ n                (Eq. 56),
+
+i.e. Ĉ(s) = A + (2/√(βs)) (I + A), with A the potential added-mass matrix (Eq. 46). The factor
+2/√(βs) ↔ 2/√(πβt) is the history (Basset) kernel; half of it is wall shear, half the pressure of
+the layer's displacement effect (derivations.boundary_layer shows both, and that the split is exact
+for an unbounded fluid; in the confined strip the displacement pressure is c₀(1 + c₀)/√(βs)
+rather than the paper's (1 + c₀)/√(βs) — the paper's closure is implemented).
+
+The expressions are printed by :mod:`derivations.boundary_layer` into
+``fsilib/_generated/boundary_layer.py``; nothing is re-derived here.
+
+Branch cut: √s is the principal root (cut on the negative real axis, Re √s > 0 elsewhere):
+Talbot contours (Re s < 0 off the real axis) are legal arguments; s real and ≤ 0 is not.
+Validity: the paper's domain is β^{1/2}(α − 1) ≫ 1 (DESIGN.md: the conclusions' "β²(α−1)" is a
+typo); a :class:`fsilib.warnings.ValidityWarning` is issued when β^{1/2}(α − 1) < 10.
+"""
+from __future__ import annotations
+
+import warnings
+
+import mpmath
+import numpy as np
+
+from .. import beam
+from .._generated import boundary_layer as _g
+from ..validation import check_digits, check_int, check_real
+from ..warnings import ValidityWarning
+from .base import FluidKernels, FluidModel
+from .potential import Potential
+
+__all__ = ["Viscous", "VALIDITY_THRESHOLD"]
+
+#: β^{1/2}(α − 1) below which a ValidityWarning is issued (the layer is not thin compared with the gap)
+VALIDITY_THRESHOLD = 10.0
+
+
+def _check_s(s, digits):
+    """s as a 1-d complex array (or object array of mpc), none on the branch cut (real, <= 0)."""
+    what = "Laplace variable; the branch cut of sqrt(s) is the real axis s <= 0"
+    if digits is None:
+        try:
+            arr = np.atleast_1d(np.asarray(s, dtype=complex))
+        except (TypeError, ValueError):
+            raise ValueError(f"s = {s!r} is not a complex number or array: s must be complex, "
+                             f"not real and <= 0 ({what})") from None
+        if arr.ndim != 1:
+            raise ValueError(f"s has shape {arr.shape}: s must be a scalar or a 1-d array ({what})")
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"s contains non-finite values: every s must be finite ({what})")
+        bad = (arr.imag == 0) & (arr.real <= 0)
+        if np.any(bad):
+            raise ValueError(f"s = {arr[bad][0]!r} is on the branch cut: s must not be real and <= 0 ({what})")
+        return arr
+    arr = np.atleast_1d(np.asarray(s, dtype=object))
+    if arr.ndim != 1:
+        raise ValueError(f"s has shape {arr.shape}: s must be a scalar or a 1-d array ({what})")
+    out = np.empty(arr.shape, dtype=object)
+    for k, v in enumerate(arr):
+        try:
+            c = mpmath.mpc(v)
+        except (TypeError, ValueError):
+            raise ValueError(f"s = {v!r} is not a complex number: s must be complex ({what})") from None
+        if not mpmath.isfinite(c):
+            raise ValueError(f"s = {v!r} is not finite: every s must be finite ({what})")
+        if c.imag == 0 and c.real <= 0:
+            raise ValueError(f"s = {v!r} is on the branch cut: s must not be real and <= 0 ({what})")
+        out[k] = c
+    return out
+
+
+class Viscous(FluidModel):
+    """Viscous boundary-layer model (Eqs. 48–56): potential flow plus a laminar Stokes layer on the beam.
+
+    Parameters
+    ----------
+    alpha : float
+        Confinement ratio R2/R1 (> 1), Eq. (16).
+    gamma : float
+        Aspect ratio R1/L (> 0), Eq. (16).
+    beta : float
+        Stokes number R1²ω_i/ν (> 0), Eq. (16). The model assumes β^{1/2}(α − 1) ≫ 1.
+    """
+
+    name = "viscous"
+    instantaneous = False
+
+    def __init__(self, alpha, gamma, beta):
+        self.alpha = check_real("alpha", alpha, lo=1, lo_open=True, what="confinement ratio R2/R1")
+        self.gamma = check_real("gamma", gamma, lo=0, lo_open=True, what="aspect ratio R1/L")
+        self.beta = check_real("beta", beta, lo=0, lo_open=True, what="Stokes number R1^2 omega_i/nu")
+        self.potential = Potential(self.alpha, self.gamma)
+        self.validity = float(mpmath.sqrt(self.beta) * (self.alpha - 1))
+        if self.validity < VALIDITY_THRESHOLD:
+            warnings.warn(
+                f"viscous boundary-layer model outside its domain: β^{{1/2}}(α−1) = {self.validity:.3g} "
+                f"(beta = {self.beta!r}, alpha = {self.alpha!r}); the model assumes β^{{1/2}}(α−1) ≫ 1 "
+                f"(a layer thin compared with the gap), warning below {VALIDITY_THRESHOLD:g}",
+                ValidityWarning, stacklevel=2)
+
+    def parameters(self) -> dict:
+        return {"alpha": self.alpha, "gamma": self.gamma, "beta": self.beta}
+
+    # ------------------------------------------------------------------ Laplace-domain kernels
+    def added_mass(self, N, Q=None, digits=None):
+        """A_mn = Σ_q φ_m^q φ_n^q c_q (Eq. 46): the potential part, from :class:`Potential`."""
+        return self.potential.added_mass(N, Q=Q, digits=digits)
+
+    def history_factor(self, s, digits=None):
+        """2/√(βs) (Eqs. 53, 55–56), principal root, for an array of s (not on the cut)."""
+        digits = None if digits is None else check_digits(digits)
+        s = _check_s(s, digits)
+        if digits is None:
+            return _g.history_factor_np(float(self.beta), s)
+        with mpmath.workdps(digits):
+            b = mpmath.mpf(self.beta)
+            return np.array([_g.history_factor_mp(b, v) for v in s], dtype=object)
+
+    def history_kernel(self, t, digits=None):
+        """2/√(πβt), t > 0: the time-domain history kernel of Eqs. (53), (55)–(56)."""
+        if digits is None:
+            t = np.asarray(t, dtype=float)
+            if not np.all(np.isfinite(t)) or np.any(t <= 0):
+                raise ValueError(f"t = {t!r} is out of range: every t must be > 0 (time)")
+            return _g.history_kernel_np(float(self.beta), t)
+        digits = check_digits(digits)
+        with mpmath.workdps(digits):
+            tt = [check_real("t", v, lo=0, lo_open=True, what="time") for v in np.atleast_1d(np.asarray(t, dtype=object))]
+            return np.array([_g.history_kernel_mp(mpmath.mpf(self.beta), mpmath.mpf(v)) for v in tt], dtype=object)
+
+    def kernels(self, s, N, Q=None, digits=None) -> FluidKernels:
+        """Ĉ_i(s) (Eq. 54) and Ĉ(s) = A + (2/√(βs))(I + A) (Eqs. 55–56) on the array s.
+
+        Parameters
+        ----------
+        s : complex or array of complex
+            Laplace variables, not on the branch cut of √s (real s <= 0).
+        N : int
+            Number of beam modes.
+        Q : int, optional
+            Vertical fluid modes, passed to :meth:`Potential.added_mass` (chosen to a tolerance if None).
+        digits : int, optional
+            None (double precision) or decimal digits (>= 15).
+
+        Returns
+        -------
+        FluidKernels
+            ``C_i`` (len(s), N), ``C`` (len(s), N, N), symmetric; A is computed once (independent of s).
+        """
+        N = check_int("N", N, lo=1, what="number of beam modes")
+        digits = None if digits is None else check_digits(digits)
+        s = _check_s(s, digits)
+        pk = self.potential.kernels(s[:1], N, Q=Q, digits=digits)   # one evaluation of A (s-independent)
+        A = np.asarray(pk.C[0])
+        phi0 = np.asarray(pk.C_i[0])
+        if digits is None:
+            A = A.real.astype(float) if np.iscomplexobj(A) else A.astype(float)
+            A = (A + A.T) / 2          # A_mn = A_nm (Eq. 46); removes rounding asymmetry
+            h = _g.history_factor_np(float(self.beta), s)
+            C_diag = _g.C_diag_np(np.diag(A)[None, :], float(self.beta), s[:, None])
+            C = _g.C_offdiag_np(A[None, :, :], float(self.beta), s[:, None, None])
+            idx = np.arange(N)
+            C[:, idx, idx] = C_diag
+            C_i = np.broadcast_to(phi0.astype(complex), (s.size, N)).copy()
+            tail = float(pk.tail_estimate) * float(np.max(np.abs(1 + h)))
+        else:
+            with mpmath.workdps(digits):
+                b = mpmath.mpf(self.beta)
+                C = np.empty((s.size, N, N), dtype=object)
+                C_i = np.empty((s.size, N), dtype=object)
+                hmax = 0
+                for k, sk in enumerate(s):
+                    hmax = max(hmax, abs(1 + _g.history_factor_mp(b, sk)))
+                    for n in range(N):
+                        C_i[k, n] = mpmath.mpc(phi0[n])
+                        for m in range(N):
+                            f = _g.C_diag_mp if m == n else _g.C_offdiag_mp
+                            C[k, n, m] = mpmath.mpc(f(A[n, m], b, sk))
+                tail = float(pk.tail_estimate) * float(hmax)
+        return FluidKernels(C_i=C_i, C=C, Q=pk.Q, tail_estimate=tail,
+                            settings={"beta": self.beta, **dict(getattr(pk, "settings", {}) or {})})
+
+    # ------------------------------------------------------------------ velocity kernel Q_m (Eq. 51)
+    def _potential_factor(self, m, r, z, Q):
+        """G_m(r, z) = Σ_{q=0}^{Q} φ_m^q c_q(r) cos(qπz) (Eq. 48; r, z broadcast arrays)."""
+        proj = beam.projections(m, Q)[m - 1]
+        G = np.zeros(np.broadcast(r, z).shape)
+        for q in range(Q + 1):
+            cq = np.asarray(self.potential.c_q(r, q), dtype=float)
+            G = G + proj[q] * cq * np.cos(q * np.pi * z)
+        return G
+
+    def _field_args(self, m, r, z, theta, Q):
+        m = check_int("m", m, lo=1, what="beam mode number")
+        Q = check_int("Q", 200 if Q is None else Q, lo=0, what="largest vertical fluid mode")
+        theta = check_real("theta", theta, what="azimuth")
+        r = np.asarray(check_array_r(r, self.alpha), dtype=float)
+        z = np.asarray(check_array_z(z), dtype=float)
+        r, z = np.broadcast_arrays(r, z)
+        return m, r, z, float(theta), Q
+
+    def velocity_kernel(self, m, r, z, t, theta=np.pi / 2, Q=None):
+        """Q_m(r, θ, z, t) of Eq. (51): azimuthal velocity for an impulse of ẍ_m (ẋ_m = u(t)).
+
+        Q_m = [u(t) G_m(r, z)/r − erfc((r − 1)/2 · √(β/t)) (φ_m(z) + G_m(1, z))] sinθ, with
+        G_m(r, z) = Σ_{q=0}^{Q} φ_m^q c_q(r) cos(qπz). The potential part carries c_q(r)/r, as
+        u_θ = (1/r)∂φ/∂θ of Eq. (48) requires (Eq. 51 as printed drops the 1/r; equal at r = 1).
+
+        Parameters
+        ----------
+        m : int
+            Beam mode (>= 1).
+        r, z : float or arrays (broadcast together)
+            1 <= r <= alpha, 0 <= z <= 1 (z scaled by L, as in §4).
+        t : float
+            Time >= 0; t = 0 means the limit t → 0⁺ (the layer has zero thickness); Q_m = 0 for t < 0.
+        theta : float
+            Azimuth (default π/2, where sinθ = 1, as in Fig. 3).
+        Q : int, optional
+            Largest vertical fluid mode of the potential series (default 200).
+
+        Returns
+        -------
+        array, shape broadcast(r, z)
+        """
+        return self.velocity_kernel_parts(m, r, z, t, theta=theta, Q=Q)["composite"]
+
+    def velocity_kernel_parts(self, m, r, z, t, theta=np.pi / 2, Q=None):
+        """The pieces of the matched solution (Eqs. 48–51) for an impulse of ẍ_m, as a dict of arrays.
+
+        * ``outer``: the potential velocity u(t) G_m(r, z)/r · sinθ (Eq. 48);
+        * ``inner``: the boundary-layer solution [G_m(1, z) − erfc(η/(2√t))(φ_m + G_m(1, z))] sinθ,
+          η = β^{1/2}(r − 1) (Eq. 49 inverted);
+        * ``common``: their common limit G_m(1, z) sinθ (counted twice, removed);
+        * ``composite`` = outer + inner − common (Eq. 51 with the 1/r of Eq. 48).
+
+        Arguments as for :meth:`velocity_kernel`.
+        """
+        m, r, z, theta, Q = self._field_args(m, r, z, theta, Q)
+        t = check_real("t", t, what="time")
+        if t < 0:
+            zero = np.zeros(r.shape)
+            return {"outer": zero, "inner": zero.copy(), "common": zero.copy(), "composite": zero.copy()}
+        G_r = self._potential_factor(m, r, z, Q)
+        G_1 = self._potential_factor(m, np.ones_like(r), z, Q)
+        phi = beam.mode_shape(m, z)
+        eta = np.sqrt(self.beta) * (r - 1)
+        if t == 0:
+            e = np.where(eta > 0, 0.0, 1.0)
+        else:
+            e = _g.inner_factor_time_np(eta, t)
+        sn = np.sin(theta)
+        outer = sn * G_r / r
+        inner = sn * (G_1 - e * (phi + G_1))
+        common = sn * G_1
+        return {"outer": outer, "inner": inner, "common": common, "composite": outer + inner - common}
+
+    def velocity_kernel_laplace(self, m, r, z, s, theta=np.pi / 2, Q=None):
+        """Q̂_m(r, θ, z, s) = [G_m(r, z)/(r s) − e^{−β^{1/2}(r−1)√s}/s · (φ_m(z) + G_m(1, z))] sinθ.
+
+        The Laplace transform of :meth:`velocity_kernel` (Eqs. 49–51); s a complex scalar off the cut.
+        """
+        m, r, z, theta, Q = self._field_args(m, r, z, theta, Q)
+        sv = _check_s(s, None)
+        if sv.size != 1:
+            raise ValueError(f"s has {sv.size} values: s must be a single complex number here")
+        sv = sv[0]
+        G_r = self._potential_factor(m, r, z, Q)
+        G_1 = self._potential_factor(m, np.ones_like(r), z, Q)
+        phi = beam.mode_shape(m, z)
+        eta = np.sqrt(self.beta) * (r - 1)
+        return np.sin(theta) * (G_r / (r * sv) - _g.inner_factor_laplace_np(eta, sv) * (phi + G_1))
+
+
+def check_array_r(r, alpha):
+    from ..validation import check_array
+    return check_array("r", r, lo=1, hi=alpha, what=f"radius, 1 <= r <= alpha = {alpha}")
+
+
+def check_array_z(z):
+    from ..validation import check_array
+    return check_array("z", z, lo=0, hi=1, what="height along the beam, scaled by L")
