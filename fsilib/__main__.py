@@ -133,7 +133,19 @@ def _cmd_response(args):
 
 
 def _cmd_kernel(args):
-    raise UsageError("kernel: time-domain fluid kernels are not available yet in this version")
+    from .kernels import fluid_kernel
+
+    t = _floats(args.t, "t")
+    if not t:
+        raise UsageError("--t is empty: give comma-separated times >= 0")
+    if args.name == "C" and (args.m is None or args.n is None):
+        raise UsageError("--name C needs --m and --n (beam mode numbers >= 1)")
+    if args.name == "C_i" and args.n is None:
+        raise UsageError("--name C_i needs --n (beam mode number >= 1)")
+    k = fluid_kernel(_fluid(args), args.name, t, m=args.m, n=args.n, Q=args.fluid_modes, digits=args.digits)
+    out = {"t": t, args.name: [_number(v, args.digits) for v in k.regular], "delta_coefficient": float(k.delta),
+           "error_estimate": [float(e) for e in k.error_estimate], "method": k.method}
+    _emit(out, args.json)
 
 
 def _cmd_sweep(args):
@@ -199,7 +211,7 @@ def build_parser():
 
     p = sub.add_parser("kernel", help="fluid kernels c_i(t), C_m^n(t) (Eqs. 47, 54-56, 62)")
     _model_arguments(p, with_W=False)
-    p.add_argument("--name", required=True, choices=("c_i", "C"), help="which kernel")
+    p.add_argument("--name", required=True, choices=("c_i", "C_i", "C"), help="which kernel")
     p.add_argument("--m", type=int, default=None)
     p.add_argument("--n", type=int, default=None)
     p.add_argument("--t", required=True, help="comma-separated times")
