@@ -1,0 +1,836 @@
+r"""Numerical inverse Laplace transforms on a whole time grid (paper Eq. 40).
+
+The coupled modal system of the paper (Eqs. 37–40) is solved in the Laplace domain; the modal
+coefficients x_n(t) = L⁻¹[x̂_n(s)](t) are then obtained "by a FFT-based algorithm together with a
+quotient-difference algorithm" (paper §5, Brancik 2001, 2003). This module provides that inversion
+behind one interface,
+
+    invert(F, t, method=..., digits=None, **settings) -> Inversion(values, error_estimate, method, settings)
+
+and states, for each method, where it is valid. ``F`` is *vectorised*: it is called with a 1-D array
+of Laplace variables s (complex128 numpy in double precision, numpy object array of ``mpmath.mpc``
+when ``digits=D``) and returns an array whose first axis runs over s (further axes allowed: a
+vector of modes (len(s), N), a matrix (len(s), N, N) ...). All the samples a method needs are
+requested in **one call** of F (batching matters when F costs ~1 ms per s in double and ~1 s per s
+at 30 digits).
+
+Methods and their validity
+--------------------------
+``"dehoog"`` (double and mpmath precision) — de Hoog, Knight & Stokes (1982).
+    The Bromwich integral discretised as the Fourier series on [0, 2T] with damping a,
+
+    .. math:: f(t) \approx \frac{e^{a t}}{T}\,\Re \sum_{k\ge 0}{}' \hat f\!\left(a + \frac{i k \pi}{T}\right) z^k,
+              \qquad z = e^{i\pi t/T}
+
+    (prime: the k = 0 term halved), the power series in z summed by its continued fraction
+    (quotient-difference table, *independent of t*: one table serves every t that shares T) with the
+    published improved remainder
+
+    .. math:: R_{2M}(z) = -h_{2M}\left[1 - \sqrt{1 + d_{2M} z / h_{2M}^2}\right],\qquad
+              h_{2M} = \tfrac12\left[1 + (d_{2M-1} - d_{2M}) z\right].
+
+    (mpmath 1.3 divides by h instead of h² in the square root: not the published formula, and a
+    derivation from the 2-periodic tail r = d_{2M} z / (1 + d_{2M-1} z/(1 + r)) gives h².)
+    Valid for any F analytic for Re s > ``sigma`` (default 0): poles on the imaginary axis
+    (undamped responses), branch cuts on the negative real axis (1/√s), jumps in time
+    (e^{-τs}, acoustic kernels) — *provided* the series covers the frequencies of the response:
+    the QD table of a series whose terms still resonate (k π/T below the highest frequency
+    ω_max) breaks down in double precision (measured: see ``QD_DOUBLE_MAX_COVERAGE``), so with
+    ``max_frequency=ω_max`` the first K₀ = ⌈ω_max T/π⌉ + ``HEAD_MARGIN`` terms are summed
+    directly (the "head") and the continued fraction accelerates only the smooth tail
+    Σ_j a_{K₀+j} z^j, i.e. the result is the Padé approximant [K₀+M/M] of the series instead of
+    [M/M]. K₀ = 0 (``max_frequency=0``, the default) is the published algorithm.
+``"fourier"`` (double precision) — the same Fourier series (Durbin, Crump, Brancik) with its
+    partial sums evaluated for the whole grid by an FFT (uniform grids; a direct sum otherwise) and
+    accelerated by Wynn's ε algorithm (with breakdown guards) on the last 2p+1 partial sums.
+    Same validity and the same frequency-coverage rule as "dehoog".
+``"talbot"`` (mpmath precision only) — the fixed Talbot contour s(θ) = r θ (cot θ + i) per t
+    (Abate & Valkó 2004), the samples of all t batched in one call of F. Valid only when F is
+    analytic outside the region the contour encloses: singularities on the negative real axis,
+    and poles on the imaginary axis only if bounded, |Im s| ≤ ``poles_bound`` = ω_max; the contour
+    crosses the imaginary axis at ±i r π/2 and the rule enforced is r ≥ ``TALBOT_POLE_FACTOR`` ·
+    ω_max, so the degree grows like ω_max t. Refused (ValueError naming "dehoog") when
+    ``singularities="imaginary-axis-infinite"`` (acoustic kernels: infinitely many poles on the
+    axis), ``singularities="delay"`` or ``delay > 0`` (e^{-τs} grows on the left half of the
+    contour: shift the time instead, see :func:`invert_delayed`), or
+    ``singularities="imaginary-axis"`` without ``poles_bound``.
+
+Time windows
+------------
+A Fourier series with one T converges slowly where z = e^{iπt/T} is near 1 (t ≪ T: the jump of
+the periodic extension at t = 0). The Fourier methods therefore split the positive t of the grid
+into bands (t_top/``band_ratio``, t_top], t_top = t_max, t_max/2, ..., and use T = ``scale``·t_top
+in each band: each band has its own sample set (all bands' samples still go to F in one call);
+the highest band dominates the cost (samples ≈ 2 ω_max scale t_max/π in total).
+At t = 0 the Fourier series converges to the mean of the jump of its periodic extension, i.e. to
+f(0+)/2: the value is returned as computed and its error estimate is raised to at least |value|
+(exact only for responses that start from rest, f(0+) = 0 — e.g. x_n(t) of the paper).
+
+Callers' duties
+---------------
+* Delays e^{-τ s}: pass the pieces to :func:`invert_delayed` (each piece inverted on its own
+  shifted grid, u(t-τ) applied exactly) rather than leaving e^{-τs} inside F.
+* Instantaneous parts: a transform that does not decay as s → ∞ (e.g. the absolute tip
+  acceleration s² Ĥ(s) ẍ̂_i(s), DESIGN.md) carries a Dirac or a jump at t = 0 the series cannot
+  represent: subtract lim_{s→∞} of the transform (times the known time function) analytically
+  before calling :func:`invert`, and add it back afterwards.
+* Jumps at t = τ inside the window (acoustic reflections at t = k): the series converges to the
+  mid-point there and is slow within a few T/K₀ of the jump; the error estimate grows there.
+
+References
+----------
+de Hoog, Knight & Stokes (1982), SIAM J. Sci. Stat. Comput. 3, 357–366.
+Brancik (2001, 2003), the paper's references. Wynn (1956), Math. Tables Aids Comput. 10, 91–96.
+Abate & Valkó (2004), Int. J. Numer. Meth. Engng 60, 979–993.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mpmath
+import numpy as np
+
+from fsilib.validation import check_array, check_digits, check_int, check_real
+
+__all__ = ["Inversion", "invert", "invert_delayed", "METHODS", "SINGULARITIES"]
+
+METHODS = ("dehoog", "fourier", "talbot")
+#: what the caller declares about the singularities of F (Talbot needs it; informative otherwise)
+SINGULARITIES = ("negative-real-axis", "imaginary-axis", "imaginary-axis-infinite", "delay")
+
+# ---------------------------------------------------------------------------------------------
+# Empirical constants (each measured with benchmarks/laplace_accuracy.py and tests/test_laplace.py)
+# ---------------------------------------------------------------------------------------------
+#: T = SCALE * t_top: the period 2T of the series is 4 t_top. Aliasing e^{-2aT} ~ tol and the
+#: rounding amplification e^{a t_top} = tol^(-1/(2 SCALE)) balance at error ~ eps^(4/5) for
+#: SCALE = 2 (3e-13 in double); SCALE = 1 halves the samples but leaves ~3e-11 (measured).
+SCALE = 2.0
+#: consecutive bands of t share one T: t in (t_top/BAND_RATIO, t_top]; then θ = πt/T ∈ (π/4, π/2]
+BAND_RATIO = 2.0
+#: terms summed directly beyond the resonance index ω_max T/π, so that the tail handed to the
+#: continued fraction / ε algorithm is smooth: the resonance has width aT/π = ln(1/tol)/(2π) ≈ 5
+#: terms in k; 10 extra terms were enough in every measurement (ω = 1 ... 200).
+HEAD_MARGIN = 10
+#: QD order M (2M+1 tail terms) in double precision: the error at θ ∈ [π/4, π/2] reaches the
+#: rounding floor (~1e-13) at M ≈ 16-24 (measured with 1/(s+1) and 1/(s²+ω²)); beyond it rounding
+#: in the QD table makes the result drift slowly upwards again.
+M_DOUBLE = 24
+#: measured (benchmarks/laplace_accuracy.py, one band t ∈ (T/4, T/2], T = 40, sin(ωt)/ω): in double
+#: precision a *pure* QD table (no head) reaches the 1e-12 floor only while the resonance index
+#: c = ω T/π is below ~10; beyond it the error plateaus, whatever M (M = 30 ... 150, i.e. 60-300
+#: terms: rows past ~60 terms add nothing): c = 12: 2e-11, 14: 4e-10, 16: 5e-9, 20: 2e-7,
+#: 24: 3e-4, 30: 2e-2 of the peak — about 0.6 digits lost per unit of c. Hence the head.
+QD_DOUBLE_MAX_COVERAGE = 10
+#: Wynn ε order p (2p+1 partial sums) for "fourier" in double precision
+P_DOUBLE = 20  # measured: p = 12 leaves 1.6e-10 at ω = 50, p ≥ 16 reaches the 1e-11 floor
+#: mpmath: QD order M per target digit, and guard digits for the QD table
+M_PER_DIGIT = 1.2
+QD_GUARD_DIGITS = 25
+#: the error estimate |setting 1 − setting 2| vanishes where the two cross: it is replaced by its
+#: running maximum over ±ENVELOPE_WIDTH neighbouring times
+ENVELOPE_WIDTH = 8
+#: the envelope is multiplied by this factor: measured min(estimate/error) over 2e4 points was 0.25-0.5
+#: without it (rounding noise is random; the two series' errors are independent draws)
+ERROR_SAFETY = 2.0
+#: t = 0 by the initial-value theorem: first node S_0 = IVT_S0 · max(1, ω_max) and IVT_NODES nodes
+#: S_0 4^j (Neville extrapolation of s F(s) in 1/s); measured: ≤ 1e-13 for e^{-t}, sin(ωt)/ω
+#: (ω ≤ 200), erfc(1/2√t); 1/√s (f(0+) = ∞) is flagged by a huge error estimate
+IVT_S0 = 1e3
+#: a pole at iω inside the accelerated tail shows as a peak of |a_k| of half-width aT/π = ln(1/tol)/(2π)
+#: ≈ 4.6 terms, i.e. −Δ² log|a_k| ≈ (π/aT)² ≈ 0.047 at the peak; a delay e^{-τs} makes |a_k| oscillate
+#: with −Δ² log|a_k| ≤ 0.025 (max over τ/T). Threshold in between (a heuristic: documented as such).
+RESONANCE_CURVATURE = 0.035
+IVT_NODES = 6
+#: Talbot: contour parameter r >= TALBOT_POLE_FACTOR * poles_bound (crossing of the imaginary axis
+#: at r π/2 = 1.57 ω_max·TALBOT_POLE_FACTOR)
+TALBOT_POLE_FACTOR = 1.0
+
+_EPS_DOUBLE = 2.220446049250313e-16
+
+
+@dataclass(frozen=True, eq=False)
+class Inversion:
+    """The result of :func:`invert`.
+
+    Attributes
+    ----------
+    values : array (len(t), ...)
+        f(t) on the grid, extra axes those of F(s) after the first. float64 in double precision,
+        object array of ``mpmath.mpf`` when ``digits`` was given.
+    error_estimate : array like ``values`` (float64, absolute)
+        Per-point, per-component estimate of |computed − exact|: the difference between two
+        settings of the method (two accelerator orders / two contours) plus a rounding bound and an
+        aliasing bound (see each method). Always an array of the shape of ``values``.
+    method : str
+    settings : dict
+        Everything needed to reproduce the result: the method's settings after defaults were
+        filled in, ``digits``, the working precision, and per band / per t the derived parameters
+        (T, a, number of terms), ``n_samples`` (number of F evaluations) and ``n_calls``.
+    """
+
+    values: np.ndarray
+    error_estimate: np.ndarray
+    method: str
+    settings: dict = field(default_factory=dict)
+
+
+# ---------------------------------------------------------------------------------------------
+# public entry points
+# ---------------------------------------------------------------------------------------------
+def invert(F, t, method="dehoog", digits=None, **settings):
+    r"""Inverse Laplace transform of F on the time grid t (paper Eq. 40).
+
+    Parameters
+    ----------
+    F : callable
+        Vectorised transform: ``F(s)`` with s a 1-D array (complex128, or object array of mpc when
+        ``digits`` is given) returns an array of shape (len(s), ...).
+    t : array_like of float
+        Times ≥ 0, any order (an object array of mpf is accepted with ``digits``).
+    method : {"dehoog", "fourier", "talbot"}
+    digits : None or int ≥ 15
+        None: double precision. D: mpmath; the methods aim at ~D correct digits and raise the
+        working precision of the samples themselves (reported as ``settings["working_digits"]``).
+    **settings
+        Common: ``max_frequency`` / ``poles_bound`` (ω_max ≥ 0, highest frequency of the
+        response = largest |Im| of the poles; both names mean the same), ``singularities`` (one of
+        :data:`SINGULARITIES`), ``delay`` (τ ≥ 0 declared inside F; refused by Talbot).
+        Fourier methods: ``sigma`` (abscissa of convergence, default 0), ``t_max`` (default max t),
+        ``scale`` (T = scale·t_top), ``band_ratio``, ``tol`` (aliasing target e^{-2aT}),
+        ``M`` (QD order, "dehoog"), ``p`` (ε order, "fourier"), ``head_margin``.
+        Talbot: ``degree`` (minimum number of contour nodes).
+
+    Returns
+    -------
+    Inversion
+
+    Raises
+    ------
+    ValueError
+        Unknown method or setting, bad t, Talbot asked for singularities its contour cannot
+        enclose, a method asked for a precision it does not support.
+    """
+    if method not in METHODS:
+        raise ValueError(f"method = {method!r} is not known: method must be one of {METHODS}")
+    if digits is not None:
+        digits = check_digits(digits)
+    t_in = t
+    if isinstance(t, np.ndarray) and t.dtype == object:
+        t_float = check_array("t", np.array([float(x) for x in t.ravel()]), lo=0, what="times")
+        t_exact = list(t.ravel())
+    else:
+        t_float = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)).ravel(), lo=0, what="times")
+        t_exact = None
+    if t_float.size == 0:
+        raise ValueError("t is empty: t must hold at least one time >= 0")
+    del t_in
+    common = _common_settings(method, settings)
+    if method == "talbot":
+        return _talbot(F, t_float, t_exact, digits, common, settings)
+    if method == "fourier" and digits is not None:
+        raise ValueError(f"digits = {digits!r} is not supported by method 'fourier' (double precision "
+                         "only): use method='dehoog' with digits for high precision")
+    return _fourier_type(F, t_float, t_exact, method, digits, common, settings)
+
+
+def invert_delayed(pieces, t, method="dehoog", digits=None, **settings):
+    r"""Σ_k u(t − τ_k) f_k(t − τ_k) for pieces [(τ_k, F_k)], i.e. L⁻¹[Σ_k e^{−τ_k s} F_k(s)].
+
+    Each piece is inverted with :func:`invert` on its own shifted grid t − τ_k (only the points with
+    t ≥ τ_k; one sample set per piece), so that no e^{-τs} ever enters a Fourier series or a Talbot
+    contour (the sine shock of Eq. 64 is two such pieces, τ = 0 and 2π). ``settings`` are passed to
+    every piece; ``t_max`` is set per piece to max(t) − τ_k so that all pieces use one window rule.
+
+    Returns
+    -------
+    Inversion
+        values and error_estimate summed over the pieces (estimates add); ``settings["pieces"]``
+        holds each piece's delay and settings.
+    """
+    t = np.asarray(t)
+    tf = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)).ravel(), lo=0, what="times")
+    if not pieces:
+        raise ValueError("pieces = [] is empty: pieces must be a list of (delay, F) pairs")
+    values = None
+    err = None
+    info = []
+    for k, piece in enumerate(pieces):
+        try:
+            tau, Fk = piece
+        except (TypeError, ValueError):
+            raise ValueError(f"pieces[{k}] = {piece!r} is not a (delay, F) pair") from None
+        tau = check_real(f"pieces[{k}] delay", tau, lo=0, what="delay τ_k ≥ 0")
+        mask = tf >= float(tau)
+        if values is None and not mask.any():
+            pass
+        if not mask.any():
+            info.append({"delay": tau, "points": 0})
+            continue
+        if digits is None:
+            tk = tf[mask] - float(tau)
+        else:
+            with mpmath.workdps(digits + 10):
+                src = t.ravel() if t.dtype == object else tf
+                tk = np.array([mpmath.mpf(x) - mpmath.mpf(tau) for x, m in zip(src, mask) if m], dtype=object)
+                tk = np.array([max(x, mpmath.mpf(0)) for x in tk], dtype=object)
+        kw = dict(settings)
+        if method != "talbot":
+            kw.setdefault("t_max", float(tf.max()) - float(tau))
+        res = invert(Fk, tk, method=method, digits=digits, **kw)
+        if values is None:
+            shape = (tf.size,) + res.values.shape[1:]
+            values = np.zeros(shape, dtype=float if digits is None else object)
+            if digits is not None:
+                values[...] = mpmath.mpf(0)
+            err = np.zeros(shape)
+        values[mask] = values[mask] + res.values
+        err[mask] += res.error_estimate
+        info.append({"delay": tau, "points": int(mask.sum()), "settings": res.settings})
+    if values is None:
+        raise ValueError("t: no time of the grid lies after any delay of pieces")
+    return Inversion(values, err, method, {"method": method, "digits": digits, "pieces": info})
+
+
+# ---------------------------------------------------------------------------------------------
+# settings
+# ---------------------------------------------------------------------------------------------
+_FOURIER_KEYS = {"max_frequency", "poles_bound", "singularities", "delay", "sigma", "t_max", "scale",
+                 "band_ratio", "tol", "M", "p", "head_margin", "estimate"}
+_TALBOT_KEYS = {"max_frequency", "poles_bound", "singularities", "delay", "degree"}
+
+
+def _common_settings(method, settings):
+    allowed = _TALBOT_KEYS if method == "talbot" else _FOURIER_KEYS
+    for key in settings:
+        if key not in allowed:
+            raise ValueError(f"setting {key!r} is not known for method {method!r}: "
+                             f"valid settings are {sorted(allowed)}")
+    wmax = 0.0
+    for key in ("max_frequency", "poles_bound"):
+        if settings.get(key) is not None:
+            wmax = max(wmax, float(check_real(key, settings[key], lo=0,
+                                              what="highest frequency |Im s| of the singularities")))
+    sing = settings.get("singularities", None)
+    if sing is not None and sing not in SINGULARITIES:
+        raise ValueError(f"singularities = {sing!r} is not known: singularities must be one of {SINGULARITIES}")
+    delay = float(check_real("delay", settings.get("delay", 0.0), lo=0, what="delay τ inside F"))
+    return {"max_frequency": wmax, "singularities": sing, "delay": delay}
+
+
+# ---------------------------------------------------------------------------------------------
+# array helpers working for complex128 and for object arrays of mpc
+# ---------------------------------------------------------------------------------------------
+def _call_F(F, s, what):
+    out = F(s)
+    out = np.asarray(out)
+    if out.ndim == 0 or out.shape[0] != len(s):
+        raise ValueError(f"F returned shape {out.shape} for {len(s)} values of s: F must return an "
+                         f"array whose first axis runs over s ({what})")
+    return out
+
+
+def _qd(a):
+    """Continued-fraction coefficients d_0..d_{2M} of Σ a_k z^k (rhombus rules of the QD table).
+
+    a : array (2M+1, P). de Hoog et al. (1982) Eqs. (9)-(10): e_0^(i) = 0, q_1^(i) = a_{i+1}/a_i,
+    e_r^(i) = q_r^(i+1) − q_r^(i) + e_{r−1}^(i+1), q_{r+1}^(i) = q_r^(i+1) e_r^(i+1)/e_r^(i);
+    d_0 = a_0, d_{2r−1} = −q_r^(0), d_{2r} = −e_r^(0). Works on complex128 and object (mpc) arrays.
+    """
+    n = a.shape[0]
+    M = (n - 1) // 2
+    d = np.empty_like(a)
+    d[0] = a[0]
+    q = a[1:] / a[:-1]
+    e = np.zeros_like(a[:-1]) if a.dtype != object else np.full(a[:-1].shape, mpmath.mpc(0), dtype=object)
+    for r in range(1, M + 1):
+        e = q[1:] - q[:-1] + e[1:len(q)]
+        d[2 * r - 1] = -q[0]
+        d[2 * r] = -e[0]
+        if r < M:
+            q = q[1:len(e)] * e[1:] / e[:-1]
+    return d
+
+
+def _cf(d, z, sqrt):
+    """Value at z (array (nt,)) of d_0/(1 + d_1 z/(1 + ... d_{2M−1} z/(1 + R_{2M}(z)))), shape (nt, P).
+
+    Recurrences A_n = A_{n−1} + d_n z A_{n−2} (same for B), renormalised by B_n at every step; the
+    last step uses the published remainder R_{2M} (de Hoog et al. 1982, Eq. 12).
+    """
+    n = d.shape[0]
+    zz = z[:, None]
+    one = np.ones((len(z), d.shape[1]), dtype=d.dtype) if d.dtype != object else \
+        np.full((len(z), d.shape[1]), mpmath.mpc(1), dtype=object)
+    Am2 = one * 0
+    Am1 = one * d[0][None, :]
+    Bm2 = one.copy()
+    Bm1 = one.copy()
+    for k in range(1, n - 1):
+        A = Am1 + d[k][None, :] * zz * Am2
+        B = Bm1 + d[k][None, :] * zz * Bm2
+        Am2, Am1, Bm2, Bm1 = Am1 / B, A / B, Bm1 / B, one
+    h = (1 + (d[n - 2][None, :] - d[n - 1][None, :]) * zz) / 2
+    R = -h * (1 - sqrt(1 + d[n - 1][None, :] * zz / (h * h)))
+    return (Am1 + R * Am2) / (Bm1 + R * Bm2)
+
+
+def _wynn(S):
+    """Wynn's ε algorithm on partial sums S (m, ...) with m odd: returns (ε_{m−1}^{(0)}, ε_{m−3}^{(1)}).
+
+    ε_{−1} = 0, ε_0^{(n)} = S_n, ε_{k+1}^{(n)} = ε_{k−1}^{(n+1)} + 1/(ε_k^{(n+1)} − ε_k^{(n)}).
+    Breakdown guard: a difference that is exactly 0 gives an infinite odd entry, whose reciprocal
+    0 makes the next even entry repeat ε_k^{(n+1)} (IEEE arithmetic does this by itself); where
+    inf − inf produced nan, the even entry is replaced by ε_k^{(n+1)} (the sequence had converged
+    there). No relative threshold: one was tried (|Δ| ≤ 64 eps |S|) and it spoiled converged
+    entries (1e-6 errors where the unguarded table gave 1e-13).
+    """
+    m = S.shape[0]
+    prev = None
+    cur = S.copy()
+    evens = [cur]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for k in range(m - 1):
+            inv = 1.0 / (cur[1:] - cur[:-1])
+            nxt = inv if prev is None else prev[1:len(inv) + 1] + inv
+            prev, cur = cur, nxt
+            if k % 2 == 1:
+                fallback = evens[-1][1:len(cur) + 1]
+                cur = np.where(np.isfinite(cur), cur, fallback)
+                evens.append(cur)
+    return evens[-1][0], evens[-2][1]
+
+
+# ---------------------------------------------------------------------------------------------
+# Fourier-series methods ("dehoog", "fourier")
+# ---------------------------------------------------------------------------------------------
+def _bands(t, t_max, ratio):
+    """Group the positive t into bands (t_top/ratio, t_top], t_top = t_max / ratio^j.
+
+    Returns ([(t_top, indices), ...], indices of t == 0)."""
+    remaining = t > 0
+    bands = []
+    top = t_max
+    while remaining.any():
+        lo = top / ratio
+        sel = np.nonzero(remaining & (t > lo))[0]
+        if sel.size:
+            bands.append((top, sel))
+            remaining[sel] = False
+        top = lo
+    return bands, np.nonzero(t == 0)[0]
+
+
+def _uniform(tb):
+    """(t0, dt) if the sorted band tb is a uniform grid (relative tolerance 1e-9), else None."""
+    if tb.size < 8:
+        return None
+    ts = np.sort(tb)
+    dt = np.diff(ts)
+    if dt.min() <= 0 or (dt.max() - dt.min()) > 1e-9 * dt.mean():
+        return None
+    return ts[0], (ts[-1] - ts[0]) / (ts.size - 1)
+
+
+def _phase(k, x):
+    """exp(iπ k x) for integer k (array) and real x (array), outer product (len(k), len(x)).
+
+    k·x is formed as k·x_hi + k·x_lo with x_hi the leading 26 bits of x (Veltkamp split), so that
+    k·x_hi and its reduction mod 2 are exact: the phase of term k is accurate to ~eps, not to
+    ~k·eps (with k ~ 10^4 terms, a k·eps phase error costs 1e-10 of the response).
+    """
+    x = np.asarray(x, dtype=float)
+    c = 134217729.0 * x
+    hi = c - (c - x)
+    lo = x - hi
+    k = np.asarray(k, dtype=float)
+    ph = np.mod(np.outer(k, hi), 2.0) + np.outer(k, lo)
+    return np.exp(1j * np.pi * ph)
+
+
+def _head_double(ak, tb, T, uniform):
+    """Σ_{k<K} a_k e^{iπ k t/T} for every t of the band: FFT on uniform grids, else chunked sums."""
+    K = ak.shape[0]
+    if K == 0:
+        return np.zeros((tb.size,) + ak.shape[1:], dtype=complex)
+    if uniform is not None:
+        t0, dt = uniform
+        L = int(round(2 * T / dt))
+        k = np.arange(K)
+        b = ak * _phase(k, np.array([t0 / T]))
+        pad = (-K) % L
+        B = np.concatenate([b, np.zeros((pad, b.shape[1]), complex)]).reshape(-1, L, b.shape[1]).sum(0)
+        full = np.fft.ifft(B, axis=0) * L
+        j = np.rint((tb - t0) / dt).astype(int)
+        return full[j]
+    out = np.zeros((tb.size, ak.shape[1]), dtype=complex)
+    chunk = max(1, int(4e6 // max(tb.size, 1)))
+    for k0 in range(0, K, chunk):
+        k = np.arange(k0, min(K, k0 + chunk))
+        out += _phase(k, tb / T).T @ ak[k]
+    return out
+
+
+def _head_mp(ak, z):
+    """Horner sum Σ_{k<K} a_k z^k (object arrays), ak (K, P), z (nt,) -> (nt, P)."""
+    K = ak.shape[0]
+    out = np.full((len(z), ak.shape[1]), mpmath.mpc(0), dtype=object)
+    zz = z[:, None]
+    for k in range(K - 1, -1, -1):
+        out = out * zz + ak[k][None, :]
+    return out
+
+
+def _envelope(est, tb, width):
+    """Running maximum of est over ±width neighbours in time order (est: (nt, P))."""
+    if est.shape[0] <= 1 or width == 0:
+        return est
+    from scipy.ndimage import maximum_filter1d
+
+    order = np.argsort(tb, kind="stable")
+    env = np.empty_like(est)
+    env[order] = maximum_filter1d(est[order], size=2 * width + 1, axis=0, mode="nearest")
+    return env
+
+
+def _accelerate_double(ak, x, K0, method, n_acc, head):
+    """Σ_k a_k z^k, z = e^{iπx}: head (K0 terms, given) + accelerated tail (n_acc terms)."""
+    if method == "dehoog":
+        z = _phase(np.array([1.0]), x)[0]
+        zK = _phase(np.array([float(K0)]), x)[0][:, None]
+        with np.errstate(all="ignore"):
+            tail = _cf(_qd(ak[K0:K0 + n_acc]), z, np.sqrt)
+        return head + zK * tail
+    kk = np.arange(K0, K0 + n_acc)
+    terms = _phase(kk, x)[:, :, None] * ak[K0:K0 + n_acc][:, None, :]
+    S = head[None] + np.concatenate([np.zeros((1,) + terms.shape[1:], complex), np.cumsum(terms, axis=0)[:-1]])
+    with np.errstate(all="ignore"):
+        return _wynn(S)[0]
+
+
+def _accelerate_mp(ak, z, zK, K0, n_acc, head, qd_digits):
+    with mpmath.workdps(qd_digits):
+        tail = _cf(_qd(ak[K0:K0 + n_acc]), z, np.vectorize(mpmath.sqrt, otypes=[object]))
+    return head + zK * tail
+
+
+def _fourier_type(F, t, t_exact, method, digits, common, settings):
+    mp = digits is not None
+    wmax = common["max_frequency"]
+    if common["singularities"] == "imaginary-axis" and wmax == 0:
+        raise ValueError(f"max_frequency = None with singularities = 'imaginary-axis': method {method!r} "
+                         "needs max_frequency = the highest |Im s| of the poles to derive its number of "
+                         "terms (without it the series misses the resonance and its error estimate "
+                         "cannot see that)")
+    sigma = float(check_real("sigma", settings.get("sigma", 0.0), what="abscissa of convergence of F"))
+    t_max = float(check_real("t_max", settings.get("t_max", float(t.max()) if t.max() > 0 else 1.0),
+                             lo=0, lo_open=True, what="end of the time window"))
+    if t.max() > t_max * (1 + 1e-12):
+        raise ValueError(f"t_max = {t_max!r} is out of range: t_max must be >= max(t) = {t.max()!r}")
+    scale = float(check_real("scale", settings.get("scale", SCALE), lo=1, what="T = scale * t_top"))
+    ratio = float(check_real("band_ratio", settings.get("band_ratio", BAND_RATIO), lo=1, lo_open=True,
+                             what="ratio of the ends of one band of t"))
+    estimate = settings.get("estimate", "midpoint")
+    if estimate not in ("midpoint", "order"):
+        raise ValueError(f"estimate = {estimate!r} is not known: estimate must be 'midpoint' (second "
+                         "series on the frequencies (k+1/2)pi/T, twice the samples) or 'order' (same samples)")
+    # target accuracy and working precision -------------------------------------------------
+    if mp:
+        default_tol = mpmath.mpf(10) ** (-(digits + 2))
+        tol = check_real("tol", settings.get("tol", default_tol), lo=0, hi=1, lo_open=True, hi_open=True,
+                         what="aliasing target e^{-2aT}")
+        # rounding amplification e^{a t_top} = tol^(-1/(2 scale)): carried by extra working digits
+        amp_digits = -float(mpmath.log10(tol)) / (2 * scale)
+        work = digits + int(math.ceil(amp_digits)) + 5
+        qd_digits = work + QD_GUARD_DIGITS
+        eps_s = 10.0 ** (-work)
+        M_default = max(M_DOUBLE, int(math.ceil(M_PER_DIGIT * digits)))
+    else:
+        default_tol = _EPS_DOUBLE ** (2 * scale / (2 * scale + 1))
+        tol = float(check_real("tol", settings.get("tol", default_tol), lo=0, hi=1, lo_open=True,
+                               hi_open=True, what="aliasing target e^{-2aT}"))
+        work = qd_digits = None
+        eps_s = _EPS_DOUBLE
+        M_default = M_DOUBLE
+    margin = check_int("head_margin", settings.get("head_margin", HEAD_MARGIN), lo=0,
+                       what="terms summed directly beyond the resonance index")
+    if method == "dehoog":
+        M = check_int("M", settings.get("M", M_default), lo=3, what="QD order: 2M+1 accelerated terms")
+        n_acc, n_low = 2 * M + 1, 2 * M - 3
+    else:
+        p = check_int("p", settings.get("p", P_DOUBLE), lo=2, what="Wynn epsilon order: 2p+1 partial sums")
+        n_acc, n_low = 2 * p + 1, 2 * p - 1
+    ln_tol = float(mpmath.log(tol))
+    shifts = (0.0, 0.5) if estimate == "midpoint" else (0.0,)
+
+    bands, zero_idx = _bands(t, t_max, ratio)
+    plan = []
+    for top, sel in bands:
+        T = scale * top
+        uni = None if mp else _uniform(t[sel])
+        if uni is not None:  # FFT grid: 2T = L dt exactly
+            T = math.ceil(2 * T / uni[1] - 1e-9) * uni[1] / 2
+        plan.append({"t_top": float(top), "T": float(T), "_sel": sel, "_uni": uni})
+    for b in plan:
+        b["a"] = float(sigma - ln_tol / (2 * b["T"]))
+        b["K0"] = int(math.ceil(wmax * b["T"] / math.pi)) + margin if wmax > 0 else 0
+        b["n_terms"] = b["K0"] + n_acc
+        b["uniform"] = b["_uni"] is not None
+    # all samples, every band and both series, in one call of F --------------------------------
+    if mp:
+        with mpmath.workdps(work):
+            s_all = []
+            for b in plan:
+                T = mpmath.mpf(b["T"])
+                b["_T_mp"] = T
+                b["_a_mp"] = a = mpmath.mpf(sigma) - mpmath.log(tol) / (2 * T)
+                for sh in shifts:
+                    s_all.extend(mpmath.mpc(a, (k + sh) * mpmath.pi / T) for k in range(b["n_terms"]))
+            if zero_idx.size:
+                s_ivt = _ivt_nodes(wmax, sigma, digits)
+                s_all.extend(s_ivt)
+            s_all = np.array(s_all, dtype=object)
+            Fs = _call_F(F, s_all, method)
+    else:
+        parts = [b["a"] + 1j * (np.pi / b["T"]) * (np.arange(b["n_terms"]) + sh) for b in plan for sh in shifts]
+        if zero_idx.size:
+            s_ivt = _ivt_nodes(wmax, sigma, None)
+            parts.append(s_ivt.astype(complex))
+        s_all = np.concatenate(parts)
+        Fs = np.asarray(_call_F(F, s_all, method), dtype=complex)
+    out_shape = Fs.shape[1:]
+    P = int(np.prod(out_shape)) if out_shape else 1
+    Fs = Fs.reshape(len(s_all), P)
+    values = np.zeros((t.size, P), dtype=object if mp else float)
+    if mp:
+        values[...] = mpmath.mpf(0)
+    err = np.zeros((t.size, P))
+    pos = 0
+    for b in plan:
+        series = []
+        for sh in shifts:
+            ak = Fs[pos:pos + b["n_terms"]].copy()
+            pos += b["n_terms"]
+            if sh == 0:
+                with mpmath.workdps(work or 15):  # mpmath rounds to the working precision
+                    ak[0] = ak[0] / 2
+            series.append(ak)
+        groups = [(b["_sel"], b["_uni"])]
+        k_start = max(b["K0"], 2)  # (a_0 is halved)
+        tail_abs = np.abs(series[0][k_start:].astype(complex))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            la = np.log(tail_abs)
+        d2 = la[2:] - 2 * la[1:-1] + la[:-2]
+        peak = (tail_abs[1:-1] > tail_abs[:-2]) & (tail_abs[1:-1] > tail_abs[2:]) & (-d2 > RESONANCE_CURVATURE)
+        b["tail_resonance"] = None
+        if peak.any():
+            kpk = int(np.nonzero(peak.any(axis=1))[0][0]) + 1 + k_start
+            b["tail_resonance"] = float(kpk * math.pi / b["T"])  # frequency of the first peak
+            b["_tail_bound"] = 2 * float(b["a"]) * tail_abs.max(axis=0)
+        K0 = b["K0"]
+        for sel, uni in groups:
+            if sel.size == 0:
+                continue
+            tb = t[sel]
+            results = []  # (value array (nt, P) of the main setting, list of second settings)
+            if mp:
+                with mpmath.workdps(work):
+                    T, a = b["_T_mp"], b["_a_mp"]
+                    tex = [mpmath.mpf(t_exact[i]) if t_exact is not None else mpmath.mpf(float(t[i])) for i in sel]
+                    z = np.array([mpmath.expjpi(x / T) for x in tex], dtype=object)
+                    zK = np.array([mpmath.expjpi(K0 * x / T) for x in tex], dtype=object)[:, None]
+                    pref = np.array([mpmath.exp(a * x) / T for x in tex], dtype=object)[:, None]
+                    half = np.array([mpmath.expjpi(x / (2 * T)) for x in tex], dtype=object)[:, None]
+                    for sh, ak in zip(shifts, series):
+                        head = _head_mp(ak[:K0], z)
+                        S = _accelerate_mp(ak, z, zK, K0, n_acc, head, qd_digits)
+                        if sh:
+                            S = S * half
+                        results.append(pref * S)
+                        if sh == 0:  # second order on the same samples: sees a failing accelerator
+                            results.append(pref * _accelerate_mp(ak, z, zK, K0, n_low, head, qd_digits))
+                    re = np.vectorize(mpmath.re, otypes=[object])
+                    vals = re(results[0])
+                    dif = np.vectorize(lambda u, v: float(abs(mpmath.re(u - v))), otypes=[float])
+                    diff = np.max([dif(results[0], other) for other in results[1:]], axis=0)
+                    pref_f = np.array([[float(x)] for x in pref[:, 0]])
+            else:
+                T, a = b["T"], b["a"]
+                x = tb / T
+                pref_f = (np.exp(a * tb) / T)[:, None]
+                for sh, ak in zip(shifts, series):
+                    head = _head_double(ak[:K0], tb, T, uni)
+                    S = _accelerate_double(ak, x, K0, method, n_acc, head)
+                    if sh:
+                        S = S * _phase(np.array([sh]), x)[0][:, None]
+                    results.append(pref_f * S)
+                    if sh == 0:  # second order on the same samples: sees a failing accelerator
+                        results.append(pref_f * _accelerate_double(ak, x, K0, method, n_low, head))
+                vals = results[0].real
+                diff = np.max([np.abs(results[0].real - other.real) for other in results[1:]], axis=0)
+            est = ERROR_SAFETY * _envelope(diff, tb, ENVELOPE_WIDTH)
+            if b["tail_resonance"] is not None:
+                # a pole above max_frequency resonates inside the accelerated tail: no accelerator
+                # applies there; its mode R e^{iωt} (|R| = a max|a_k| at the peak) is missed or
+                # garbled, and the bound 2 a max|a_k| is added (per component)
+                est = est + b["_tail_bound"][None, :]
+            if estimate == "order":
+                # bounds for what a second order on the same samples cannot see: rounding of the
+                # sum (eps_s e^{at}/T (Σ|a_k|²)^½ √n) and aliasing (tol max|f|)
+                ssq = np.sqrt((np.abs(series[0].astype(complex)) ** 2).sum(0))[None, :]
+                est = est + eps_s * pref_f * ssq * math.sqrt(b["n_terms"]) \
+                    + float(tol) * np.max(np.abs(vals.astype(float)), axis=0)[None, :]
+            values[sel] = vals
+            err[sel] = est
+        b["n_points"] = int(b["_sel"].size)
+    ivt = None
+    if zero_idx.size:
+        v0, e0 = _ivt_value(Fs[pos:pos + len(s_ivt)], s_ivt, digits, work)
+        values[zero_idx] = v0[None, :]
+        err[zero_idx] = e0[None, :]
+        ivt = {"nodes": len(s_ivt), "s_first": float(abs(s_ivt[0])), "s_last": float(abs(s_ivt[-1]))}
+    values = values.reshape((t.size,) + out_shape)
+    err = err.reshape((t.size,) + out_shape)
+    used = {"max_frequency": wmax, "singularities": common["singularities"], "delay": common["delay"],
+            "sigma": sigma, "t_max": t_max, "scale": scale, "band_ratio": ratio, "tol": float(tol),
+            "head_margin": margin, "estimate": estimate}
+    if method == "dehoog":
+        used["M"] = M
+    else:
+        used["p"] = p
+    used.update({"method": method, "digits": digits, "working_digits": work, "qd_digits": qd_digits,
+                 "n_samples": int(len(s_all)), "n_calls": 1, "t0_initial_value": ivt,
+                 "bands": [{k: v for k, v in b.items() if not k.startswith("_")} for b in plan]})
+    return Inversion(values, err, method, used)
+
+
+def _ivt_nodes(wmax, sigma, digits):
+    """Real s_j = S_0 4^j for the initial-value theorem f(0+) = lim_{s→∞} s F(s) (used at t = 0).
+
+    S_0 = IVT_S0 · max(1, ω_max, |σ|) lies far beyond every frequency of the response, so that
+    s F(s) = f(0+) + f'(0+)/s + f''(0+)/s² + ... converges fast; J = IVT_NODES (double) or
+    6 + D/3 nodes (D digits).
+    """
+    S0 = IVT_S0 * max(1.0, wmax, abs(sigma))
+    if digits is None:
+        return S0 * 4.0 ** np.arange(IVT_NODES)
+    return [mpmath.mpf(S0) * mpmath.mpf(4) ** j for j in range(6 + digits // 3)]
+
+
+def _ivt_value(Fv, s, digits, work):
+    """Neville extrapolation of s F(s) to h = 1/s = 0: value and error estimate (per component)."""
+    if digits is None:
+        h = 1.0 / np.asarray(s, dtype=float)
+        y = (np.asarray(s, dtype=float)[:, None] * Fv).real
+        tab = [y]
+        for m in range(1, len(h)):
+            prev = tab[-1]
+            tab.append((h[m:, None] * prev[:-1] - h[:-m, None] * prev[1:]) / (h[m:, None] - h[:-m, None]))
+        best, second = tab[-1][0], tab[-2][-1]
+        scale = np.abs(y).max(axis=0)
+        est = ERROR_SAFETY * np.abs(best - second) + 64 * _EPS_DOUBLE * scale
+        # s F(s) still growing along the nodes: f(0+) is infinite (e.g. 1/√s), no limit to report
+        est = np.where(np.abs(y[-1]) > 2 * np.abs(y[0]) + 1e-300, np.inf, est)
+        return best, est
+    with mpmath.workdps(work):
+        h = [1 / x for x in s]
+        P = Fv.shape[1]
+        vals = np.full(P, mpmath.mpf(0), dtype=object)
+        err = np.zeros(P)
+        for j in range(P):
+            y = [mpmath.re(x * Fv[i, j]) for i, x in enumerate(s)]
+            tab = [y]
+            for m in range(1, len(h)):
+                prev = tab[-1]
+                tab.append([(h[i + m] * prev[i] - h[i] * prev[i + 1]) / (h[i + m] - h[i]) for i in range(len(prev) - 1)])
+            vals[j] = tab[-1][0]
+            err[j] = ERROR_SAFETY * float(abs(tab[-1][0] - tab[-2][-1])) + \
+                float(mpmath.mpf(10) ** (-work) * max(abs(v) for v in y)) * 64
+            if abs(y[-1]) > 2 * abs(y[0]):
+                err[j] = np.inf
+        return vals, err
+
+
+# ---------------------------------------------------------------------------------------------
+# Talbot
+# ---------------------------------------------------------------------------------------------
+def _talbot(F, t, t_exact, digits, common, settings):
+    sing = common["singularities"]
+    wmax = common["max_frequency"]
+    if sing == "imaginary-axis-infinite":
+        raise ValueError("singularities = 'imaginary-axis-infinite' cannot be handled by method 'talbot' "
+                         "(no contour encloses infinitely many poles on the imaginary axis): "
+                         "use method='dehoog'")
+    if sing == "delay" or common["delay"] > 0:
+        raise ValueError(f"singularities = {sing!r}, delay = {common['delay']!r}: a delay e^(-tau s) is "
+                         "not allowed with method 'talbot' (it grows on the contour's left half): use "
+                         "invert_delayed(...) to shift the time, or method='dehoog'")
+    if sing == "imaginary-axis" and wmax == 0:
+        raise ValueError("poles_bound = None with singularities = 'imaginary-axis': method 'talbot' needs "
+                         "poles_bound = max |Im s| of the poles (> 0), or use method='dehoog'")
+    if digits is None:
+        raise ValueError("digits = None is not supported by method 'talbot' (its e^{rt} cancellation "
+                         "needs extra working precision): give digits >= 15, or use method='dehoog' "
+                         "or 'fourier' in double precision")
+    if np.any(t == 0):
+        raise ValueError("t = 0.0 is out of range for method 'talbot': every t must be > 0")
+    degree = settings.get("degree")
+    if degree is not None:
+        degree = check_int("degree", degree, lo=4, what="minimum number of Talbot nodes")
+    # rules (Abate & Valko 2004): error ~ 10^{-0.6 M} for r = 2M/(5t) when every singularity is
+    # enclosed; poles at |Im s| <= poles_bound need r >= TALBOT_POLE_FACTOR * poles_bound, i.e.
+    # M >= 2.5 TALBOT_POLE_FACTOR poles_bound t; the integrand reaches e^{rt} = e^{0.4 M}, so
+    # 0.4 M / ln 10 digits cancel: they are added to the working precision of the samples.
+    nodes = []
+    for ti in t:
+        M = int(math.ceil((digits + 2) / 0.6))
+        if wmax > 0:
+            M = max(M, int(math.ceil(2.5 * TALBOT_POLE_FACTOR * wmax * ti)) + 1)
+        if degree is not None:
+            M = max(M, degree)
+        nodes.append(M)
+    work = digits + int(math.ceil(0.4 * max(nodes) / math.log(10))) + 10
+    # two rules on the same contour: trapezoid θ_k = kπ/M (the result) and midpoint
+    # θ_k = (k+1/2)π/M (the second setting: same cost, errors of opposite sign and equal size)
+    with mpmath.workdps(work):
+        s_all, wts, pre, texs = [], [], [], []
+        for i, ti in enumerate(t):
+            tt = mpmath.mpf(t_exact[i]) if t_exact is not None else mpmath.mpf(float(ti))
+            M = nodes[i]
+            r = 2 * mpmath.mpf(M) / (5 * tt)
+            for shift in (0, mpmath.mpf(1) / 2):
+                for k in range(M):
+                    if k == 0 and shift == 0:
+                        s_all.append(mpmath.mpc(r))
+                        wts.append(mpmath.exp(r * tt) / 2)
+                        continue
+                    th = (k + shift) * mpmath.pi / M
+                    cot = mpmath.cot(th)
+                    sk = r * th * mpmath.mpc(cot, 1)
+                    sig = th + (th * cot - 1) * cot
+                    s_all.append(sk)
+                    wts.append(mpmath.exp(tt * sk) * mpmath.mpc(1, sig))
+            pre.append(r / M)
+        s_all = np.array(s_all, dtype=object)
+        Fs = _call_F(F, s_all, "talbot")
+        out_shape = Fs.shape[1:]
+        P = int(np.prod(out_shape)) if out_shape else 1
+        Fs = Fs.reshape(len(s_all), P)
+        values = np.full((t.size, P), mpmath.mpf(0), dtype=object)
+        err = np.zeros((t.size, P))
+        pos = 0
+        for i in range(t.size):
+            M = nodes[i]
+            for j in range(P):
+                trap = pre[i] * mpmath.fsum(mpmath.re(wts[pos + k] * Fs[pos + k, j]) for k in range(M))
+                mid = pre[i] * mpmath.fsum(mpmath.re(wts[pos + M + k] * Fs[pos + M + k, j]) for k in range(M))
+                values[i, j] = trap
+                # |trap - mid| ~ 2 |error|; plus the cancellation floor 10^-work e^{rt}
+                err[i, j] = float(abs(trap - mid)) + float(mpmath.mpf(10) ** (-work) * mpmath.exp(2 * mpmath.mpf(M) / 5))
+            pos += 2 * M
+    values = values.reshape((t.size,) + out_shape)
+    err = err.reshape((t.size,) + out_shape)
+    used = {"method": "talbot", "digits": digits, "working_digits": work, "poles_bound": wmax,
+            "singularities": sing, "delay": 0.0, "degree": degree, "nodes_per_t": nodes,
+            "pole_factor": TALBOT_POLE_FACTOR, "n_samples": int(len(s_all)), "n_calls": 1}
+    return Inversion(values, err, "talbot", used)
