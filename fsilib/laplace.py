@@ -275,7 +275,7 @@ def invert_delayed(pieces, t, method="dehoog", digits=None, **settings):
                 tk = np.array([mpmath.mpf(x) - mpmath.mpf(tau) for x, m in zip(src, mask) if m], dtype=object)
                 tk = np.array([max(x, mpmath.mpf(0)) for x in tk], dtype=object)
         kw = dict(settings)
-        if method != "talbot":
+        if method != "talbot" and float(tf.max()) > float(tau):
             kw.setdefault("t_max", float(tf.max()) - float(tau))
         res = invert(Fk, tk, method=method, digits=digits, **kw)
         if values is None:
@@ -573,7 +573,10 @@ def _fourier_type(F, t, t_exact, method, digits, common, settings):
         plan.append({"t_top": float(top), "T": float(T), "_sel": sel, "_uni": uni})
     for b in plan:
         b["a"] = float(sigma - ln_tol / (2 * b["T"]))
-        b["K0"] = int(math.ceil(wmax * b["T"] / math.pi)) + margin if wmax > 0 else 0
+        # "fourier" always sums the first head_margin terms directly (ε on S_10..S_50 of e^{-t}:
+        # 3e-13 instead of 1.4e-11 from S_0..S_40); "dehoog" with max_frequency = 0 is the
+        # published algorithm (K0 = 0)
+        b["K0"] = int(math.ceil(wmax * b["T"] / math.pi)) + margin if (wmax > 0 or method == "fourier") else 0
         b["n_terms"] = b["K0"] + n_acc
         b["uniform"] = b["_uni"] is not None
     # all samples, every band and both series, in one call of F --------------------------------

@@ -1,0 +1,264 @@
+"""fsilib.laplace on analytic transform pairs only (no physics).
+
+Every expected value is a closed-form time function: e^{-t}, sin(ωt)/ω, 1/√(πt), erfc(1/(2√t)), box
+and square waves, evaluated by numpy/scipy or by mpmath at raised precision.
+"""
+import mpmath
+import numpy as np
+import pytest
+import scipy.special as sc
+
+from fsilib.laplace import Inversion, invert, invert_delayed
+
+
+def vec(f):
+    """An mpmath scalar transform made vectorised (object arrays in, object arrays out)."""
+    return lambda s: np.array([f(x) for x in s], dtype=object)
+
+
+def check_estimate(err, est):
+    """The error estimate is not below the true error and at most one order of magnitude above it.
+
+    Pointwise the true error of a series crosses zero, so "within 10x" is judged on the maxima over
+    the grid; "not below" is judged at the worst point and on 99 % of the points.
+    """
+    err = np.asarray(err, dtype=float)
+    est = np.asarray(est, dtype=float)
+    assert est.shape == err.shape
+    assert np.all(np.isfinite(est))
+    assert est.max() >= err.max()
+    assert est.max() <= 10 * err.max()
+    assert est.ravel()[np.argmax(err)] >= err.max()
+    assert np.mean(est >= err) >= 0.99
+
+
+def mp_errors(res, exact, t, dps=60):
+    with mpmath.workdps(dps):
+        return np.array([float(abs(v - exact(mpmath.mpf(x)))) for v, x in zip(res.values, t)])
+
+
+# --------------------------------------------------------------------------------------------
+# double precision: dehoog and fourier
+# --------------------------------------------------------------------------------------------
+T10 = np.linspace(0, 10, 1001)
+T100 = np.linspace(0, 100, 20001)
+
+
+@pytest.mark.parametrize("method", ["dehoog", "fourier"])
+def test_exponential(method):
+    res = invert(lambda s: 1 / (s + 1), T10, method=method)
+    assert isinstance(res, Inversion) and res.values.shape == T10.shape and res.method == method
+    err = np.abs(res.values - np.exp(-T10))
+    assert err.max() <= 1e-11
+    check_estimate(err, res.error_estimate)
+    assert res.settings["n_calls"] == 1 and res.settings["n_samples"] > 0
+
+
+@pytest.mark.parametrize("method", ["dehoog", "fourier"])
+@pytest.mark.parametrize("omega", [1, 50, 200])
+def test_undamped_poles_whole_window_to_100(method, omega):
+    """Poles ±iω on the imaginary axis: ≤ 1e-10 of the peak over all of [0, 100] (t = 0 included)."""
+    res = invert(lambda s: 1 / (s * s + omega**2), T100, method=method, max_frequency=omega)
+    exact = np.sin(omega * T100) / omega
+    err = np.abs(res.values - exact)
+    assert err.max() <= 1e-10 / omega
+    check_estimate(err, res.error_estimate)
+
+
+def test_missing_max_frequency_is_wrong_and_refused_when_declared():
+    """Without max_frequency the series does not cover ω (the validity rule exists for a reason)."""
+    t = np.linspace(0.1, 20, 200)
+    res = invert(lambda s: 1 / (s * s + 2500), t)
+    assert np.abs(res.values - np.sin(50 * t) / 50).max() > 1e-3 / 50
+    with pytest.raises(ValueError, match="max_frequency"):
+        invert(lambda s: 1 / (s * s + 2500), t, singularities="imaginary-axis")
+
+
+@pytest.mark.parametrize("method", ["dehoog", "fourier"])
+def test_branch_cut_inverse_sqrt(method):
+    t = T10[1:]
+    res = invert(lambda s: 1 / np.sqrt(s), t, method=method)
+    exact = 1 / np.sqrt(np.pi * t)
+    err = np.abs(res.values - exact)
+    assert np.max(err / exact) <= 1e-10
+    check_estimate(err, res.error_estimate)
+    # f(0+) = ∞: the initial-value theorem finds no limit and says so
+    r0 = invert(lambda s: 1 / np.sqrt(s), np.array([0.0, 1.0]), method=method)
+    assert np.isinf(r0.error_estimate[0])
+
+
+@pytest.mark.parametrize("method", ["dehoog", "fourier"])
+def test_branch_cut_erfc(method):
+    res = invert(lambda s: np.exp(-np.sqrt(s)) / s, T10, method=method)
+    exact = np.concatenate([[0.0], sc.erfc(1 / (2 * np.sqrt(T10[1:])))])
+    err = np.abs(res.values - exact)
+    assert err.max() <= 1e-11
+    check_estimate(err, res.error_estimate)
+
+
+@pytest.mark.parametrize("method", ["dehoog", "fourier"])
+def test_jump_in_time_away_from_the_jump(method):
+    """(1 − e^{−s})/s = box u(t) − u(t−1): one jump inside the window, left inside F."""
+    t = np.linspace(0, 3, 3001)[1:]
+    res = invert(lambda s: (1 - np.exp(-s)) / s, t, method=method, max_frequency=100)
+    exact = (t < 1).astype(float)
+    away = np.abs(t - 1) >= 0.2
+    err = np.abs(res.values - exact)[away]
+    assert err.max() <= 1e-9
+    est = res.error_estimate[away]
+    assert est.max() >= err.max() and np.mean(est >= err) >= 0.99
+
+
+def test_square_wave_infinitely_many_poles_is_flagged():
+    """1/(s(1+e^{-s})): poles at iπ(2n+1), all of them: beyond max_frequency they resonate in the
+    accelerated tail; the result is then only Gibbs-accurate and the estimate must say so."""
+    t = np.linspace(0, 20, 2001)[1:]
+    res = invert(lambda s: 1 / (s * (1 + np.exp(-s))), t, max_frequency=100,
+                 singularities="imaginary-axis-infinite")
+    exact = (np.floor(t) % 2 == 0).astype(float)
+    away = np.abs(t - np.round(t)) >= 0.2
+    err = np.abs(res.values - exact)[away]
+    assert err.max() > 1e-3  # genuinely inaccurate
+    assert res.error_estimate[away].max() >= err.max()
+    assert any(b["tail_resonance"] for b in res.settings["bands"])
+
+
+def test_square_wave_by_delayed_pieces():
+    """The same square wave as Σ (−1)^n e^{−ns}/s, each delay taken out: exact away from nothing."""
+    t = np.linspace(0, 6, 601)
+    pieces = [(n, (lambda s, n=n: (-1) ** n / s)) for n in range(7)]
+    res = invert_delayed(pieces, t, max_frequency=1)
+    exact = (np.floor(t + 1e-12) % 2 == 0).astype(float)
+    err = np.abs(res.values - exact)
+    # seven pieces, each at the ~2e-13 double-precision floor of inverting 1/s (test_exponential)
+    assert err.max() <= 7 * 3e-13
+    assert res.error_estimate.max() >= err.max()
+    assert len(res.settings["pieces"]) == 7
+
+
+def test_delayed_sine_pieces():
+    """L⁻¹[(1 − e^{−τs}) ω/(s²+ω²)] = sin(ωt) − u(t−τ) sin(ω(t−τ)) with τ = 2π/3 (not a period)."""
+    w, tau = 3.0, 2 * np.pi / 3
+    t = np.linspace(0, 20, 2001)
+    F = lambda s: w / (s * s + w * w)
+    res = invert_delayed([(0.0, F), (tau, lambda s: -F(s))], t, max_frequency=w)
+    exact = np.sin(w * t) - (t >= tau) * np.sin(w * (t - tau))
+    err = np.abs(res.values - exact)
+    assert err.max() <= 1e-11
+    assert np.all(res.error_estimate >= 0) and res.error_estimate.max() >= err.max()
+
+
+@pytest.mark.parametrize("method", ["dehoog", "fourier"])
+def test_vector_valued_two_modes(method):
+    """F of shape (len(s), 2): two modes inverted from one sample set."""
+    calls = []
+
+    def F(s):
+        calls.append(len(s))
+        return np.stack([1 / (s * s + 1), 1 / (s * s + 30.0**2)], axis=1)
+
+    t = np.linspace(0, 20, 2001)
+    res = invert(F, t, method=method, max_frequency=30)
+    exact = np.stack([np.sin(t), np.sin(30 * t) / 30], axis=1)
+    assert res.values.shape == (t.size, 2) == res.error_estimate.shape
+    err = np.abs(res.values - exact)
+    assert err[:, 0].max() <= 1e-11 and err[:, 1].max() <= 1e-11 / 30
+    for j in range(2):
+        check_estimate(err[:, j], res.error_estimate[:, j])
+    assert len(calls) == 1 and calls[0] == res.settings["n_samples"]
+
+
+def test_settings_reproduce_the_result():
+    t = np.linspace(0.5, 5, 50)
+    F = lambda s: 1 / (s * s + 4)
+    res = invert(F, t, max_frequency=2)
+    keep = {k: res.settings[k] for k in ("max_frequency", "t_max", "scale", "band_ratio", "tol", "M", "head_margin")}
+    again = invert(F, t, **keep)
+    assert np.array_equal(again.values, res.values)
+
+
+def test_bad_input():
+    F = lambda s: 1 / (s + 1)
+    with pytest.raises(ValueError, match="method"):
+        invert(F, [1.0], method="stehfest")
+    with pytest.raises(ValueError, match="t"):
+        invert(F, [-1.0, 1.0])
+    with pytest.raises(ValueError, match="bogus"):
+        invert(F, [1.0], bogus=3)
+    with pytest.raises(ValueError, match="digits"):
+        invert(F, [1.0], method="fourier", digits=30)
+    with pytest.raises(ValueError, match="t_max"):
+        invert(F, [1.0, 3.0], t_max=2.0)
+    with pytest.raises(ValueError, match="first axis"):
+        invert(lambda s: np.ones(3), [1.0])
+
+
+# --------------------------------------------------------------------------------------------
+# mpmath precision: dehoog at 30 digits
+# --------------------------------------------------------------------------------------------
+T_FEW = np.array([0.0, 0.5, 3.3, 17.0, 60.25, 99.9])
+
+
+@pytest.mark.parametrize("omega", [1, 50, 200])
+def test_dehoog_30_digits_undamped(omega):
+    res = invert(vec(lambda s: 1 / (s * s + omega**2)), T_FEW, digits=30, max_frequency=omega)
+    assert res.values.dtype == object and isinstance(res.values[1], mpmath.mpf)
+    err = mp_errors(res, lambda t: mpmath.sin(omega * t) / omega, T_FEW)
+    assert err.max() <= 1e-20 / omega
+    assert np.all(res.error_estimate >= err) and res.error_estimate.max() <= 1e-18 / omega
+    assert mpmath.mp.prec == 53
+
+
+def test_dehoog_30_digits_branch_cut():
+    t = np.array([0.05, 1.0, 7.5])
+    res = invert(vec(lambda s: mpmath.exp(-mpmath.sqrt(s)) / s), t, digits=30)
+    err = mp_errors(res, lambda x: mpmath.erfc(1 / (2 * mpmath.sqrt(x))), t)
+    assert err.max() <= 1e-20
+    assert np.all(res.error_estimate >= err)
+
+
+# --------------------------------------------------------------------------------------------
+# Talbot (mpmath)
+# --------------------------------------------------------------------------------------------
+def test_talbot_30_digits_inside_its_validity():
+    t = np.array([0.1, 1.0, 2.0, 10.0])
+    for F, f in [(lambda s: 1 / (s + 1), mpmath.exp), (lambda s: 1 / mpmath.sqrt(s), None)]:
+        res = invert(vec(F), t, method="talbot", digits=30)
+        exact = (lambda x: mpmath.exp(-x)) if f else (lambda x: 1 / mpmath.sqrt(mpmath.pi * x))
+        err = mp_errors(res, exact, t)
+        assert err.max() <= 1e-20
+        assert np.all(res.error_estimate >= err)
+    # poles on the imaginary axis, enclosed because poles_bound is declared
+    res = invert(vec(lambda s: 1 / (s * s + 25)), t, method="talbot", digits=30, poles_bound=5,
+                 singularities="imaginary-axis")
+    err = mp_errors(res, lambda x: mpmath.sin(5 * x) / 5, t)
+    assert err.max() <= 1e-20
+    nodes = res.settings["nodes_per_t"]
+    assert nodes[-1] > nodes[0]  # the degree grows like ω_max t
+
+
+def test_talbot_not_the_mpmath_tmax_bug():
+    """mpmath 1.3 invertlaplace(1/(p+1), 1, method='talbot', tmax=2) is wrong; ours is not."""
+    res = invert(vec(lambda s: 1 / (s + 1)), np.array([1.0, 2.0]), method="talbot", digits=30)
+    with mpmath.workdps(30):
+        assert abs(res.values[0] - mpmath.exp(-1)) < 1e-25
+        theirs = mpmath.invertlaplace(lambda p: 1 / (p + 1), 1, method="talbot", tmax=2)
+        ours_vs_theirs = abs(theirs - mpmath.exp(-1))
+    assert ours_vs_theirs > 1e-10  # the bug is still there in the installed mpmath
+
+
+def test_talbot_refusals_name_dehoog():
+    F = vec(lambda s: 1 / (s + 1))
+    for kw in [dict(singularities="imaginary-axis-infinite"), dict(singularities="delay"),
+               dict(delay=1.0), dict(singularities="imaginary-axis")]:
+        with pytest.raises(ValueError, match="dehoog"):
+            invert(F, [1.0], method="talbot", digits=30, **kw)
+    with pytest.raises(ValueError, match="digits"):
+        invert(F, [1.0], method="talbot")
+
+
+def test_talbot_without_poles_bound_misses_the_poles():
+    """Why the rule is enforced: poles at ±5i outside the contour are silently lost."""
+    t = np.array([10.0])
+    res = invert(vec(lambda s: 1 / (s * s + 25)), t, method="talbot", digits=30)
+    assert mp_errors(res, lambda x: mpmath.sin(5 * x) / 5, t)[0] > 1e-3
