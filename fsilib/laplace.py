@@ -41,30 +41,56 @@ Methods and their validity
     Σ_j a_{K₀+j} z^j, i.e. the result is the Padé approximant [K₀+M/M] of the series instead of
     [M/M]. K₀ = 0 (``max_frequency=0``, the default) is the published algorithm.
 ``"fourier"`` (double precision) — the same Fourier series (Durbin, Crump, Brancik) with its
-    partial sums evaluated for the whole grid by an FFT (uniform grids; a direct sum otherwise) and
-    accelerated by Wynn's ε algorithm (with breakdown guards) on the last 2p+1 partial sums.
-    Same validity and the same frequency-coverage rule as "dehoog".
+    partial sums evaluated for the whole grid by an FFT (uniform grids, with T adjusted so that
+    2T is a whole number of grid steps; a direct sum otherwise) and accelerated by Wynn's ε
+    algorithm (breakdown guard: see :func:`_wynn`) on the partial sums S_{K₀} ... S_{K₀+2p}
+    (K₀ ≥ 10 always). ε on partial sums gives the Padé approximants [K₀+p/p] of the series, the
+    same family as the QD continued fraction. Same validity and frequency-coverage rule as
+    "dehoog".
 ``"talbot"`` (mpmath precision only) — the fixed Talbot contour s(θ) = r θ (cot θ + i) per t
     (Abate & Valkó 2004), the samples of all t batched in one call of F. Valid only when F is
     analytic outside the region the contour encloses: singularities on the negative real axis,
     and poles on the imaginary axis only if bounded, |Im s| ≤ ``poles_bound`` = ω_max; the contour
     crosses the imaginary axis at ±i r π/2 and the rule enforced is r ≥ ``TALBOT_POLE_FACTOR`` ·
-    ω_max, so the degree grows like ω_max t. Refused (ValueError naming "dehoog") when
+    ω_max, so the degree grows like ω_max t (M ≥ 2.5 ω_max t) and the working precision like
+    0.17 M digits. Per-t contours rather than one contour for a window: each t gets the optimal
+    r = 2M/(5t) and there is no t_max to get wrong (mpmath 1.3's ``tmax`` bug); the cost is
+    len(t)·2M samples, fine for "a handful of points" at high precision. Refused (ValueError naming "dehoog") when
     ``singularities="imaginary-axis-infinite"`` (acoustic kernels: infinitely many poles on the
     axis), ``singularities="delay"`` or ``delay > 0`` (e^{-τs} grows on the left half of the
     contour: shift the time instead, see :func:`invert_delayed`), or
     ``singularities="imaginary-axis"`` without ``poles_bound``.
 
-Time windows
-------------
+Time windows, t = 0
+-------------------
 A Fourier series with one T converges slowly where z = e^{iπt/T} is near 1 (t ≪ T: the jump of
 the periodic extension at t = 0). The Fourier methods therefore split the positive t of the grid
 into bands (t_top/``band_ratio``, t_top], t_top = t_max, t_max/2, ..., and use T = ``scale``·t_top
 in each band: each band has its own sample set (all bands' samples still go to F in one call);
-the highest band dominates the cost (samples ≈ 2 ω_max scale t_max/π in total).
-At t = 0 the Fourier series converges to the mean of the jump of its periodic extension, i.e. to
-f(0+)/2: the value is returned as computed and its error estimate is raised to at least |value|
-(exact only for responses that start from rest, f(0+) = 0 — e.g. x_n(t) of the paper).
+the highest band dominates the cost (samples ≈ 2 · 2 · (ω_max T/π + 10 + 2M+1) per band, the
+first 2 for the second series of the error estimate). The bands depend only on ``t_max``, so
+calls sharing ``t_max`` (e.g. the delayed pieces of :func:`invert_delayed`) draw the same s.
+At t = 0 a Fourier series converges to the mean of the jump of its periodic extension, not to
+f(0+); t = 0 is therefore computed by the initial-value theorem f(0+) = lim_{s→∞} s F(s), Neville-
+extrapolated in 1/s from s F(s) at real s = S_0 4^j (S_0 = 1e3·max(1, ω_max)); an infinite f(0+)
+(1/√s) is reported with error_estimate = inf.
+
+Error estimate
+--------------
+Fourier methods (``estimate="midpoint"``, the default): the same method run a second time on the
+frequencies (k + ½)π/T (twice the samples). Its aliasing error has the opposite sign and its
+rounding and truncation errors are independent draws of the same size, so |f_trap − f_mid|
+measures the error of f_trap; the larger of that and |f_M − f_{M−2}| (a lower accelerator order on
+the same samples, which sees a failing accelerator) is replaced by its running maximum over ±8
+neighbouring times (the difference crosses zero where the error does not) and doubled. Measured
+on the test pairs: max(estimate)/max(error) = 2–9, estimate ≥ error at ≥ 99 % of the points.
+``estimate="order"`` uses only the order difference plus a priori rounding and aliasing bounds
+(same samples, cheaper, less reliable). When |a_k| shows a resonance peak inside the accelerated
+tail (a pole above ``max_frequency``; ``singularities="imaginary-axis-infinite"``) no accelerator
+applies: the band is flagged (``settings["bands"][i]["tail_resonance"]`` = the frequency) and the
+bound 2 a max|a_k| of the missed modes is added. Poles beyond the sampled range are invisible to
+every estimate: ``max_frequency`` is the caller's responsibility.
+Talbot: trapezoid (the result) and midpoint rule on the same contour (twice the samples).
 
 Callers' duties
 ---------------
@@ -74,8 +100,18 @@ Callers' duties
   acceleration s² Ĥ(s) ẍ̂_i(s), DESIGN.md) carries a Dirac or a jump at t = 0 the series cannot
   represent: subtract lim_{s→∞} of the transform (times the known time function) analytically
   before calling :func:`invert`, and add it back afterwards.
-* Jumps at t = τ inside the window (acoustic reflections at t = k): the series converges to the
-  mid-point there and is slow within a few T/K₀ of the jump; the error estimate grows there.
+* Jumps at t = τ inside the window: a *finite* number of them (e^{-τs} left inside F, no poles
+  above max_frequency) is handled by the accelerator away from the jump (measured: box
+  (1−e^{-s})/s, max_frequency=100: 1e-12 at ≥ 0.2 from the jump, 4e-10 at 0.1, 8e-8 at 0.05).
+  Infinitely many poles on the axis (acoustic reflections at every t = k; the square wave
+  1/(s(1+e^{-s}))) are not: every pole above max_frequency that falls into the tail breaks the
+  accelerator and the result is only as good as the plain Fourier partial sum up to
+  max_frequency (square wave on [0, 20], max_frequency=100: 1.5e-2 at ≥ 0.2 from the jumps —
+  flagged, see the error estimate). Subtract the known jumps (as u(t−k) pieces, or as
+  e^{-ks}/s terms via :func:`invert_delayed`) before inverting.
+* Double-precision floor: near a resonance the terms F(a + ikπ/T) are ~ ω/a times more sensitive to
+  the rounding of s than elsewhere, and e^{a t} amplifies: sin(200t)/200 over [0, 100] stops at
+  ~5e-11 of the peak (1e-12 for ω = 1). ``scale=3`` gives ~1e-11 for 1.5x the samples.
 
 References
 ----------
@@ -104,7 +140,8 @@ SINGULARITIES = ("negative-real-axis", "imaginary-axis", "imaginary-axis-infinit
 # ---------------------------------------------------------------------------------------------
 #: T = SCALE * t_top: the period 2T of the series is 4 t_top. Aliasing e^{-2aT} ~ tol and the
 #: rounding amplification e^{a t_top} = tol^(-1/(2 SCALE)) balance at error ~ eps^(4/5) for
-#: SCALE = 2 (3e-13 in double); SCALE = 1 halves the samples but leaves ~3e-11 (measured).
+#: SCALE = 2 (3e-13 in double, measured for 1/(s+1)); SCALE = 1 halves the samples but leaves
+#: ~3e-11 (measured).
 SCALE = 2.0
 #: consecutive bands of t share one T: t in (t_top/BAND_RATIO, t_top]; then θ = πt/T ∈ (π/4, π/2]
 BAND_RATIO = 2.0
@@ -143,7 +180,9 @@ IVT_S0 = 1e3
 RESONANCE_CURVATURE = 0.035
 IVT_NODES = 6
 #: Talbot: contour parameter r >= TALBOT_POLE_FACTOR * poles_bound (crossing of the imaginary axis
-#: at r π/2 = 1.57 ω_max·TALBOT_POLE_FACTOR)
+#: at r π/2 = 1.57 ω_max·TALBOT_POLE_FACTOR). Measured at 30 digits, sin(ωt)/ω, ωt = 50 ... 100:
+#: factor 0.5 (poles outside): 1e-2 errors *with tiny error estimates*; 2/π (poles on the contour):
+#: 1e-3; 0.7: 7e-8 ... 5e-14; 0.8: 2e-16 ... 1e-31; 1.0: ≤ 1e-37 in all three cases.
 TALBOT_POLE_FACTOR = 1.0
 
 _EPS_DOUBLE = 2.220446049250313e-16

@@ -262,3 +262,30 @@ def test_talbot_without_poles_bound_misses_the_poles():
     t = np.array([10.0])
     res = invert(vec(lambda s: 1 / (s * s + 25)), t, method="talbot", digits=30)
     assert mp_errors(res, lambda x: mpmath.sin(5 * x) / 5, t)[0] > 1e-3
+
+
+# --------------------------------------------------------------------------------------------
+# the published de Hoog remainder (not mpmath's)
+# --------------------------------------------------------------------------------------------
+def test_published_remainder_is_the_exact_two_periodic_tail():
+    """R_2M = -h[1 - sqrt(1 + d_2M z/h²)] is the exact value of a tail whose coefficients repeat
+    d_{2M-1}, d_2M, d_{2M-1}, ... (de Hoog et al. 1982): compare with that continued fraction
+    evaluated backwards to convergence. mpmath 1.3's variant (d_2M z/h under the root) is not."""
+    from fsilib.laplace import _cf
+
+    rng = np.random.default_rng(7)
+    M = 6
+    d = (0.3 * (rng.standard_normal(2 * M + 1) + 1j * rng.standard_normal(2 * M + 1)))[:, None]
+    z = np.exp(1j * np.array([0.3, 1.1, 2.0]))
+    long = list(d[:, 0]) + [d[2 * M - 1, 0], d[2 * M, 0]] * 400
+    v = np.ones_like(z)
+    for dn in reversed(long[1:]):
+        v = 1 + dn * z / v
+    reference = long[0] / v
+    ours = _cf(d, z, np.sqrt)[:, 0]
+    assert np.max(np.abs(ours - reference)) <= 1e-14 * np.max(np.abs(reference))
+    # mpmath's remainder, the same recurrence otherwise
+    h = (1 + (d[2 * M - 1, 0] - d[2 * M, 0]) * z) / 2
+    R_mpmath = h * (np.sqrt(1 + d[2 * M, 0] * z / h) - 1)
+    R_published = -h * (1 - np.sqrt(1 + d[2 * M, 0] * z / h**2))
+    assert np.min(np.abs(R_mpmath - R_published)) > 1e-3
