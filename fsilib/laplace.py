@@ -184,6 +184,10 @@ IVT_NODES = 6
 #: factor 0.5 (poles outside): 1e-2 errors *with tiny error estimates*; 2/π (poles on the contour):
 #: 1e-3; 0.7: 7e-8 ... 5e-14; 0.8: 2e-16 ... 1e-31; 1.0: ≤ 1e-37 in all three cases.
 TALBOT_POLE_FACTOR = 1.0
+#: Talbot with poles on the imaginary axis converges more slowly than the 0.6 digits per node of
+#: Abate & Valkó: measured 0.31 (r ≈ ω) to 0.44 (r ≈ 1.3 ω) digits per node for 1/(s²+1), so the
+#: node count from the precision is (D + 2)/0.3 when poles_bound > 0 (M = 54 at t = 17 left 1e-24)
+TALBOT_RATE_POLES = 0.3
 
 _EPS_DOUBLE = 2.220446049250313e-16
 
@@ -825,7 +829,7 @@ def _talbot(F, t, t_exact, digits, common, settings):
     # 0.4 M / ln 10 digits cancel: they are added to the working precision of the samples.
     nodes = []
     for ti in t:
-        M = int(math.ceil((digits + 2) / 0.6))
+        M = int(math.ceil((digits + 2) / (0.6 if wmax == 0 else TALBOT_RATE_POLES)))
         if wmax > 0:
             M = max(M, int(math.ceil(2.5 * TALBOT_POLE_FACTOR * wmax * ti)) + 1)
         if degree is not None:
