@@ -431,17 +431,16 @@ def _wynn(S):
     m = S.shape[0]
     prev = None
     cur = S.copy()
-    evens = [cur]
+    last_even, before = cur, None  # only two even columns are kept (memory: m·len(t)·P each)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for k in range(m - 1):
             inv = 1.0 / (cur[1:] - cur[:-1])
             nxt = inv if prev is None else prev[1:len(inv) + 1] + inv
             prev, cur = cur, nxt
             if k % 2 == 1:
-                fallback = evens[-1][1:len(cur) + 1]
-                cur = np.where(np.isfinite(cur), cur, fallback)
-                evens.append(cur)
-    return evens[-1][0], evens[-2][1]
+                cur = np.where(np.isfinite(cur), cur, last_even[1:len(cur) + 1])
+                before, last_even = last_even, cur
+    return last_even[0], before[1]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -507,7 +506,7 @@ def _head_double(ak, tb, T, uniform):
         j = np.rint((tb - t0) / dt).astype(int)
         return full[j]
     out = np.zeros((tb.size, ak.shape[1]), dtype=complex)
-    chunk = max(1, int(4e6 // max(tb.size, 1)))
+    chunk = max(1, int(2e6 // max(tb.size, 1)))
     for k0 in range(0, K, chunk):
         k = np.arange(k0, min(K, k0 + chunk))
         out += _phase(k, tb / T).T @ ak[k]

@@ -289,3 +289,25 @@ def test_published_remainder_is_the_exact_two_periodic_tail():
     R_mpmath = h * (np.sqrt(1 + d[2 * M, 0] * z / h) - 1)
     R_published = -h * (1 - np.sqrt(1 + d[2 * M, 0] * z / h**2))
     assert np.min(np.abs(R_mpmath - R_published)) > 1e-3
+
+
+def test_unsorted_nonuniform_grid_direct_sums():
+    """Off the FFT path (non-uniform, unsorted t): the direct sums give the same accuracy."""
+    rng = np.random.default_rng(3)
+    t = rng.uniform(0, 20, 500)
+    for method in ("dehoog", "fourier"):
+        res = invert(lambda s: 1 / (s * s + 2500), t, method=method, max_frequency=50)
+        assert not any(b["uniform"] for b in res.settings["bands"])
+        err = np.abs(res.values - np.sin(50 * t) / 50)
+        assert err.max() <= 1e-10 / 50
+        check_estimate(err, res.error_estimate)
+
+
+def test_mpf_times_are_used_exactly():
+    """t as an object array of mpf (not representable in double): inverted at those times."""
+    with mpmath.workdps(40):
+        t = np.array([mpmath.mpf(1) / 3, mpmath.mpf(7) / 3], dtype=object)
+    res = invert(vec(lambda s: 1 / (s + 1)), t, digits=30)
+    with mpmath.workdps(40):
+        err = max(abs(v - mpmath.exp(-x)) for v, x in zip(res.values, t))
+    assert err <= 1e-25
