@@ -1,0 +1,300 @@
+"""Potential flow (paper §3.2.2, §4.2; Eqs. 24–26, 43–47): the added-mass matrix A.
+
+The velocity potential of Eq. (43) is φ₀ = r ẋ_i cos θ − Σ_m [Σ_q φ_m^q c_q(r) cos(qπz)] ẋ_m cos θ
+with c_0(r) of Eq. (44) and c_q(r) of Eq. (45) (generated from :mod:`derivations.potential` in the
+I₁/K₁ form, exponentially scaled: no overflow for any q). The modal force of Eq. (46) gives the
+instantaneous kernels of Eq. (47): Ĉ_i^n = φ_n^0 and Ĉ_m^n = A_mn = Σ_q φ_m^q φ_n^q c_q(1) for all s.
+
+The q-series of A converges only like Q⁻⁴ (φ_m^q ~ q⁻², c_q ~ q⁻¹). With ``Q=None`` it is summed
+directly for q < Q₀ and the tail q ≥ Q₀ is summed *in closed form*: with k = qπ,
+φ_m^q = (−1)^q E_m(k) + O_m(k) (:func:`fsilib.beam.projection_parts`, expansions in 1/k) and
+c_q(1) = 2 Σ_j g_j (γk)^{−j} + O(e^{−2qπγ(α−1)}) (Hankel expansion, :mod:`derivations.potential`),
+so the tail is a finite combination of Hurwitz zeta values Σ_{q≥Q₀} k^{−p} = π^{−p} ζ(p, Q₀) and
+of their alternating counterparts. Q₀ is chosen where the exponentially small part, the
+truncation of the Hankel series and of the beam series are all below the target precision.
+"""
+from __future__ import annotations
+
+import math
+
+import mpmath
+import numpy as np
+
+from .. import beam
+from .._generated import potential as _g
+from ..validation import check_array, check_digits, check_int, check_real
+from .base import FluidKernels, FluidModel
+
+__all__ = ["Potential", "tail_sums"]
+
+_G_COEFFS = None
+
+
+def _g_coefficients(digits):
+    """g_j (j = 1..J) of c_q(1)/Δ_q ~ Σ g_j κ^{−j}, at the requested precision (mpf tuple)."""
+    with mpmath.workdps(digits):
+        return tuple(mpmath.mpf(v) for v in _g.asymptotic_g_mp())
+
+
+def _alt_hurwitz(p, Q):
+    """Σ_{q≥Q} (−1)^q q^{−p} = (−1)^Q 2^{−p} [ζ(p, Q/2) − ζ(p, (Q+1)/2)] (working precision)."""
+    sign = 1 if Q % 2 == 0 else -1
+    return sign * mpmath.mpf(2) ** (-p) * (mpmath.zeta(p, mpmath.mpf(Q) / 2) - mpmath.zeta(p, mpmath.mpf(Q + 1) / 2))
+
+
+def tail_sums(Q0, kappa_scale, g, P, alternating=False):
+    """Z_i = Σ_{q≥Q₀} Σ_j g_j (κ_scale k)^{−j} (±1)^q k^{−i}, k = qπ, for i = 0..P−1 (mpf list).
+
+    ``g`` are the coefficients of the large-κ expansion (κ = κ_scale·k), ``alternating`` selects
+    the (−1)^q sums. Works at the caller's mpmath precision.
+    """
+    pi = mpmath.pi
+    cache = {}
+
+    def zsum(p):
+        if p not in cache:
+            cache[p] = (_alt_hurwitz(p, Q0) if alternating else mpmath.zeta(p, Q0)) / pi**p
+        return cache[p]
+
+    out = []
+    for i in range(P):
+        out.append(mpmath.fsum(gj / kappa_scale ** (j + 1) * zsum(i + j + 1) for j, gj in enumerate(g)))
+    return out
+
+
+class Potential(FluidModel):
+    """Potential flow in the annulus 1 ≤ r ≤ α of aspect ratio γ = R₁/L (paper §3.2.2, §4.2).
+
+    Parameters
+    ----------
+    alpha : float
+        Confinement ratio R₂/R₁ > 1 (Eq. 16).
+    gamma : float
+        Aspect ratio R₁/L > 0 (Eq. 16).
+
+    Notes
+    -----
+    Stable API (reused by :class:`fsilib.fluids.viscous.Viscous`): :meth:`c_q` and :meth:`added_mass`.
+    """
+
+    name = "potential"
+    instantaneous = True
+
+    def __init__(self, alpha, gamma):
+        self.alpha = check_real("alpha", alpha, lo=1, lo_open=True, what="confinement ratio R2/R1")
+        self.gamma = check_real("gamma", gamma, lo=0, lo_open=True, what="aspect ratio R1/L")
+        self._cache = {}
+
+    def parameters(self):
+        return {"alpha": self.alpha, "gamma": self.gamma}
+
+    # ------------------------------------------------------------------ scalar kernels
+    def c_q(self, r, q, digits=None):
+        """c_q(r) of Eqs. (44)–(45): c_0 = (α²/r + r)/(α² − 1); for q ≥ 1 the I₁/K₁ form.
+
+        c_q solves c'' + c'/r − (1/r² + (qπγ)²) c = 0 with c'(1) = −Δ_q, c'(α) = 0 (Δ_0 = 1, Δ_q = 2).
+
+        Parameters
+        ----------
+        r : float or array
+            Radius, 1 ≤ r ≤ α.
+        q : int or int array
+            Vertical fluid mode(s) ≥ 0; broadcast against r.
+        digits : int, optional
+            None (double precision) or decimal digits for mpmath.
+
+        Returns
+        -------
+        float array (or object array of mpf) of shape broadcast(r, q); scalars for scalar input.
+        """
+        scalar = np.ndim(r) == 0 and np.ndim(q) == 0
+        q = np.asarray(q)
+        if q.dtype == object or not np.issubdtype(q.dtype, np.integer):
+            q = np.vectorize(lambda v: check_int("q", v, lo=0, what="vertical fluid mode"), otypes=[np.int64])(q)
+        if np.any(q < 0):
+            raise ValueError(f"q = {int(q[q < 0].flat[0])} is out of range: q must be an integer >= 0")
+        if digits is None:
+            rr = check_array("r", r, lo=1, hi=float(self.alpha), what="radius, 1 <= r <= alpha")
+            rr, qq = np.broadcast_arrays(rr, q)
+            out = np.empty(rr.shape, dtype=float)
+            a, g = float(self.alpha), float(self.gamma)
+            zero = qq == 0
+            out[zero] = _g.c0_np(rr[zero], a)
+            out[~zero] = _g.cq_np(rr[~zero], qq[~zero], a, g)
+            return out[()] if scalar else out
+        digits = check_digits(digits)
+        with mpmath.workdps(digits):
+            rr = np.asarray(r, dtype=object)
+            check_array("r", np.asarray(rr, dtype=float), lo=1, hi=float(self.alpha) * (1 + 1e-15))
+            rr, qq = np.broadcast_arrays(rr, q)
+            a, g = mpmath.mpf(self.alpha), mpmath.mpf(self.gamma)
+            out = np.empty(rr.shape, dtype=object)
+            for idx in np.ndindex(rr.shape):
+                rv, qv = mpmath.mpf(rr[idx]), int(qq[idx])
+                out[idx] = _g.c0_mp(rv, a) if qv == 0 else _g.cq_mp(rv, qv, a, g)
+            return out[()] if scalar else out
+
+    def _cq1(self, Q, digits):
+        """c_q(1) for q = 0..Q−1 (float array or object array of mpf)."""
+        if digits is None:
+            q = np.arange(1, Q)
+            return np.concatenate([[_g.c0_np(1.0, float(self.alpha))], _g.cq1_np(q, float(self.alpha), float(self.gamma))])
+        with mpmath.workdps(digits):
+            a, g = mpmath.mpf(self.alpha), mpmath.mpf(self.gamma)
+            return np.array([_g.c0_mp(mpmath.mpf(1), a)] + [_g.cq1_mp(q, a, g) for q in range(1, Q)], dtype=object)
+
+    # ------------------------------------------------------------------ added mass
+    def tail_start(self, N, digits=None):
+        """Q₀, the first q of the closed-form tail, and the orders used (see module docstring).
+
+        Conditions at the target ε = 10^{−D} (D = 16 in double): e^{−2κ₀(α−1)} < ε/10,
+        κ₀ = Q₀πγ ≥ 1.5·ln(1/ε)/2 + 3 (the Hankel series of c_q(1) reaches ε), Q₀π ≥ 2λ_N.
+        """
+        D = 16 if digits is None else digits
+        L = (D + 1) * math.log(10)
+        lam_N = float(beam.eigenvalue(N))
+        kappa0 = max(L / (2 * (float(self.alpha) - 1)), 0.75 * L + 3)
+        Q0 = max(int(math.ceil(kappa0 / (math.pi * float(self.gamma)))), int(math.ceil(2 * lam_N / math.pi)), 8)
+        return Q0
+
+    def _added_mass(self, N, Q, digits):
+        key = (N, Q, digits)
+        if key in self._cache:
+            return self._cache[key]
+        if Q is not None:
+            Q = check_int("Q", Q, lo=1, what="number of vertical fluid modes q = 0..Q-1")
+            A, tail = self._direct(N, Q, digits), self._tail_leading(N, Q)
+        else:
+            Q = self.tail_start(N, digits)
+            D = 16 if digits is None else digits
+            with mpmath.workdps(D + 10):
+                T, tail = self._tail(N, Q, D)
+            A = self._direct(N, Q, digits)
+            if digits is None:
+                A = A + np.array(T.tolist(), dtype=float)
+            else:
+                with mpmath.workdps(digits):
+                    A = A + T
+        A = (A + A.T) / 2 if digits is None else A
+        self._cache[key] = (A, Q, tail)
+        return self._cache[key]
+
+    def _direct(self, N, Q, digits):
+        """Σ_{q<Q} φ_m^q φ_n^q c_q(1)."""
+        P = beam.projections(N, Q - 1, digits)
+        c = self._cq1(Q, digits)
+        if digits is None:
+            return (P * c[None, :]) @ P.T
+        with mpmath.workdps(digits):
+            return (P * c[None, :]).dot(P.T)
+
+    def _tail_leading(self, N, Q):
+        """Leading-order size of the omitted tail Σ_{q≥Q}: 8 λ_mλ_nτ_mτ_n/γ · π⁻⁵ ζ(5, Q) (max over m, n)."""
+        parts = beam.projection_parts(N)
+        a = np.abs(parts.coefficients(1)[0][:, 0])
+        return float(np.max(np.outer(a, a)) * 2 / float(self.gamma) * float(mpmath.zeta(5, Q)) / math.pi**5)
+
+    def _tail(self, N, Q0, D):
+        """Closed-form tail Σ_{q≥Q₀} φ_m^q φ_n^q c_q(1) at the current mpmath precision, and its error estimate."""
+        eps = mpmath.mpf(10) ** (-D)
+        parts = beam.projection_parts(N, digits=mpmath.mp.dps)
+        lam_N = mpmath.mpf(parts.lambda_n[-1])
+        k0 = Q0 * mpmath.pi
+        J = max(2, int(mpmath.ceil(mpmath.log(eps / 100) / (4 * mpmath.log(lam_N / k0)))) + 1)
+        a, b = parts.coefficients(J)                         # E: k^-(4j+2), O: k^-(4j+4)
+        kappa0 = self.gamma * k0
+        g_all = _g_coefficients(mpmath.mp.dps)
+        g = []
+        for j, gj in enumerate(g_all):                      # Hankel series up to its smallest term < eps
+            g.append(2 * gj)                                # Δ_q = 2 for q ≥ 1
+            if abs(gj) / kappa0 ** (j + 1) < eps / 1000:
+                break
+        else:
+            raise RuntimeError("asymptotic series of c_q(1) did not reach the target precision")  # pragma: no cover
+        P = 8 * J + 4
+        Z = tail_sums(Q0, mpmath.mpf(self.gamma), g, P)
+        W = tail_sums(Q0, mpmath.mpf(self.gamma), g, P, alternating=True)
+        Hs = mpmath.matrix(J, J)
+        Hss = mpmath.matrix(J, J)
+        Ha = mpmath.matrix(J, J)
+        for j in range(J):
+            for l in range(J):
+                Hs[j, l] = Z[4 * j + 4 * l + 4]             # E_m E_n
+                Hss[j, l] = Z[4 * j + 4 * l + 8]            # O_m O_n
+                Ha[j, l] = W[4 * j + 4 * l + 6]             # E_m O_n (alternating)
+        Am, Bm = mpmath.matrix(a.tolist()), mpmath.matrix(b.tolist())
+        T = Am * Hs * Am.T + Bm * Hss * Bm.T + Am * Ha * Bm.T + Bm * Ha.T * Am.T
+        # error estimate: the last Hankel term kept and the last beam-series term kept
+        last_g = abs(g[-1]) / kappa0 ** len(g)
+        lead = max(abs(T[i, i]) for i in range(N))
+        beam_last = (lam_N / k0) ** (4 * J)
+        est = float(lead * (last_g + beam_last)) + float(lead) * 10.0 ** (-D)
+        out = np.array(T.tolist(), dtype=object)
+        return out, est
+
+    def added_mass(self, N, Q=None, digits=None):
+        """The added-mass matrix A_mn = Σ_q φ_m^q φ_n^q c_q(1) of Eq. (46), shape (N, N), symmetric.
+
+        Parameters
+        ----------
+        N : int
+            Number of beam modes (≥ 1).
+        Q : int, optional
+            None: summed to the working precision (direct sum for q < Q₀ plus the closed-form tail).
+            An integer: the truncated sum over q = 0..Q−1 (no tail), as in the paper.
+        digits : int, optional
+            None (double precision) or decimal digits for mpmath.
+
+        Returns
+        -------
+        array (N, N) of float, or object array of mpf.
+        """
+        N = check_int("N", N, lo=1, what="number of beam modes")
+        digits = None if digits is None else check_digits(digits)
+        return self._added_mass(N, Q, digits)[0]
+
+    def kernels(self, s, N, Q=None, digits=None) -> FluidKernels:
+        """Ĉ_i^n(s) = φ_n^0 and Ĉ_m^n(s) = A_mn for every s (Eq. 47: Dirac kernels in time).
+
+        ``FluidKernels.Q`` is the number of directly summed modes (q = 0..Q−1); with ``Q=None`` the
+        tail beyond is summed in closed form and ``tail_estimate`` bounds its error; with an integer
+        Q, ``tail_estimate`` is the leading-order size of the omitted tail.
+        """
+        N = check_int("N", N, lo=1, what="number of beam modes")
+        digits = None if digits is None else check_digits(digits)
+        s = np.atleast_1d(np.asarray(s))
+        A, Qused, tail = self._added_mass(N, Q, digits)
+        phi0 = beam.phi0(N, digits)
+        if digits is None:
+            C = np.broadcast_to(A.astype(complex), (s.size, N, N)).copy()
+            C_i = np.broadcast_to(phi0.astype(complex), (s.size, N)).copy()
+        else:
+            with mpmath.workdps(digits):
+                C = np.empty((s.size, N, N), dtype=object)
+                C_i = np.empty((s.size, N), dtype=object)
+                for k in range(s.size):
+                    C[k] = np.vectorize(mpmath.mpc, otypes=[object])(A)
+                    C_i[k] = np.vectorize(mpmath.mpc, otypes=[object])(phi0)
+        return FluidKernels(C_i=C_i, C=C, Q=Qused, tail_estimate=tail,
+                            settings={"alpha": self.alpha, "gamma": self.gamma, "tail": Q is None})
+
+    # ------------------------------------------------------------------ field (Eq. 43)
+    def potential_field(self, r, theta, z, m, Q=200):
+        """The velocity potential of Eq. (43) per unit modal velocity, double precision.
+
+        m ≥ 1: −Σ_{q<Q} φ_m^q c_q(r) cos(qπz) cos θ (coefficient of ẋ_m); m = 0: r cos θ (of ẋ_i).
+        r, theta, z broadcast together (1 ≤ r ≤ α, 0 ≤ z ≤ 1). At r = 1 the series converges like Q⁻².
+        """
+        m = check_int("m", m, lo=0, what="beam mode (0: imposed motion)")
+        Q = check_int("Q", Q, lo=1, what="number of vertical fluid modes")
+        r = check_array("r", r, lo=1, hi=float(self.alpha))
+        z = check_array("z", z, lo=0, hi=1)
+        theta = np.asarray(theta, dtype=float)
+        r, theta, z = np.broadcast_arrays(r, theta, z)
+        if m == 0:
+            return r * np.cos(theta)
+        proj = beam.projections(m, Q - 1)[m - 1]
+        out = np.zeros(r.shape)
+        for q in range(Q):
+            out -= proj[q] * self.c_q(r, q) * np.cos(q * np.pi * z)
+        return out * np.cos(theta)
