@@ -258,7 +258,6 @@ def invert(F, t, method="dehoog", digits=None, **settings):
         raise ValueError(f"method = {method!r} is not known: method must be one of {METHODS}")
     if digits is not None:
         digits = check_digits(digits)
-    t_in = t
     if isinstance(t, np.ndarray) and t.dtype == object:
         t_float = check_array("t", np.array([float(x) for x in t.ravel()]), lo=0, what="times")
         t_exact = list(t.ravel())
@@ -267,7 +266,6 @@ def invert(F, t, method="dehoog", digits=None, **settings):
         t_exact = None
     if t_float.size == 0:
         raise ValueError("t is empty: t must hold at least one time >= 0")
-    del t_in
     common = _common_settings(method, settings)
     if method == "talbot":
         return _talbot(F, t_float, t_exact, digits, common, settings)
@@ -305,8 +303,6 @@ def invert_delayed(pieces, t, method="dehoog", digits=None, **settings):
             raise ValueError(f"pieces[{k}] = {piece!r} is not a (delay, F) pair") from None
         tau = check_real(f"pieces[{k}] delay", tau, lo=0, what="delay τ_k ≥ 0")
         mask = tf >= float(tau)
-        if values is None and not mask.any():
-            pass
         if not mask.any():
             info.append({"delay": tau, "points": 0})
             continue
