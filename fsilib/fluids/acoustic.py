@@ -1,0 +1,410 @@
+"""Acoustic flow (paper §3.3, §4.4; Eqs. 35, 57–62): Laplace-domain kernels with memory.
+
+ĉ_i(r, s) and ĉ_q(r, s) of Eq. (58) are generated from :mod:`derivations.acoustic` in exponentially
+scaled I₁/K₁ form with κ_q(s) = √((Ωs)² + (qπγ)²) (k_q = iκ_q). The kernels are even functions of
+κ (proved in the derivation), so the principal root is used for every s: Re κ ≥ 0 also for
+Re s < 0 (Talbot contours) and on the imaginary axis, and no exponential grows.
+
+Modal kernels (Eq. 62): Ĉ_i^n(s) = φ_n^0 ĉ_i(1, s), Ĉ_m^n(s) = Σ_q φ_m^q φ_n^q ĉ_q(1, s).
+With ``Q=None`` the q-series is summed directly for q < Q₀(s) and the tail in closed form: for
+q ≥ Q₀(s) ≥ 2|Ωs|/(πγ), ĉ_q(1, s) = 2 Σ_j g_j κ_q^{−j} (exponentially small reflections dropped)
+with κ_q^{−j} = (γk)^{−j} Σ_i binom(−j/2, i) (Ωs/γ)^{2i} k^{−2i}, k = qπ, and the sums over q are
+Hurwitz zeta values (as in :mod:`fsilib.fluids.potential`). Large |s|: ĉ_q(1, s) → +Δ_q/(Ωs)
+(radiation) for qπγ ≪ |Ωs|, and the q-sum then reproduces Σ_q Δ_q φ_m^q φ_n^q /(Ωs) = δ_mn/(Ωs).
+The poles lie on the imaginary s-axis only; an s on a pole raises ValueError.
+"""
+from __future__ import annotations
+
+import math
+
+import mpmath
+import numpy as np
+
+from .. import beam
+from .._generated import acoustic as _g
+from .._generated import potential as _gp
+from ..validation import check_array, check_digits, check_int, check_real
+from .base import FluidKernels, FluidModel
+from .potential import Potential, _alt_hurwitz, _g_coefficients
+
+__all__ = ["Acoustic"]
+
+_CHUNK = 256
+
+
+def _check_s(s, digits):
+    """s as a 1-d complex array (double) or object array of mpc; finite values only."""
+    if digits is None:
+        arr = np.atleast_1d(np.asarray(s, dtype=complex))
+        if not np.all(np.isfinite(arr)):
+            raise ValueError("s contains non-finite values: every s must be a finite complex number")
+        return arr
+    with mpmath.workdps(digits):
+        arr = np.atleast_1d(np.asarray(s, dtype=object)).ravel()
+        out = np.array([mpmath.mpc(v) for v in arr], dtype=object)
+        for v in out:
+            if not mpmath.isfinite(v):
+                raise ValueError(f"s = {v} is not finite: every s must be a finite complex number")
+        return out
+
+
+def _binom_half(j, i):
+    """binom(−j/2, i) as a float recursion (exact enough for i ≤ 60)."""
+    out = 1.0
+    for k in range(i):
+        out *= (-j / 2 - k) / (k + 1)
+    return out
+
+
+class Acoustic(FluidModel):
+    """Compressible (acoustic) flow in the annulus (paper §3.3, §4.4).
+
+    Parameters
+    ----------
+    alpha : float
+        Confinement ratio R₂/R₁ > 1.
+    gamma : float
+        Aspect ratio R₁/L > 0.
+    Omega : float
+        Compressibility number Ω = R₁ω_i/c_f > 0 (Eq. 17).
+    """
+
+    name = "acoustic"
+    instantaneous = False
+
+    def __init__(self, alpha, gamma, Omega):
+        self.alpha = check_real("alpha", alpha, lo=1, lo_open=True, what="confinement ratio R2/R1")
+        self.gamma = check_real("gamma", gamma, lo=0, lo_open=True, what="aspect ratio R1/L")
+        self.Omega = check_real("Omega", Omega, lo=0, lo_open=True, what="compressibility number R1 omega_i/c_f")
+        self._potential = Potential(alpha, gamma)
+        self._tables = {}
+
+    def parameters(self):
+        return {"alpha": self.alpha, "gamma": self.gamma, "Omega": self.Omega}
+
+    # ------------------------------------------------------------------ pole detection
+    def _check_poles(self, s, q, digits):
+        """ValueError if some κ_q(s) (s on the imaginary axis) makes the common denominator vanish."""
+        if digits is None:
+            on_axis = np.abs(s.real) <= 1e-14 * np.abs(s)
+            if not np.any(on_axis):
+                return
+            ss = s[on_axis][:, None]
+            kap = np.sqrt((float(self.Omega) * ss) ** 2 + (q[None, :] * np.pi * float(self.gamma)) ** 2)
+            ok = kap != 0
+            t1, t2 = _g.denominator_terms_np(np.where(ok, kap, 1.0), float(self.alpha))
+            bad = ok & (np.abs(t1 + t2) <= 1e-13 * (np.abs(t1) + np.abs(t2)))
+            if np.any(bad):
+                i, j = np.argwhere(bad)[0]
+                raise ValueError(f"s = {complex(ss[i, 0])!r} is a pole of the acoustic kernel (q = {int(q[j])}): "
+                                 "s must not be a resonance on the imaginary axis")
+            return
+        for sv in s:
+            if abs(sv.real) > mpmath.mpf(10) ** (-mpmath.mp.dps + 2) * abs(sv):
+                continue
+            for qv in q:
+                kap = mpmath.sqrt((self.Omega * sv) ** 2 + (int(qv) * mpmath.pi * self.gamma) ** 2)
+                if kap == 0:
+                    continue
+                t1, t2 = _g.denominator_terms_mp(kap, mpmath.mpf(self.alpha))
+                if abs(t1 + t2) <= mpmath.mpf(10) ** (-mpmath.mp.dps + 3) * (abs(t1) + abs(t2)):
+                    raise ValueError(f"s = {sv} is a pole of the acoustic kernel (q = {int(qv)}): "
+                                     "s must not be a resonance on the imaginary axis")
+
+    def _r(self, r, digits):
+        if digits is None:
+            return check_array("r", r, lo=1, hi=float(self.alpha), what="radius, 1 <= r <= alpha")
+        check_array("r", np.asarray(np.asarray(r, dtype=object), dtype=float), lo=1,
+                    hi=float(self.alpha) * (1 + 1e-15), what="radius, 1 <= r <= alpha")
+        return np.asarray(r, dtype=object)
+
+    # ------------------------------------------------------------------ scalar kernels (Eq. 58)
+    def c_i(self, r, s, digits=None):
+        """ĉ_i(r, s) of Eq. (58): ĉ_i'(1) = ĉ_i'(α) = 1, κ = Ωs; ĉ_i(r, 0) = r (potential limit).
+
+        r (1 ≤ r ≤ α) and s broadcast; returns complex array (or object array of mpc).
+        """
+        digits = None if digits is None else check_digits(digits)
+        scalar = np.ndim(r) == 0 and np.ndim(s) == 0
+        if digits is None:
+            sv = _check_s(s, None).reshape(np.shape(s))
+            rr = self._r(r, None)
+            rr, sv = np.broadcast_arrays(rr, sv)
+            self._check_poles(sv.ravel(), np.array([0]), None)
+            zero = sv == 0
+            out = np.empty(rr.shape, dtype=complex)
+            out[zero] = rr[zero]
+            out[~zero] = _g.ci_np(rr[~zero], sv[~zero], float(self.alpha), float(self.Omega))
+            return out[()] if scalar else out
+        with mpmath.workdps(digits):
+            sv = _check_s(s, digits).reshape(np.shape(s))
+            rr, sv = np.broadcast_arrays(self._r(r, digits), sv)
+            self._check_poles(sv.ravel(), np.array([0]), digits)
+            out = np.empty(rr.shape, dtype=object)
+            a, Om = mpmath.mpf(self.alpha), mpmath.mpf(self.Omega)
+            for idx in np.ndindex(rr.shape):
+                rv = mpmath.mpf(rr[idx])
+                out[idx] = mpmath.mpc(rv) if sv[idx] == 0 else _g.ci_mp(rv, sv[idx], a, Om)
+            return out[()] if scalar else out
+
+    def c_q(self, r, s, q, digits=None):
+        """ĉ_q(r, s) of Eq. (58): ĉ_q'(1) = −Δ_q, ĉ_q'(α) = 0, κ_q = √((Ωs)² + (qπγ)²).
+
+        r, s and q (integers ≥ 0) broadcast. At s = 0 this is the potential c_q(r) (Eqs. 44–45).
+        """
+        digits = None if digits is None else check_digits(digits)
+        scalar = np.ndim(r) == 0 and np.ndim(s) == 0 and np.ndim(q) == 0
+        qq = np.asarray(q)
+        if qq.dtype == object or not np.issubdtype(qq.dtype, np.integer):
+            qq = np.vectorize(lambda v: check_int("q", v, lo=0, what="vertical fluid mode"), otypes=[np.int64])(qq)
+        if np.any(qq < 0):
+            raise ValueError(f"q = {int(qq[qq < 0].flat[0])} is out of range: q must be an integer >= 0")
+        if digits is None:
+            sv = _check_s(s, None).reshape(np.shape(s))
+            rr, sv, qq = np.broadcast_arrays(self._r(r, None), sv, qq)
+            self._check_poles(np.unique(sv.ravel()), np.unique(qq.ravel()), None)
+            zero = (sv == 0) & (qq == 0)
+            out = np.empty(rr.shape, dtype=complex)
+            out[zero] = _gp.c0_np(rr[zero], float(self.alpha))
+            out[~zero] = _g.cq_np(rr[~zero], sv[~zero], qq[~zero], float(self.alpha), float(self.gamma), float(self.Omega))
+            return out[()] if scalar else out
+        with mpmath.workdps(digits):
+            sv = _check_s(s, digits).reshape(np.shape(s))
+            rr, sv, qq = np.broadcast_arrays(self._r(r, digits), sv, qq)
+            self._check_poles(sv.ravel(), np.unique(qq.ravel()), digits)
+            a, g, Om = mpmath.mpf(self.alpha), mpmath.mpf(self.gamma), mpmath.mpf(self.Omega)
+            out = np.empty(rr.shape, dtype=object)
+            for idx in np.ndindex(rr.shape):
+                rv, qv = mpmath.mpf(rr[idx]), int(qq[idx])
+                if sv[idx] == 0 and qv == 0:
+                    out[idx] = mpmath.mpc(_gp.c0_mp(rv, a))
+                else:
+                    out[idx] = _g.cq_mp(rv, sv[idx], qv, a, g, Om)
+            return out[()] if scalar else out
+
+    # ------------------------------------------------------------------ modal kernels (Eq. 62)
+    def tail_start(self, s, N, digits=None):
+        """Q₀(s): first q of the closed-form tail (array over s, integers)."""
+        base = self._potential.tail_start(N, digits)
+        base = int(math.ceil(base / 0.8))
+        need = np.array([2 * abs(complex(v)) * float(self.Omega) / (math.pi * float(self.gamma)) for v in np.ravel(s)])
+        return np.maximum(base, np.ceil(need).astype(int) + 1), base
+
+    def _zeta_tables(self, Q0, P, D):
+        key = (Q0, P, D)
+        if key not in self._tables:
+            with mpmath.workdps(D + 10):
+                zt = [mpmath.zeta(p, Q0) / mpmath.pi ** p if p > 1 else 0 for p in range(P)]
+                at = [_alt_hurwitz(p, Q0) / mpmath.pi ** p if p > 1 else 0 for p in range(P)]
+            self._tables[key] = (zt, at)
+        return self._tables[key]
+
+    def _tail_orders(self, Q0, smax, N, D):
+        """(J beam terms, Jg Hankel terms, I binomial terms) for the tail from Q₀ at |s| ≤ smax."""
+        eps = 10.0 ** (-D)
+        lam_N = float(beam.eigenvalue(N))
+        k0 = Q0 * math.pi
+        J = max(2, int(math.ceil(math.log(eps / 100) / (4 * math.log(lam_N / k0)))) + 1)
+        ratio = (float(self.Omega) * smax / (float(self.gamma) * k0)) ** 2
+        I = 1 if ratio == 0 else max(1, int(math.ceil(math.log(eps / 100) / math.log(ratio))) + 1)
+        kap0 = float(self.gamma) * k0 * math.sqrt(max(1 - ratio, 0.5))
+        g = _g_coefficients(D + 10)
+        Jg = len(g)
+        for j, gj in enumerate(g):
+            if abs(float(gj)) / kap0 ** (j + 1) < eps / 1000:
+                Jg = j + 1
+                break
+        return J, Jg, I
+
+    def _G(self, w, g, Jg, I, P, backend):
+        """Coefficients G_p (p < P) of ĉ_q(1, s) ~ Σ_p G_p k^{−p}, w = (Ωs/γ)²; shape (len(w), P)."""
+        if backend == "np":
+            G = np.zeros((w.size, P), dtype=complex)
+            gam = float(self.gamma)
+            for j in range(1, Jg + 1):
+                base = 2 * float(g[j - 1]) * gam ** (-j)
+                wp = np.ones(w.size, dtype=complex)
+                for i in range(I + 1):
+                    p = j + 2 * i
+                    if p < P:
+                        G[:, p] += base * _binom_half(j, i) * wp
+                    wp = wp * w
+            return G
+        G = [mpmath.mpc(0)] * P
+        gam = mpmath.mpf(self.gamma)
+        for j in range(1, Jg + 1):
+            base = 2 * g[j - 1] * gam ** (-j)
+            bino, wp = mpmath.mpf(1), mpmath.mpc(1)
+            for i in range(I + 1):
+                p = j + 2 * i
+                if p < P:
+                    G[p] += base * bino * wp
+                bino *= (-mpmath.mpf(j) / 2 - i) / (i + 1)
+                wp *= w
+        return G
+
+    def kernels(self, s, N, Q=None, digits=None) -> FluidKernels:
+        """Ĉ_i^n(s) = φ_n^0 ĉ_i(1, s) and Ĉ_m^n(s) = Σ_q φ_m^q φ_n^q ĉ_q(1, s) (Eq. 62).
+
+        Parameters
+        ----------
+        s : complex array
+            Laplace variables (any half-plane; not on a pole of the imaginary axis).
+        N : int
+            Number of beam modes.
+        Q : int, optional
+            None: direct sum for q < Q₀(s) plus the closed-form tail (to working precision);
+            an integer: the truncated sum q = 0..Q−1 for every s (no tail).
+        digits : int, optional
+            None (double) or decimal digits for mpmath.
+
+        Returns
+        -------
+        FluidKernels with ``Q`` the largest number of directly summed modes over s and
+        ``tail_estimate`` the estimated error of the tail (or, with an integer Q, the size of the
+        leading-order omitted tail of the potential limit).
+        """
+        N = check_int("N", N, lo=1, what="number of beam modes")
+        digits = None if digits is None else check_digits(digits)
+        s = _check_s(s, digits)
+        if Q is not None:
+            Q = check_int("Q", Q, lo=1, what="number of vertical fluid modes q = 0..Q-1")
+        if digits is None:
+            return self._kernels_np(s, N, Q)
+        with mpmath.workdps(digits):
+            return self._kernels_mp(s, N, Q, digits)
+
+    def _direct_np(self, s, N, Q):
+        """Σ_{q<Q} φ_m^q φ_n^q ĉ_q(1, s) for all s (double), in q-chunks; pole check on the axis."""
+        P = beam.projections(N, Q - 1)
+        C = np.zeros((s.size, N, N), dtype=complex)
+        a, g, Om = float(self.alpha), float(self.gamma), float(self.Omega)
+        zero = s == 0
+        for q0 in range(0, Q, _CHUNK):
+            q = np.arange(q0, min(Q, q0 + _CHUNK))
+            self._check_poles(s, q, None)
+            ss = np.where(zero, 1.0, s)
+            c = _g.cq1_np(ss[:, None], q[None, :], a, g, Om)
+            if np.any(zero):   # s = 0: the potential limit c_q(1)
+                c[zero, :] = np.where(q == 0, _gp.c0_np(1.0, a), _gp.cq1_np(np.maximum(q, 1), a, g))[None, :]
+            Pq = P[:, q]
+            C += np.einsum("sq,mq,nq->smn", c, Pq, Pq, optimize=True)
+        return C
+
+    def _kernels_np(self, s, N, Q):
+        a, Om = float(self.alpha), float(self.Omega)
+        ci1 = np.empty(s.size, dtype=complex)
+        nz = s != 0
+        ci1[~nz] = 1.0
+        self._check_poles(s, np.array([0]), None)
+        ci1[nz] = _g.ci1_np(s[nz], a, Om)
+        C_i = beam.phi0(N)[None, :] * ci1[:, None]
+        if Q is not None:
+            C = self._direct_np(s, N, Q)
+            tail = self._potential._tail_leading(N, Q)
+            return FluidKernels(C_i=C_i, C=(C + np.swapaxes(C, 1, 2)) / 2, Q=Q, tail_estimate=tail,
+                                settings={**self.parameters(), "tail": False})
+        Q0s, base = self.tail_start(s, N)
+        # buckets of Q₀ = base·2^b so that every s in a bucket shares its zeta tables
+        b = np.maximum(0, np.ceil(np.log2(Q0s / base))).astype(int)
+        C = np.empty((s.size, N, N), dtype=complex)
+        est = 0.0
+        parts = beam.projection_parts(N)
+        g = _g_coefficients(26)
+        for bb in np.unique(b):
+            idx = np.nonzero(b == bb)[0]
+            Q0 = int(base * 2 ** bb)
+            sb = s[idx]
+            Cb = self._direct_np(sb, N, Q0)
+            smax = float(np.max(np.abs(sb)))
+            J, Jg, I = self._tail_orders(Q0, smax, N, 16)
+            PG = Jg + 2 * I + 1
+            P = 8 * J + 8 + PG
+            zt, at = self._zeta_tables(Q0, P, 16)
+            zt, at = np.array([float(v) for v in zt]), np.array([float(v) for v in at])
+            G = self._G((Om * sb / float(self.gamma)) ** 2, g, Jg, I, PG, "np")        # (S, PG)
+            ii = np.arange(8 * J + 8)[:, None] + np.arange(PG)[None, :]
+            Z = G @ zt[ii].T                                                          # (S, 8J+8)
+            W = G @ at[ii].T
+            aco, bco = parts.coefficients(J)
+            jl = 4 * (np.arange(J)[:, None] + np.arange(J)[None, :])
+            T = (np.einsum("mj,sjl,nl->smn", aco, Z[:, jl + 4], aco)
+                 + np.einsum("mj,sjl,nl->smn", bco, Z[:, jl + 8], bco)
+                 + np.einsum("mj,sjl,nl->smn", aco, W[:, jl + 6], bco)
+                 + np.einsum("mj,sjl,nl->smn", bco, W[:, jl + 6], aco))
+            C[idx] = Cb + T
+            est = max(est, float(np.max(np.abs(T))) * 1e-13 + 1e-16 * float(np.max(np.abs(Cb))))
+        C = (C + np.swapaxes(C, 1, 2)) / 2
+        return FluidKernels(C_i=C_i, C=C, Q=int(np.max(Q0s)), tail_estimate=est,
+                            settings={**self.parameters(), "tail": True})
+
+    def _kernels_mp(self, s, N, Q, D):
+        a, gm, Om = mpmath.mpf(self.alpha), mpmath.mpf(self.gamma), mpmath.mpf(self.Omega)
+        self._check_poles(s, np.array([0]), D)
+        phi0 = beam.phi0(N, D)
+        C_i = np.empty((s.size, N), dtype=object)
+        C = np.empty((s.size, N, N), dtype=object)
+        Qused, est = 0, 0.0
+        for k, sv in enumerate(s):
+            ci1 = mpmath.mpc(1) if sv == 0 else _g.ci1_mp(sv, a, Om)
+            C_i[k] = [p * ci1 for p in phi0]
+            if Q is None:
+                Q0s, _ = self.tail_start([sv], N, D)
+                Q0 = int(Q0s[0])
+            else:
+                Q0 = Q
+            Qused = max(Qused, Q0)
+            qs = np.arange(Q0)
+            self._check_poles([sv], qs, D)
+            P = beam.projections(N, Q0 - 1, D)
+            if sv == 0:
+                c = self._potential._cq1(Q0, D)
+            else:
+                c = np.array([_g.cq1_mp(sv, int(q), a, gm, Om) for q in qs], dtype=object)
+            A = (P * c[None, :]).dot(P.T)
+            if Q is None:
+                with mpmath.workdps(D + 10):
+                    T = self._tail_mp(sv, N, Q0, D)
+                A = A + T
+                est = max(est, float(max(abs(T[i, i]) for i in range(N))) * 10.0 ** (-D))
+            C[k] = A
+        if Q is not None:
+            est = self._potential._tail_leading(N, Q)
+        return FluidKernels(C_i=C_i, C=C, Q=Qused, tail_estimate=est,
+                            settings={**self.parameters(), "tail": Q is None})
+
+    def _tail_mp(self, sv, N, Q0, D):
+        """Closed-form tail Σ_{q≥Q₀} at one s, current precision; returns object array (N, N)."""
+        J, Jg, I = self._tail_orders(Q0, abs(complex(sv)), N, D)
+        g = _g_coefficients(mpmath.mp.dps)
+        PG = Jg + 2 * I + 1
+        P = 8 * J + 8 + PG
+        zt, at = self._zeta_tables(Q0, P, D)
+        w = (self.Omega * sv / self.gamma) ** 2
+        G = self._G(w, g, Jg, I, PG, "mp")
+        Z = [mpmath.fsum(G[p] * zt[i + p] for p in range(PG)) for i in range(8 * J + 8)]
+        W = [mpmath.fsum(G[p] * at[i + p] for p in range(PG)) for i in range(8 * J + 8)]
+        parts = beam.projection_parts(N, digits=mpmath.mp.dps)
+        aco, bco = parts.coefficients(J)
+        Am, Bm = mpmath.matrix(aco.tolist()), mpmath.matrix(bco.tolist())
+        H = lambda X, off: mpmath.matrix([[X[4 * j + 4 * l + off] for l in range(J)] for j in range(J)])  # noqa: E731
+        T = Am * H(Z, 4) * Am.T + Bm * H(Z, 8) * Bm.T + Am * H(W, 6) * Bm.T + Bm * H(W, 6) * Am.T
+        return np.array(T.tolist(), dtype=object)
+
+    # ------------------------------------------------------------------ pressure kernels (Eq. 60)
+    def pressure_kernel(self, r, theta, z, s, m, Q=200):
+        """K̂_m(r, θ, z, s) = Σ_{q<Q} φ_m^q ĉ_q(r, s) cos(qπz) cos θ (Eq. 60, Laplace domain); m = 0 gives
+        K̂_i(r, θ, s) = −ĉ_i(r, s) cos θ. Double precision; r, z broadcast, s scalar."""
+        m = check_int("m", m, lo=0, what="beam mode (0: imposed motion)")
+        Q = check_int("Q", Q, lo=1, what="number of vertical fluid modes")
+        r = self._r(r, None)
+        z = check_array("z", z, lo=0, hi=1)
+        r, z = np.broadcast_arrays(r, z)
+        sv = complex(_check_s(s, None)[0])
+        if m == 0:
+            return -self.c_i(r, sv) * np.cos(theta)
+        proj = beam.projections(m, Q - 1)[m - 1]
+        out = np.zeros(r.shape, dtype=complex)
+        for q in range(Q):
+            out += proj[q] * self.c_q(r, sv, q) * np.cos(q * np.pi * z)
+        return out * np.cos(theta)
