@@ -188,17 +188,15 @@ class Viscous(FluidModel):
 
     # ------------------------------------------------------------------ velocity kernel Q_m (Eq. 51)
     def _potential_factor(self, m, r, z, Q):
-        """G_m(r, z) = Σ_{q=0}^{Q} φ_m^q c_q(r) cos(qπz) (Eq. 48; r, z broadcast arrays)."""
-        proj = beam.projections(m, Q)[m - 1]
-        G = np.zeros(np.broadcast(r, z).shape)
-        for q in range(Q + 1):
-            cq = np.asarray(self.potential.c_q(r, q), dtype=float)
-            G = G + proj[q] * cq * np.cos(q * np.pi * z)
-        return G
+        """G_m(r, z) = Σ_{q=0}^{Q−1} φ_m^q c_q(r) cos(qπz) (Eq. 48; r, z broadcast arrays)."""
+        proj = beam.projections(m, Q - 1)[m - 1]
+        q = np.arange(Q)
+        cq = np.asarray(self.potential.c_q(r[..., None], q), dtype=float)
+        return np.sum(cq * proj * np.cos(np.pi * q * z[..., None]), axis=-1)
 
     def _field_args(self, m, r, z, theta, Q):
         m = check_int("m", m, lo=1, what="beam mode number")
-        Q = check_int("Q", 200 if Q is None else Q, lo=0, what="largest vertical fluid mode")
+        Q = check_int("Q", 200 if Q is None else Q, lo=1, what="number of vertical fluid modes, q = 0..Q-1")
         theta = check_real("theta", theta, what="azimuth")
         r = np.asarray(check_array_r(r, self.alpha), dtype=float)
         z = np.asarray(check_array_z(z), dtype=float)
@@ -209,7 +207,7 @@ class Viscous(FluidModel):
         """Q_m(r, θ, z, t) of Eq. (51): azimuthal velocity for an impulse of ẍ_m (ẋ_m = u(t)).
 
         Q_m = [u(t) G_m(r, z)/r − erfc((r − 1)/2 · √(β/t)) (φ_m(z) + G_m(1, z))] sinθ, with
-        G_m(r, z) = Σ_{q=0}^{Q} φ_m^q c_q(r) cos(qπz). The potential part carries c_q(r)/r, as
+        G_m(r, z) = Σ_{q=0}^{Q−1} φ_m^q c_q(r) cos(qπz). The potential part carries c_q(r)/r, as
         u_θ = (1/r)∂φ/∂θ of Eq. (48) requires (Eq. 51 as printed drops the 1/r; equal at r = 1).
 
         Parameters
@@ -223,7 +221,8 @@ class Viscous(FluidModel):
         theta : float
             Azimuth (default π/2, where sinθ = 1, as in Fig. 3).
         Q : int, optional
-            Largest vertical fluid mode of the potential series (default 200).
+            Number of vertical fluid modes q = 0..Q−1 of the potential series (default 200; at r = 1
+            the series converges like Q⁻², away from the wall exponentially).
 
         Returns
         -------
