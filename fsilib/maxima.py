@@ -8,8 +8,6 @@ the window's end points included.
 """
 from __future__ import annotations
 
-import contextlib
-
 import mpmath
 import numpy as np
 import scipy.optimize
@@ -45,7 +43,7 @@ def _golden_max(g, a, b, tol):
     return t, g(t)
 
 
-def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0):
+def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0, coarse=None, derivative=None):
     """max over t_start ≤ t ≤ t_end of |f(t)|, and the time where it is reached.
 
     Parameters
@@ -56,6 +54,10 @@ def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0):
         ~10 points per shortest period)
     digits : None (double precision) or mpmath digits for the refinement
     candidates : number of sampled local maxima refined
+    coarse : optional double-precision version of f for the first (sampling) pass at high precision
+    derivative : optional f' (same calling convention as f): at high precision the maximum is then
+        refined as the root of f' in the bracket (Anderson–Björck, superlinear) instead of by
+        golden-section search
 
     Returns
     -------
@@ -76,22 +78,40 @@ def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0):
                 if v > best[0]:
                     best = (v, x)
         return best
-    ctx = mpmath.workdps(digits)
-    with ctx:
+    with mpmath.workdps(digits):
+        grid = np.linspace(float(t_start), float(t_end), int(samples))
+        if coarse is not None:
+            vals = np.asarray(coarse(grid), dtype=float)
+        else:
+            vals = np.array([float(v) for v in f(np.array([mpmath.mpf(x) for x in grid], dtype=object))])
         t_start, t_end = mpmath.mpf(t_start), mpmath.mpf(t_end)
-        grid = np.array([t_start + (t_end - t_start) * k / (int(samples) - 1) for k in range(int(samples))], dtype=object)
-        vals = np.asarray(f(grid))
-        best = (abs(vals[0]), grid[0])
-        step = grid[1] - grid[0]
+        step = mpmath.mpf(grid[1] - grid[0])
         tol = mpmath.mpf(10) ** (-(digits // 2 + 2)) * max(1, t_end)
 
         def g(x):
             return abs(np.asarray(f(np.array([x], dtype=object)))[0])
 
+        best = (g(t_start), t_start)
+        end_value = g(t_end)
+        if end_value > best[0]:
+            best = (end_value, t_end)
         for i in _candidates(vals, candidates):
-            lo, hi = max(t_start, grid[i] - step), min(t_end, grid[i] + step)
-            x, v = _golden_max(g, lo, hi, tol)
-            for xx, vv in ((x, v), (grid[i], abs(vals[i]))):
-                if vv > best[0]:
-                    best = (vv, xx)
+            lo, hi = max(t_start, mpmath.mpf(grid[i]) - step), min(t_end, mpmath.mpf(grid[i]) + step)
+            x = None
+            if derivative is not None:
+                d = lambda y: np.asarray(derivative(np.array([y], dtype=object)))[0]
+                dlo, dhi = d(lo), d(hi)
+                if dlo * dhi < 0:
+                    try:
+                        x = mpmath.findroot(d, (lo, hi), solver="anderson")
+                    except (ValueError, ZeroDivisionError):
+                        x = None
+                    if x is not None and not lo <= x <= hi:
+                        x = None
+            if x is None:
+                x, v = _golden_max(g, lo, hi, tol)
+            else:
+                v = g(x)
+            if v > best[0]:
+                best = (v, x)
         return best

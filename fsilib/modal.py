@@ -143,6 +143,19 @@ class ModalSolution:
                 inst = np.array(list(mpmath.lu_solve(mass, b)), dtype=object)
         return dict(Omega=Omega, R=R, tip=tip, instantaneous=inst, Q=kern.Q, tail=kern.tail_estimate)
 
+    def double(self):
+        """A double-precision copy of this solution (same modes, rounded): for sampling passes."""
+        if self.digits is None:
+            return self
+        copy = object.__new__(ModalSolution)
+        for name in ("fluid", "N", "W", "M", "Q", "kernels"):
+            object.__setattr__(copy, name, getattr(self, name))
+        object.__setattr__(copy, "digits", None)
+        d = self._data
+        object.__setattr__(copy, "_data", dict(d, Omega=d["Omega"].astype(float), R=d["R"].astype(float),
+                                               tip=d["tip"].astype(float), instantaneous=d["instantaneous"].astype(float)))
+        return copy
+
     # -- public quantities ------------------------------------------------------------------
     @property
     def coupled_frequencies(self):

@@ -19,7 +19,7 @@ import numpy as np
 from . import beam
 from .excitations import SineShock
 from .maxima import max_abs
-from .modal import ModalSolution
+from .modal import ModalSolution, instantaneous_kernels
 from .validation import check_digits, check_int, check_real
 
 __all__ = ["ShockResult", "default_window", "solve_shock", "response_functions"]
@@ -56,14 +56,41 @@ def _samples(omega_max, t_max, per_period=24, minimum=2000):
 
 
 def _modal_tip_maxima(sol, excitation, t_max, digits):
-    """(max |x(1,t)|, t), (max |ẍ_a(1,t)|, t) for a ModalSolution."""
+    """(max |x(1,t)|, t), (max |ẍ_a(1,t)|, t) for a ModalSolution.
+
+    At high precision the sampling pass runs in double precision (a double copy of the solution)
+    and each candidate is refined as the root of the analytic time derivative.
+    """
     Omega = sol.coupled_frequencies
     n = _samples(max(float(Omega[-1]), 1.0), t_max)
-    disp = lambda t: sol.tip(sol.modal_response(excitation, t, 0))
-    acc = lambda t: sol.tip(sol.modal_response(excitation, t, 2)) + excitation.acceleration(t)
-    if digits is not None:  # coarse pass in double precision is enough to bracket the maxima
-        n = min(n, 4000)
-    return max_abs(disp, t_max, n, digits=digits), max_abs(acc, t_max, n, digits=digits)
+
+    def quantities(s, exc):
+        disp = lambda t: s.tip(s.modal_response(exc, t, 0))
+        vel = lambda t: s.tip(s.modal_response(exc, t, 1))
+        acc = lambda t: s.tip(s.modal_response(exc, t, 2)) + exc.acceleration(t)
+        jerk = lambda t: s.tip(s.modal_response(exc, t, 3)) + _jerk(exc, t)
+        return disp, vel, acc, jerk
+
+    disp, vel, acc, jerk = quantities(sol, excitation)
+    if digits is None:
+        return max_abs(disp, t_max, n), max_abs(acc, t_max, n)
+    dsol = sol.double()
+    ddisp, _, dacc, _ = quantities(dsol, SineShock())
+    return (max_abs(disp, t_max, n, digits=digits, coarse=ddisp, derivative=vel),
+            max_abs(acc, t_max, n, digits=digits, coarse=dacc, derivative=jerk))
+
+
+def _jerk(excitation, t):
+    """d/dt ẍ_i(t) for sine pieces (amplitude·cos(t − τ) after each delay)."""
+    t = np.asarray(t)
+    out = np.zeros(t.shape, dtype=t.dtype)
+    for p in excitation.pieces:
+        on = (t - p.delay) >= 0
+        if p.kind == "sine" and np.any(on):
+            tau = t[on] - p.delay
+            c = np.array([mpmath.cos(x) for x in tau], dtype=object) if t.dtype == object else np.cos(tau)
+            out[on] = out[on] + p.amplitude * c
+    return out
 
 
 def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, kernels=None):
@@ -98,19 +125,29 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
     if method is None:
         method = "modal" if fluid.instantaneous else "dehoog"
     if method == "modal":
+        if kernels is None:
+            kernels = instantaneous_kernels(fluid, N, Q=Q, digits=digits)
         sol = ModalSolution(fluid, N, W, M, Q=Q, digits=digits, kernels=kernels)
         (xd, td), (xa, ta) = _modal_tip_maxima(sol, excitation, t_max, digits)
-        # second setting for the error estimate: twice the fluid modes (the only truncation here)
-        err = {}
-        if sol.fluid_modes:
-            sol2 = ModalSolution(fluid, N, W, M, Q=2 * sol.fluid_modes, digits=digits)
+        # Error estimate: the solution is exact but for the added-mass matrix, whose q-series error
+        # the fluid model bounds (tail_estimate). Second setting: every entry of Ĉ moved by that
+        # bound; plus rounding of the modal sums and of the max refinement.
+        eps = 1e-15 if digits is None else mpmath.mpf(10) ** (-digits)
+        err = {"max_tip_displacement": 100 * eps * abs(xd), "max_tip_acceleration_ratio": 100 * eps * abs(xa) / excitation.peak}
+        if kernels.tail_estimate:
+            if digits is None:
+                moved = kernels.C + kernels.tail_estimate
+            else:
+                with mpmath.workdps(digits):  # object-array arithmetic rounds to the current precision
+                    moved = kernels.C + mpmath.mpf(kernels.tail_estimate)
+            shifted = type(kernels)(C_i=kernels.C_i, C=moved, Q=kernels.Q)
+            sol2 = ModalSolution(fluid, N, W, M, Q=Q, digits=digits, kernels=shifted)
             (xd2, _), (xa2, _) = _modal_tip_maxima(sol2, excitation, t_max, digits)
-            err = {"max_tip_displacement": abs(xd2 - xd), "max_tip_acceleration_ratio": abs(xa2 - xa) / excitation.peak}
-        else:
-            eps = 1e-14 if digits is None else mpmath.mpf(10) ** (-digits + 2)
-            err = {"max_tip_displacement": eps * xd, "max_tip_acceleration_ratio": eps * xa / excitation.peak}
+            err["max_tip_displacement"] += abs(xd2 - xd)
+            err["max_tip_acceleration_ratio"] += abs(xa2 - xa) / excitation.peak
         return ShockResult(xd, td, xa / excitation.peak, ta, t_max, N, sol.fluid_modes, "modal", err, digits,
-                           settings={"coupled_frequencies": [float(w) for w in sol.coupled_frequencies]})
+                           settings={"coupled_frequencies": [float(w) for w in sol.coupled_frequencies],
+                                     "added_mass_error_bound": float(kernels.tail_estimate)})
     sol = InvertedSolution(fluid, N, W, M, t_max, Q=Q, digits=digits, method=method)
     n = _samples(max(float(sol.omega_max), 1.0), t_max, minimum=1000)
     if digits is not None:

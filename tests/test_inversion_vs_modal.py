@@ -48,3 +48,18 @@ def test_shock_maxima_agree_between_methods():
     inverted = solve_shock(InVacuo(), W, M, N=N, method="dehoog")
     assert abs(modal.max_tip_displacement - inverted.max_tip_displacement) < 1e-10
     assert abs(modal.max_tip_acceleration_ratio - inverted.max_tip_acceleration_ratio) < 1e-10
+
+
+def test_thirty_digit_shock_maxima_are_backed_by_forty_digits():
+    try:
+        from fsilib.fluids import Potential
+    except ImportError:  # pragma: no cover
+        pytest.skip("potential model not available")
+    import mpmath
+
+    r30 = solve_shock(Potential(2.0, 0.2), W, M, N=3, digits=30)
+    r40 = solve_shock(Potential(2.0, 0.2), W, M, N=3, digits=40)
+    with mpmath.workdps(40):
+        assert abs(r30.max_tip_displacement - r40.max_tip_displacement) < mpmath.mpf(10) ** -27
+        assert abs(r30.max_tip_acceleration_ratio - r40.max_tip_acceleration_ratio) < mpmath.mpf(10) ** -27
+        assert r30.error_estimate["max_tip_displacement"] < mpmath.mpf(10) ** -25
