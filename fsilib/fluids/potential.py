@@ -157,15 +157,15 @@ class Potential(FluidModel):
         Q0 = max(int(math.ceil(kappa0 / (math.pi * float(self.gamma)))), int(math.ceil(2 * lam_N / math.pi)), 8)
         return Q0
 
-    def _added_mass(self, N, Q, digits):
-        key = (N, Q, digits)
+    def _added_mass(self, N, Q, digits, Q0=None):
+        key = (N, Q, digits, Q0)
         if key in self._cache:
             return self._cache[key]
         if Q is not None:
             Q = check_int("Q", Q, lo=1, what="number of vertical fluid modes q = 0..Q-1")
             A, tail = self._direct(N, Q, digits), self._tail_leading(N, Q)
         else:
-            Q = self.tail_start(N, digits)
+            Q = self.tail_start(N, digits) if Q0 is None else check_int("Q0", Q0, lo=self.tail_start(N, digits))
             D = 16 if digits is None else digits
             with mpmath.workdps(D + 10):
                 T, tail = self._tail(N, Q, D)
