@@ -28,8 +28,12 @@ unbounded fluid (c₀ = 1) this pressure equals the shear — the factor 2 (= 1 
 of Eq. (53), and the sum reproduces the large-β expansion of Stokes' exact solution
 Ĉ = 1 + 4K₁(λ)/(λK₀(λ)), λ = √(βs) (:func:`stokes_cylinder`).
 In the confined annulus (strip limit, q = 0) the same construction gives a displacement pressure
-c₀(1 + c₀)/√(βs) instead of (1 + c₀)/√(βs) (:func:`displacement_pressure_strip`): the paper's
-Eqs. (55)–(56) keep the unbounded-fluid closure "pressure part = shear part" (exact as α → ∞).
+c₀(1 + c₀)/√(βs) instead of (1 + c₀)/√(βs) (:func:`displacement_pressure_strip`), and the
+outer wall's layer — neglected by the paper, but of the same order β^{−1/2} — adds
+4α/(α² − 1)²/√(βs): in all κ/√(βs) with κ = 4α(α³ + 1)/(α² − 1)² (8 at α = 2) against the paper's
+2(1 + c₀) = 4α²/(α² − 1) (16/3 at α = 2). The exact 2-D Stokes solution of the annulus
+(:func:`stokes_annulus`, Bessel I₁/K₁) confirms κ = 4α(α³ + 1)/(α² − 1)². The paper's Eqs. (55)–(56)
+keep the unbounded-fluid closure "pressure part = shear part" and one wall (exact as α → ∞).
 The library implements the paper's kernels; the difference is documented, not hidden.
 
 Applying the θ-momentum at the wall to ū_θ⁰ alone (dropping ū_θ¹) would instead give
@@ -47,7 +51,7 @@ from derivations.codegen import Kernel
 __all__ = [
     "r", "theta", "z", "t", "s", "eta", "delta", "beta", "alpha",
     "cylindrical_equations", "inner_equations", "laplace_solution", "composite_solution",
-    "transform_pair", "modal_forces", "displacement_pressure_strip", "stokes_cylinder",
+    "transform_pair", "modal_forces", "displacement_pressure_strip", "stokes_cylinder", "stokes_annulus",
     "kernels", "check_all", "generate",
 ]
 
@@ -317,8 +321,53 @@ def displacement_pressure_strip():
     assert sp.simplify(F_sh + (1 + c0) * Am / sp.sqrt(beta * s)) == 0
     assert sp.simplify(F_p1 + c0 * (1 + c0) * Am / sp.sqrt(beta * s)) == 0
     paper = -(1 + c0) * Am / sp.sqrt(beta * s)
+    # --- the outer wall's layer (neglected by the paper): the potential flow slips along r = α too
+    U_a = sp.simplify((sp.diff(-Vm * c0r * sp.cos(theta), theta) / r).subs(r, alpha) / sp.sin(theta))
+    D_a = -U_a * sp.sin(theta)                           # wall at rest minus potential flow
+    # ξ = β^{1/2}(α − r): continuity gives the outer flow an extra u_r = (1/(α√s))∂D_α/∂θ at r = α
+    ur_a = sp.simplify(sp.diff(D_a, theta) / (alpha * sp.sqrt(s)) / sp.cos(theta))
+    Aa = sp.Symbol("A_a")
+    fa = Aa * (r + 1 / r)                                # ∇²(f cosθ) = 0, f'(1) = 0
+    Aa_val = sp.solve(sp.Eq(sp.diff(fa, r).subs(r, alpha), ur_a), Aa)[0]
+    p_a = -s * fa.subs(Aa, Aa_val) * sp.cos(theta)       # outer θ-momentum: p¹ = −s φ¹
+    F_outer_wall = sp.simplify(-sp.integrate(p_a.subs(r, 1) * sp.cos(theta), (theta, 0, 2 * sp.pi)) / sp.pi
+                               / sp.sqrt(beta))
+    total = sp.simplify(F_sh + F_p1 + F_outer_wall)
+    kappa_both = 4 * alpha * (alpha**3 + 1) / (alpha**2 - 1) ** 2
+    assert sp.simplify(total + kappa_both * Am / sp.sqrt(beta * s)) == 0
     return {"c0": c0, "f_pressure1": F_p1, "f_shear": F_sh, "paper_pressure1": paper,
+            "f_outer_wall": F_outer_wall, "kappa_two_walls": kappa_both,
+            "kappa_paper": sp.simplify(2 * (1 + c0)),
             "ratio_rigorous_to_paper": sp.simplify((F_sh + F_p1) / (F_sh + paper))}
+
+
+def stokes_annulus(alpha_value, lam, dps=50):
+    """Exact 2-D Stokes solution for a rigid cylinder oscillating in a fixed coaxial tube (mpmath).
+
+    ψ = f(r) sinθ, f = a r + b/r + c I₁(λr) + d K₁(λr), λ = √(βs), with f(1) = f'(1) = 1 (no-slip on
+    the moving cylinder) and f(α) = f'(α) = 0 (fixed tube). The force per unit ẍ is
+    Ĉ = (b − a) − f''(1)/λ² (pressure of the potential part + wall shear, as in
+    :func:`stokes_cylinder`). Its large-λ form c₀ + κ/λ checks :func:`displacement_pressure_strip`:
+    κ = 4α(α³ + 1)/(α² − 1)² with both walls' layers, against 2(1 + c₀) in Eq. (55)'s strip limit.
+    """
+    with mpmath.workdps(dps):
+        a_, L = mpmath.mpf(alpha_value), mpmath.mpf(lam)
+        I = lambda x: mpmath.besseli(1, x)
+        K = lambda x: mpmath.besselk(1, x)
+        Ip = lambda x: mpmath.besseli(0, x) - mpmath.besseli(1, x) / x
+        Kp = lambda x: -mpmath.besselk(0, x) - mpmath.besselk(1, x) / x    # (mpmath ignores derivative=1 for K)
+        sc, sd = I(L * a_), K(L)                          # column scaling: I₁ ~ e^{λα}, K₁ ~ e^{−λ}
+        rows, rhs = [], []
+        for rr, val, dval in ((mpmath.mpf(1), 1, 1), (a_, 0, 0)):
+            rows.append([rr, 1 / rr, I(L * rr) / sc, K(L * rr) / sd]); rhs.append(val)
+            rows.append([1, -1 / rr**2, L * Ip(L * rr) / sc, L * Kp(L * rr) / sd]); rhs.append(dval)
+        a, b, c, d = mpmath.lu_solve(mpmath.matrix(rows), mpmath.matrix(rhs))
+        c, d = c / sc, d / sd
+        # f'' from the Bessel equations: I₁'' = (1 + 1/x²)I₁ − I₁'/x, same for K₁
+        Ipp = (1 + 1 / L**2) * I(L) - Ip(L) / L
+        Kpp = (1 + 1 / L**2) * K(L) - Kp(L) / L
+        fpp = 2 * b + c * L**2 * Ipp + d * L**2 * Kpp
+        return (b - a) - fpp / L**2
 
 
 def stokes_cylinder(lam=10**6):
@@ -341,7 +390,9 @@ def stokes_cylinder(lam=10**6):
     ur = fs / r * sp.cos(theta)
     ut = -sp.diff(fs, r) * sp.sin(theta)
     tau_beta = (sp.diff(ut, r) - ut / r + sp.diff(ur, theta) / r).subs(r, 1)   # β·τ_rθ at the wall
-    F_shear_over_sV = -sp.integrate(tau_beta * sp.sin(theta), (theta, 0, 2 * sp.pi)) / sp.pi / lm**2 / V
+    amp = sp.simplify(tau_beta / sp.sin(theta))              # τ ∝ sinθ: integrate the θ-factor alone
+    assert sp.diff(amp, theta) == 0
+    F_shear_over_sV = -amp * sp.integrate(sp.sin(theta) ** 2, (theta, 0, 2 * sp.pi)) / sp.pi / lm**2 / V
     C_tau = sp.simplify(-F_shear_over_sV)
     C_p = sp.simplify(sol[a] / V)
     out = {"C_pressure": C_p, "C_shear": C_tau}

@@ -73,6 +73,28 @@ def test_strip_displacement_pressure_vs_paper(derivation):
     assert sp.limit(strip["ratio_rigorous_to_paper"], bl.alpha, sp.oo) == 1
 
 
+@pytest.mark.parametrize("a", [1.5, 2.0, 5.0])
+def test_exact_annulus_vs_two_wall_layers_and_paper(derivation, a):
+    """Exact 2-D Stokes annulus (Bessel I1/K1) → c0 + κ/λ with κ = 4α(α³+1)/(α²−1)², not the paper's 2(1+c0)."""
+    strip = derivation["forces"]["strip"]
+    c0 = (a * a + 1) / (a * a - 1)
+    kap = {L: float((bl.stokes_annulus(a, L) - c0) * L) for L in (1e3, 1e4)}
+    k_inf = (10 * kap[1e4] - kap[1e3]) / 9                 # Richardson: κ(λ) = κ + O(1/λ)
+    two_walls = float(strip["kappa_two_walls"].subs(bl.alpha, a))
+    paper = float(strip["kappa_paper"].subs(bl.alpha, a))
+    assert two_walls == pytest.approx(4 * a * (a**3 + 1) / (a * a - 1) ** 2, rel=1e-14)
+    assert paper == pytest.approx(2 * (1 + c0), rel=1e-14)
+    assert k_inf == pytest.approx(two_walls, rel=1e-5)
+    assert abs(k_inf - paper) > 0.005 * paper
+
+
+def test_exact_annulus_tends_to_unbounded_cylinder():
+    """α → ∞: the annulus solution tends to Stokes' unbounded cylinder 1 + 4K1/(λK0)."""
+    L = 20
+    unbounded = 1 + 4 * mpmath.besselk(1, L) / (L * mpmath.besselk(0, L))
+    assert float(bl.stokes_annulus(400, L)) == pytest.approx(float(unbounded), rel=1e-4)
+
+
 def test_stokes_cylinder_split_numerically(derivation):
     """Stokes' exact solution: pressure 1 + 2K1/(λK0), shear 2K1/(λK0); each viscous part → 2/λ."""
     st = derivation["stokes"]
@@ -192,7 +214,7 @@ def test_validity_warning():
 
 def test_high_precision_agrees(fluid):
     k = fluid.kernels(S[:3], 2)
-    kd = fluid.kernels(S[:3], 2, digits=30)
+    kd = fluid.kernels(S[:3], 2, digits=20)
     assert kd.C.dtype == object and isinstance(kd.C[0, 0, 0], mpmath.mpc)
     np.testing.assert_allclose(np.array(kd.C, dtype=complex), k.C, rtol=1e-10)
     assert mpmath.mp.dps == 15

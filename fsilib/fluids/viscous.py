@@ -11,7 +11,9 @@ i.e. Ĉ(s) = A + (2/√(βs)) (I + A), with A the potential added-mass matrix (E
 2/√(βs) ↔ 2/√(πβt) is the history (Basset) kernel; half of it is wall shear, half the pressure of
 the layer's displacement effect (derivations.boundary_layer shows both, and that the split is exact
 for an unbounded fluid; in the confined strip the displacement pressure is c₀(1 + c₀)/√(βs)
-rather than the paper's (1 + c₀)/√(βs) — the paper's closure is implemented).
+rather than the paper's (1 + c₀)/√(βs), and the outer wall's layer adds as much again at the same
+order: the exact 2-D annulus gives 4α(α³+1)/(α²−1)² where Eq. (55) gives 4α²/(α²−1), i.e. 1.5×
+the paper's damping at α = 2 — the paper's kernels are implemented, as published).
 
 The expressions are printed by :mod:`derivations.boundary_layer` into
 ``fsilib/_generated/boundary_layer.py``; nothing is re-derived here.
