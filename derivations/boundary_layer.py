@@ -262,6 +262,12 @@ def modal_forces():
     F_shear = -sp.integrate(tau * sp.sin(theta), (theta, 0, 2 * sp.pi)) / sp.pi
     f_shear = _project(sp.expand(F_shear.subs(V)))
     assert sp.simplify(f_shear + (d_nm + A_nm) * A_m / sp.sqrt(beta * s)) == 0
+    # --- a wrong route, for the record: the θ-momentum at the wall applied to ū⁰ alone. Its
+    # O(β^{-1/2}) viscous piece is the curvature term β⁻¹(1/r)∂u_θ/∂r = β^{-1/2}∂ū⁰/∂η, which gives
+    # minus the shear (it would cancel the drag): the O(β^{-1/2}) wall pressure needs ū¹.
+    dp_naive = (inner.diff(eta) / sp.sqrt(beta)).subs(eta, 0)
+    f_naive = _project(sp.expand((sp.integrate(dp_naive * sp.sin(theta), (theta, 0, 2 * sp.pi)) / sp.pi).subs(V)))
+    assert sp.simplify(f_naive + f_shear) == 0
     # --- pressure at O(β^{-1/2}), unbounded fluid (c₀ = 1, 2-D): displacement pressure
     strip = displacement_pressure_strip()
     f_p1_unbounded = sp.limit(strip["f_pressure1"], alpha, sp.oo)
@@ -286,7 +292,7 @@ def modal_forces():
     assert sp.simplify(hist - 2 / sp.sqrt(sp.pi * beta * tt)) == 0
     back = sp.laplace_transform(2 / sp.sqrt(sp.pi * beta * tt), tt, s, noconds=True)
     assert sp.simplify(back - 2 / sp.sqrt(beta * s)) == 0
-    return {"f_pressure0": f_p0, "f_shear": f_shear, "f_pressure1_paper": f_p1_paper,
+    return {"f_pressure0": f_p0, "f_shear": f_shear, "f_pressure1_paper": f_p1_paper, "f_naive_curvature": f_naive,
             "f_pressure1_unbounded": f_p1_unbounded, "f_total": f_total,
             "C_i": C_i, "C_nn": C_nn, "C_mn": C_off, "history_kernel": hist, "strip": strip}
 
