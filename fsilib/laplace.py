@@ -323,7 +323,11 @@ def invert_delayed(pieces, t, method="dehoog", digits=None, **settings):
             if digits is not None:
                 values[...] = mpmath.mpf(0)
             err = np.zeros(shape)
-        values[mask] = values[mask] + res.values
+        if digits is None:
+            values[mask] = values[mask] + res.values
+        else:
+            with mpmath.workdps(digits + 10):  # object-array sums round to the current precision
+                values[mask] = values[mask] + res.values
         err[mask] += res.error_estimate
         info.append({"delay": tau, "points": int(mask.sum()), "settings": res.settings})
     if values is None:

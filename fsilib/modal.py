@@ -206,7 +206,8 @@ class ModalSolution:
 
     def tip(self, modal_values):
         """x(1, t) = Σ_n φ_n(1) x_n(t) (Eq. 41) from modal values (len(t), N)."""
-        return modal_values.dot(self._data["tip"])
+        with self._precision():  # object-array arithmetic rounds to the current precision
+            return modal_values.dot(self._data["tip"])
 
     def _precision(self):
         return mpmath.workdps(self.digits) if self.digits is not None else contextlib.nullcontext()

@@ -213,20 +213,43 @@ class InvertedSolution:
         G_inf = self.system.instantaneous_gain((C_inf, C_i_inf))
         self.G_inf = np.real(G_inf) if digits is None else np.array([mpmath.re(g) for g in G_inf], dtype=object)
         self._memo = {}
+        self._systems = {}
         self.samples_drawn = 0
         self.fluid_modes = None
 
+    def _system_at(self, dps):
+        """The modal system at the working precision the inversion method set for its samples.
+
+        Inversion methods raise the precision of the samples above the target (Talbot by ~0.17
+        digit per node, de Hoog by the e^{at} amplification): F must be evaluated at the caller's
+        current ``mpmath.mp.dps``, not at ``digits``.
+        """
+        from .coupling import ModalSystem
+
+        if dps not in self._systems:
+            self._systems[dps] = ModalSystem(self.fluid, self.N, self.system.W, self.system.M,
+                                             Q=self.system.Q, digits=dps)
+        return self._systems[dps]
+
     def _H(self, s):
-        key = s.tobytes() if s.dtype != object else tuple((x.real, x.imag) for x in s)
+        if s.dtype != object:
+            key, system = s.tobytes(), self.system
+        else:
+            dps = mpmath.mp.dps
+            key, system = (dps,) + tuple((x.real, x.imag) for x in s), self._system_at(dps)
         if key not in self._memo:
-            kern = self.system.kernels(s)
+            kern = system.kernels(s)
             self.fluid_modes = kern.Q
-            self._memo[key] = self.system.response_functions(s, kern)
+            self._memo[key] = system.response_functions(s, kern)
             self.samples_drawn += s.size
         return self._memo[key]
 
     def _settings(self):
-        kw = {"max_frequency": self.omega_max}
+        # acoustic kernels have infinitely many poles on the imaginary axis (Talbot refuses them);
+        # the other models' poles lie within |Im s| <= max(ω_N, 1) (the fluid lowers frequencies)
+        infinite = getattr(self.fluid, "name", "") == "acoustic"
+        kw = {"max_frequency": self.omega_max,
+              "singularities": "imaginary-axis-infinite" if infinite else "imaginary-axis"}
         if self.method != "talbot":
             kw["t_max"] = self.t_max
         return kw
@@ -268,7 +291,8 @@ class InvertedSolution:
 
     def tip_acceleration(self, t):
         """ẍ_a(1, t) = ẍ(1, t) + ẍ_i(t): an Inversion with values (len(t),)."""
-        g_tip = self.G_inf.dot(self.tip_shape)
+        with mpmath.workdps(self.digits or 15):
+            g_tip = self.G_inf.dot(self.tip_shape)
 
         def relative(s):
             s2 = (s * s)[:, None]
@@ -276,6 +300,10 @@ class InvertedSolution:
 
         t = np.atleast_1d(t)
         res = self._from_rest(self._invert(self._pieces(relative), t), t)
-        t_arr = np.asarray(t, dtype=object if self.digits is not None else float)
-        extra = (g_tip + 1) * self.excitation.acceleration(t_arr)
-        return type(res)(res.values[:, 0] + extra, res.error_estimate[:, 0], res.method, res.settings)
+        if self.digits is None:
+            values = res.values[:, 0] + (g_tip + 1) * self.excitation.acceleration(np.asarray(t, dtype=float))
+        else:
+            with mpmath.workdps(self.digits):  # object-array arithmetic rounds to the current precision
+                t_arr = np.array([mpmath.mpf(x) for x in np.asarray(t).ravel()], dtype=object)
+                values = res.values[:, 0] + (g_tip + 1) * self.excitation.acceleration(t_arr)
+        return type(res)(values, res.error_estimate[:, 0], res.method, res.settings)

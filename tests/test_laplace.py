@@ -311,3 +311,11 @@ def test_mpf_times_are_used_exactly():
     with mpmath.workdps(40):
         err = max(abs(v - mpmath.exp(-x)) for v, x in zip(res.values, t))
     assert err <= 1e-25
+
+
+def test_delayed_pieces_keep_high_precision():
+    # regression: the sum over pieces was once done at mpmath's default 15 digits
+    F = lambda s: np.array([1 / (x * x + 1) for x in s], dtype=object)
+    r = invert_delayed([(0, F), (1.0, F)], np.array([1.5]), method="dehoog", digits=30, max_frequency=1.0, t_max=3.0)
+    with mpmath.workdps(30):
+        assert abs(r.values[0] - (mpmath.sin(1.5) + mpmath.sin(0.5))) < mpmath.mpf(10) ** -28
