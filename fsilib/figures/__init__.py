@@ -1,0 +1,11 @@
+"""One function per figure of the paper, one module per figure (``fig2``, ``fig3``, ...).
+
+Every function returns ``(fig, data)``: a :class:`matplotlib.figure.Figure` made with the object
+API (no pyplot global state, no rcParams changes) and a dict of column name → 1-D array (names
+carry "dimensionless" or units) ready for CSV.
+"""
+from ._common import design_curve, new_figure
+from .fig2 import fig2a
+from .fig7 import fig7a
+
+__all__ = ["design_curve", "new_figure", "fig2a", "fig7a"]
