@@ -23,9 +23,8 @@ The derivation, step by step (each step is a function returning SymPy objects, a
    g(κ) = −K₁(κ)/(κ K₁'(κ)) = K₁/(κK₀ + K₁) ~ Σ_{j≥1} g_j κ^{−j} (Hankel expansion of K₀, K₁,
    DLMF 10.40.2). The exponentially small part is not in the series: the runtime starts the
    asymptotic tail only where e^{−2κ(α−1)} is below the target precision.
-7. :func:`projection_closed_form` — four integrations by parts with φ'''' = λ⁴φ and the
-   clamped-free conditions give φ_m^q = [(−1)^q φ_m'(1) k² + φ_m'''(0)]/(k⁴ − λ_m⁴), k = qπ: the
-   parity split used to sum the q-series tail in closed form (Hurwitz zeta).
+The parity split φ_m^q = (−1)^q E_m(qπ) + O_m(qπ) used with step 6 to sum the q-series tail in
+closed form is derived in :mod:`derivations.beam` (``projection_closed_form``).
 """
 from __future__ import annotations
 
@@ -219,36 +218,6 @@ def asymptotic_coefficients(J=N_ASYMPTOTIC):
     return out[1:]
 
 
-# --- step 7: φ_m^q in closed form ---------------------------------------------------------------
-def projection_closed_form():
-    """φ^q = ∫₀¹ φ cos(kz) dz, k = qπ, for φ'''' = λ⁴φ, φ(0)=φ'(0)=φ''(1)=φ'''(1)=0.
-
-    Four integrations by parts give φ^q (1 − λ⁴/k⁴) = (−1)^q φ'(1)/k² + φ'''(0)/k⁴. Checked here
-    on the general solution of φ'''' = λ⁴φ satisfying the two clamped conditions (the free-end
-    conditions are used only to drop φ''(1), φ'''(1) terms, so they are imposed symbolically).
-    Returns the expression in symbols (k, lam, d1 = φ'(1), d3 = φ'''(0), sgn = (−1)^q).
-    """
-    k, lam, d1, d3, sgn = sp.symbols("k lambda d1 d3 sgn")
-    return (sgn * d1 * k**2 + d3) / (k**4 - lam**4), (k, lam, d1, d3, sgn)
-
-
-def _check_projection_closed_form():
-    r"""Proof by an explicit antiderivative (abstract phi with phi'''' = lambda^4 phi, any k != lambda).
-
-    G(x) = [φ k³ sin kx + φ' k² cos kx − φ'' k sin kx − φ''' cos kx]/(k⁴ − λ⁴) has G' = φ cos kx,
-    so φ^q = G(1) − G(0); with φ(0) = φ'(0) = 0, φ''(1) = φ'''(1) = 0, sin qπ = 0, cos qπ = (−1)^q
-    this is the closed form of :func:`projection_closed_form`. Returns G' − φ cos kx (must be 0).
-    """
-    x = sp.Symbol("x", real=True)
-    lam, k = sp.symbols("lambda k", positive=True)
-    f = sp.Function("phi")
-    d = [f(x), f(x).diff(x), f(x).diff(x, 2), f(x).diff(x, 3)]
-    G = (d[0] * k**3 * sp.sin(k * x) + d[1] * k**2 * sp.cos(k * x) - d[2] * k * sp.sin(k * x)
-         - d[3] * sp.cos(k * x)) / (k**4 - lam**4)
-    dG = sp.diff(G, x).subs(f(x).diff(x, 4), lam**4 * f(x))
-    return sp.simplify(dG - f(x) * sp.cos(k * x))
-
-
 # --- checks ---------------------------------------------------------------------------------
 def checks():
     """Assert every claim of the derivation (symbolic, with numerical spot checks at 40 digits)."""
@@ -311,7 +280,6 @@ def checks():
         assert abs(approx / exact - 1) < mpmath.mpf(10) ** -40, "asymptotic expansion of c_q(1) is wrong"
     assert g[0] == 1 and g[1] == -sp.Rational(1, 2)
 
-    assert _check_projection_closed_form() == 0, "closed form of the projections is wrong"
     return True
 
 
@@ -330,8 +298,6 @@ def generate():
                "scaled form (only decaying exponentials): c_q'(1) = -2, c_q'(alpha) = 0. Broadcasts over r, q."),
         Kernel("cq1", (q, alpha, gamma), cs1.subs(kappa, kq),
                "c_q = c_q(1) for q >= 1 (the added-mass coefficient of Eq. 46), scaled form."),
-        Kernel("cq1_kappa", (kappa, alpha), cs1 / 2,
-               "c_q(1)/Delta_q as a function of kappa > 0 (the unit-Neumann solution at r = 1), scaled form."),
         Kernel("asymptotic_g", (), sp.Tuple(*g),
                "(g_1, ..., g_J): c_q(1) = Delta_q * sum_j g_j kappa**(-j) + O(exp(-2 kappa (alpha - 1))),\n"
                "kappa = q pi gamma -> infinity; g = K_1/(kappa K_0 + K_1) from the Hankel expansions."),

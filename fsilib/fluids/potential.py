@@ -15,6 +15,7 @@ truncation of the Hankel series and of the beam series are all below the target 
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import mpmath
@@ -27,13 +28,21 @@ from .base import FluidKernels, FluidModel
 
 __all__ = ["Potential", "tail_sums"]
 
-_G_COEFFS = None
-
-
+@functools.lru_cache(maxsize=8)
 def _g_coefficients(digits):
     """g_j (j = 1..J) of c_q(1)/Δ_q ~ Σ g_j κ^{−j}, at the requested precision (mpf tuple)."""
     with mpmath.workdps(digits):
         return tuple(mpmath.mpf(v) for v in _g.asymptotic_g_mp())
+
+
+@functools.lru_cache(maxsize=64)
+def _kappa_hankel(D):
+    """Smallest κ (from (D+1)ln10/2 + 5 up, steps of 5 %) where the Hankel series of c_q(1) has a term < 10^{−D}/1000."""
+    logs = [float(mpmath.log10(abs(gj))) for gj in _g_coefficients(30)]
+    kap = (D + 1) * math.log(10) / 2 + 5
+    while min(lg - (j + 1) * math.log10(kap) for j, lg in enumerate(logs)) >= -D - 3:
+        kap *= 1.05
+    return kap
 
 
 def _alt_hurwitz(p, Q):
@@ -145,15 +154,17 @@ class Potential(FluidModel):
 
     # ------------------------------------------------------------------ added mass
     def tail_start(self, N, digits=None):
-        """Q₀, the first q of the closed-form tail, and the orders used (see module docstring).
+        """Q₀, the first q of the closed-form tail (see module docstring).
 
-        Conditions at the target ε = 10^{−D} (D = 16 in double): e^{−2κ₀(α−1)} < ε/10,
-        κ₀ = Q₀πγ ≥ 1.5·ln(1/ε)/2 + 3 (the Hankel series of c_q(1) reaches ε), Q₀π ≥ 2λ_N.
+        Conditions at the target ε = 10^{−D} (D = 16 in double): e^{−2κ₀(α−1)} < ε/10 with
+        κ₀ = Q₀πγ (the reflections the Hankel series does not contain), the smallest term of the
+        Hankel series of c_q(1) at κ₀ below ε/1000 (:func:`_kappa_hankel`), and Q₀π ≥ 2λ_N (the
+        expansions of φ_m^q in 1/k converge with ratio ≤ 1/16).
         """
         D = 16 if digits is None else digits
         L = (D + 1) * math.log(10)
         lam_N = float(beam.eigenvalue(N))
-        kappa0 = max(L / (2 * (float(self.alpha) - 1)), 0.75 * L + 3)
+        kappa0 = max(L / (2 * (float(self.alpha) - 1)), _kappa_hankel(D))
         Q0 = max(int(math.ceil(kappa0 / (math.pi * float(self.gamma)))), int(math.ceil(2 * lam_N / math.pi)), 8)
         return Q0
 
