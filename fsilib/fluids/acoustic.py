@@ -333,7 +333,8 @@ class Acoustic(FluidModel):
                  + np.einsum("mj,sjl,nl->smn", aco, W[:, jl + 6], bco)
                  + np.einsum("mj,sjl,nl->smn", bco, W[:, jl + 6], aco))
             C[idx] = Cb + T
-            est = max(est, float(np.max(np.abs(T))) * 1e-13 + 1e-16 * float(np.max(np.abs(Cb))))
+            # rounding of the direct sum (random walk over Q₀ terms) dominates the tail truncation
+            est = max(est, math.sqrt(Q0) * 1.1e-16 * float(np.max(np.abs(Cb + T))))
         C = (C + np.swapaxes(C, 1, 2)) / 2
         return FluidKernels(C_i=C_i, C=C, Q=int(np.max(Q0s)), tail_estimate=est,
                             settings={**self.parameters(), "tail": True})
@@ -366,7 +367,7 @@ class Acoustic(FluidModel):
                 with mpmath.workdps(D + 10):
                     T = self._tail_mp(sv, N, Q0, D)
                 A = A + T
-                est = max(est, float(max(abs(T[i, i]) for i in range(N))) * 10.0 ** (-D))
+                est = max(est, math.sqrt(Q0) * 10.0 ** (-D) * float(max(abs(v) for v in A.ravel())))
             C[k] = A
         if Q is not None:
             est = self._potential._tail_leading(N, Q)

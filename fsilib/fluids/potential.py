@@ -186,6 +186,8 @@ class Potential(FluidModel):
             else:
                 with mpmath.workdps(digits):
                     A = A + T
+            # plus the rounding of the direct sum of Q terms at D digits (random walk, √Q)
+            tail += math.sqrt(Q) * 10.0 ** (-D) * float(max(abs(v) for v in np.ravel(A)))
         A = (A + A.T) / 2 if digits is None else A
         self._cache[key] = (A, Q, tail)
         return self._cache[key]
@@ -239,7 +241,7 @@ class Potential(FluidModel):
         last_g = abs(g[-1]) / kappa0 ** len(g)
         lead = max(abs(T[i, i]) for i in range(N))
         beam_last = (lam_N / k0) ** (4 * J)
-        est = float(lead * (last_g + beam_last)) + float(lead) * 10.0 ** (-D)
+        est = float(lead * (last_g + beam_last))
         out = np.array(T.tolist(), dtype=object)
         return out, est
 
