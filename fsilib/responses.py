@@ -176,10 +176,8 @@ def _kernels_at_infinity(fluid, N, Q, digits):
     if hasattr(fluid, "kernels_at_infinity"):
         return fluid.kernels_at_infinity(N, Q=Q, digits=digits)
     zero = 0.0 if digits is None else mpmath.mpf(0)
-    if fluid.name == "viscous":  # Ĉ → A, Ĉ_i = φ⁰: the potential part
-        from .fluids import Potential
-
-        A = Potential(fluid.alpha, fluid.gamma).added_mass(N, Q=Q, digits=digits)
+    if fluid.name == "viscous":  # Ĉ → A, Ĉ_i = φ⁰: the potential part (its cached added mass)
+        A = fluid.potential.added_mass(N, Q=Q, digits=digits)
         return np.asarray(A), beam.phi0(N, digits=digits)
     if fluid.name == "acoustic":  # Ĉ ~ 1/(Ω s) → 0, ĉ_i ~ −1/(Ω s) → 0
         return np.full((N, N), zero, dtype=object if digits else float), np.full(N, zero, dtype=object if digits else float)
@@ -231,17 +229,27 @@ class InvertedSolution:
                                              Q=self.system.Q, digits=dps)
         return self._systems[dps]
 
-    def _H(self, s):
+    @staticmethod
+    def _key(s):
         if s.dtype != object:
-            key, system = s.tobytes(), self.system
-        else:
-            dps = mpmath.mp.dps
-            key, system = (dps,) + tuple((x.real, x.imag) for x in s), self._system_at(dps)
+            return s.tobytes()
+        return (mpmath.mp.dps,) + tuple((x.real, x.imag) for x in s)
+
+    def _H(self, s):
+        key = ("H", self._key(s))
         if key not in self._memo:
+            system = self.system if s.dtype != object else self._system_at(mpmath.mp.dps)
             kern = system.kernels(s)
             self.fluid_modes = kern.Q
-            self._memo[key] = system.response_functions(s, kern)
+            self._memo[key] = np.ascontiguousarray(system.response_functions(s, kern))
             self.samples_drawn += s.size
+        return self._memo[key]
+
+    def _tip_H(self, s):
+        """φ(1)ᵀ Ĥ(s), memoised (the max refinement asks for the same samples many times)."""
+        key = ("tip", self._key(s))
+        if key not in self._memo:
+            self._memo[key] = self._H(s).dot(self.tip_shape)
         return self._memo[key]
 
     def _settings(self):
@@ -286,7 +294,7 @@ class InvertedSolution:
     def tip_displacement(self, t):
         """x(1, t): an Inversion with values (len(t),)."""
         t = np.atleast_1d(t)
-        res = self._from_rest(self._invert(self._pieces(lambda s: self._H(s).dot(self.tip_shape)[:, None]), t), t)
+        res = self._from_rest(self._invert(self._pieces(lambda s: self._tip_H(s)[:, None]), t), t)
         return type(res)(res.values[:, 0], res.error_estimate[:, 0], res.method, res.settings)
 
     def tip_acceleration(self, t):
@@ -294,9 +302,8 @@ class InvertedSolution:
         with mpmath.workdps(self.digits or 15):
             g_tip = self.G_inf.dot(self.tip_shape)
 
-        def relative(s):
-            s2 = (s * s)[:, None]
-            return (s2 * self._H(s) - self.G_inf[None, :]).dot(self.tip_shape)[:, None]
+        def relative(s):  # φ(1)ᵀ (s² Ĥ(s) − G∞)
+            return (s * s * self._tip_H(s) - g_tip)[:, None]
 
         t = np.atleast_1d(t)
         res = self._from_rest(self._invert(self._pieces(relative), t), t)
