@@ -52,14 +52,14 @@ def test_mp_and_numpy_backends_agree_over_the_s_plane():
                 s = mag * np.exp(1j * ph)
                 for q in (0, 1, 10, 1000):
                     v = fl.c_q(1.0, s, q)
-                    with mpmath.workdps(30):
+                    with mpmath.workdps(20):      # reference: 20 digits ≫ the 12 tested
                         m = complex(G.cq1_mp(mpmath.mpc(s), q, mpmath.mpf(alpha), mpmath.mpf(GAMMA), mpmath.mpf(OMEGA)))
                     kap = abs(np.sqrt((OMEGA * s) ** 2 + (q * np.pi * GAMMA) ** 2))
                     tol = max(1e-12, 20 * 2.2e-16 * kap * (alpha - 1))
                     assert np.isfinite(v) and abs(v - m) <= tol * abs(m), (alpha, s, q, v, m)
                     worst = max(worst, abs(v - m) / abs(m) / tol)
                 v = fl.c_i(1.0, s)
-                with mpmath.workdps(30):
+                with mpmath.workdps(20):
                     m = complex(G.ci1_mp(mpmath.mpc(s), mpmath.mpf(alpha), mpmath.mpf(OMEGA)))
                 tol = max(1e-12, 20 * 2.2e-16 * abs(OMEGA * s) * (alpha - 1))
                 assert np.isfinite(v) and abs(v - m) <= tol * abs(m), (alpha, s, v, m)
