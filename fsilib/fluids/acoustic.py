@@ -25,7 +25,7 @@ from .._generated import acoustic as _g
 from .._generated import potential as _gp
 from ..validation import check_array, check_digits, check_int, check_real
 from .base import FluidKernels, FluidModel
-from .potential import Potential, _alt_hurwitz, _g_coefficients
+from .potential import Potential, _g_coefficients, closed_form_tail, hurwitz_tables
 
 __all__ = ["Acoustic"]
 
@@ -77,7 +77,6 @@ class Acoustic(FluidModel):
         self.gamma = check_real("gamma", gamma, lo=0, lo_open=True, what="aspect ratio R1/L")
         self.Omega = check_real("Omega", Omega, lo=0, lo_open=True, what="compressibility number R1 omega_i/c_f")
         self._potential = Potential(alpha, gamma)
-        self._tables = {}
 
     def parameters(self):
         return {"alpha": self.alpha, "gamma": self.gamma, "Omega": self.Omega}
@@ -189,15 +188,6 @@ class Acoustic(FluidModel):
         base = int(math.ceil(base / 0.8))
         need = np.array([2 * abs(complex(v)) * float(self.Omega) / (math.pi * float(self.gamma)) for v in np.ravel(s)])
         return np.maximum(base, np.ceil(need).astype(int) + 1), base
-
-    def _zeta_tables(self, Q0, P, D):
-        key = (Q0, P, D)
-        if key not in self._tables:
-            with mpmath.workdps(D + 10):
-                zt = [mpmath.zeta(p, Q0) / mpmath.pi ** p if p > 1 else 0 for p in range(P)]
-                at = [_alt_hurwitz(p, Q0) / mpmath.pi ** p if p > 1 else 0 for p in range(P)]
-            self._tables[key] = (zt, at)
-        return self._tables[key]
 
     def _tail_orders(self, Q0, smax, N, D):
         """(J beam terms, Jg Hankel terms, I binomial terms) for the tail from Q₀ at |s| ≤ smax."""
@@ -320,7 +310,7 @@ class Acoustic(FluidModel):
             J, Jg, I = self._tail_orders(Q0, smax, N, 16)
             PG = Jg + 2 * I + 1
             P = 8 * J + 8 + PG
-            zt, at = self._zeta_tables(Q0, P, 16)
+            zt, at = hurwitz_tables(Q0, P, 26)
             zt, at = np.array([float(v) for v in zt]), np.array([float(v) for v in at])
             G = self._G((Om * sb / float(self.gamma)) ** 2, g, Jg, I, PG, "np")        # (S, PG)
             ii = np.arange(8 * J + 8)[:, None] + np.arange(PG)[None, :]
@@ -377,20 +367,9 @@ class Acoustic(FluidModel):
     def _tail_mp(self, sv, N, Q0, D):
         """Closed-form tail Σ_{q≥Q₀} at one s, current precision; returns object array (N, N)."""
         J, Jg, I = self._tail_orders(Q0, abs(complex(sv)), N, D)
-        g = _g_coefficients(mpmath.mp.dps)
-        PG = Jg + 2 * I + 1
-        P = 8 * J + 8 + PG
-        zt, at = self._zeta_tables(Q0, P, D)
-        w = (self.Omega * sv / self.gamma) ** 2
-        G = self._G(w, g, Jg, I, PG, "mp")
-        Z = [mpmath.fsum(G[p] * zt[i + p] for p in range(PG)) for i in range(8 * J + 8)]
-        W = [mpmath.fsum(G[p] * at[i + p] for p in range(PG)) for i in range(8 * J + 8)]
-        parts = beam.projection_parts(N, digits=mpmath.mp.dps)
-        aco, bco = parts.coefficients(J)
-        Am, Bm = mpmath.matrix(aco.tolist()), mpmath.matrix(bco.tolist())
-        H = lambda X, off: mpmath.matrix([[X[4 * j + 4 * l + off] for l in range(J)] for j in range(J)])  # noqa: E731
-        T = Am * H(Z, 4) * Am.T + Bm * H(Z, 8) * Bm.T + Am * H(W, 6) * Bm.T + Bm * H(W, 6) * Am.T
-        return np.array(T.tolist(), dtype=object)
+        G = self._G((self.Omega * sv / self.gamma) ** 2, _g_coefficients(mpmath.mp.dps), Jg, I, Jg + 2 * I + 1, "mp")
+        aco, bco = beam.projection_parts(N, digits=mpmath.mp.dps).coefficients(J)
+        return closed_form_tail(G, Q0, aco, bco)
 
     # ------------------------------------------------------------------ pressure kernels (Eq. 60)
     def pressure_kernel(self, r, theta, z, s, m, Q=200):

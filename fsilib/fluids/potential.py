@@ -26,7 +26,7 @@ from .._generated import potential as _g
 from ..validation import check_array, check_digits, check_int, check_real
 from .base import FluidKernels, FluidModel
 
-__all__ = ["Potential", "tail_sums"]
+__all__ = ["Potential", "closed_form_tail", "hurwitz_tables"]
 
 @functools.lru_cache(maxsize=8)
 def _g_coefficients(digits):
@@ -51,24 +51,36 @@ def _alt_hurwitz(p, Q):
     return sign * mpmath.mpf(2) ** (-p) * (mpmath.zeta(p, mpmath.mpf(Q) / 2) - mpmath.zeta(p, mpmath.mpf(Q + 1) / 2))
 
 
-def tail_sums(Q0, kappa_scale, g, P, alternating=False):
-    """Z_i = Σ_{q≥Q₀} Σ_j g_j (κ_scale k)^{−j} (±1)^q k^{−i}, k = qπ, for i = 0..P−1 (mpf list).
+@functools.lru_cache(maxsize=32)
+def hurwitz_tables(Q0, P, dps):
+    """(ζ̃_p, η̃_p), p < P: Σ_{q≥Q₀} k^{−p} = π^{−p} ζ(p, Q₀) and Σ_{q≥Q₀} (−1)^q k^{−p}, k = qπ, at dps digits.
 
-    ``g`` are the coefficients of the large-κ expansion (κ = κ_scale·k), ``alternating`` selects
-    the (−1)^q sums. Works at the caller's mpmath precision.
+    Entries p ≤ 1 (divergent sums) are 0 and never used (the tail terms start at k^{−5}).
     """
-    pi = mpmath.pi
-    cache = {}
+    with mpmath.workdps(dps):
+        zt = tuple(mpmath.zeta(p, Q0) / mpmath.pi**p if p > 1 else mpmath.mpf(0) for p in range(P))
+        at = tuple(_alt_hurwitz(p, Q0) / mpmath.pi**p if p > 1 else mpmath.mpf(0) for p in range(P))
+    return zt, at
 
-    def zsum(p):
-        if p not in cache:
-            cache[p] = (_alt_hurwitz(p, Q0) if alternating else mpmath.zeta(p, Q0)) / pi**p
-        return cache[p]
 
-    out = []
-    for i in range(P):
-        out.append(mpmath.fsum(gj / kappa_scale ** (j + 1) * zsum(i + j + 1) for j, gj in enumerate(g)))
-    return out
+def closed_form_tail(G, Q0, a, b):
+    """Σ_{q≥Q₀} φ_m^q φ_n^q c(q) for c(q) ~ Σ_p G_p k^{−p}, k = qπ, at the current mpmath precision.
+
+    With φ_m^q = (−1)^q E_m + O_m, E_m = Σ_j a[m, j] k^{−(4j+2)}, O_m = Σ_j b[m, j] k^{−(4j+4)}
+    (:meth:`fsilib.beam.ProjectionParts.coefficients`), the tail is the bilinear form
+    a Z₄ aᵀ + b Z₈ bᵀ + a W₆ bᵀ + b W₆ aᵀ with Hankel matrices Z_o[j, l] = Σ_p G_p ζ̃_{4j+4l+o+p}
+    (W: the alternating sums η̃). Shared by the potential (G real) and acoustic (G complex) tails.
+    Returns an object array (N, N).
+    """
+    J = a.shape[1]
+    PG = len(G)
+    zt, at = hurwitz_tables(Q0, 8 * J + 8 + PG, mpmath.mp.dps)
+    Z = [mpmath.fsum(G[p] * zt[i + p] for p in range(PG)) for i in range(8 * J + 8)]
+    W = [mpmath.fsum(G[p] * at[i + p] for p in range(PG)) for i in range(8 * J + 8)]
+    H = lambda X, off: mpmath.matrix([[X[4 * j + 4 * l + off] for l in range(J)] for j in range(J)])  # noqa: E731
+    Am, Bm = mpmath.matrix(a.tolist()), mpmath.matrix(b.tolist())
+    T = Am * H(Z, 4) * Am.T + Bm * H(Z, 8) * Bm.T + Am * H(W, 6) * Bm.T + Bm * H(W, 6) * Am.T
+    return np.array(T.tolist(), dtype=object)
 
 
 class Potential(FluidModel):
@@ -224,26 +236,13 @@ class Potential(FluidModel):
                 break
         else:
             raise RuntimeError("asymptotic series of c_q(1) did not reach the target precision")  # pragma: no cover
-        P = 8 * J + 4
-        Z = tail_sums(Q0, mpmath.mpf(self.gamma), g, P)
-        W = tail_sums(Q0, mpmath.mpf(self.gamma), g, P, alternating=True)
-        Hs = mpmath.matrix(J, J)
-        Hss = mpmath.matrix(J, J)
-        Ha = mpmath.matrix(J, J)
-        for j in range(J):
-            for l in range(J):
-                Hs[j, l] = Z[4 * j + 4 * l + 4]             # E_m E_n
-                Hss[j, l] = Z[4 * j + 4 * l + 8]            # O_m O_n
-                Ha[j, l] = W[4 * j + 4 * l + 6]             # E_m O_n (alternating)
-        Am, Bm = mpmath.matrix(a.tolist()), mpmath.matrix(b.tolist())
-        T = Am * Hs * Am.T + Bm * Hss * Bm.T + Am * Ha * Bm.T + Bm * Ha.T * Am.T
+        G = [mpmath.mpf(0)] + [gj / mpmath.mpf(self.gamma) ** (j + 1) for j, gj in enumerate(g)]
+        out = closed_form_tail(G, Q0, a, b)
         # error estimate: the last Hankel term kept and the last beam-series term kept
         last_g = abs(g[-1]) / kappa0 ** len(g)
-        lead = max(abs(T[i, i]) for i in range(N))
+        lead = max(abs(out[i, i]) for i in range(N))
         beam_last = (lam_N / k0) ** (4 * J)
-        est = float(lead * (last_g + beam_last))
-        out = np.array(T.tolist(), dtype=object)
-        return out, est
+        return out, float(lead * (last_g + beam_last))
 
     def added_mass(self, N, Q=None, digits=None):
         """The added-mass matrix A_mn = Σ_q φ_m^q φ_n^q c_q(1) of Eq. (46), shape (N, N), symmetric.
