@@ -5,7 +5,8 @@ API (no pyplot global state, no rcParams changes) and a dict of column name → 
 carry "dimensionless" or units) ready for CSV.
 """
 from ._common import design_curve, new_figure
-from .fig2 import fig2a
+from .fig2 import fig2a, fig2b
+from .fig3 import fig3
 from .fig7 import fig7a
 
-__all__ = ["design_curve", "new_figure", "fig2a", "fig7a"]
+__all__ = ["design_curve", "new_figure", "fig2a", "fig2b", "fig3", "fig7a"]
