@@ -20,7 +20,7 @@ import mpmath
 import numpy as np
 
 from . import beam
-from .validation import check_array, check_int
+from .validation import check_digits, check_fluid, check_int, check_times
 
 __all__ = ["KernelValues", "fluid_kernel", "KERNEL_NAMES"]
 
@@ -66,8 +66,11 @@ def fluid_kernel(fluid, name, t, m=None, n=None, N=None, Q=None, digits=None, me
     """
     if name not in KERNEL_NAMES:
         raise ValueError(f"name = {name!r} is not a fluid kernel: name must be one of {KERNEL_NAMES}")
-    t = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)), lo=0, what="times")
+    t = check_times("t", t)
+    if digits is not None:
+        digits = check_digits(digits)
     m, n, N = _indices(name, m, n, N)
+    check_fluid(fluid, N, digits)
     kind = getattr(fluid, "name", "")
     if name == "c_i" and kind != "acoustic":
         raise ValueError(f"name = 'c_i' is the acoustic kernel of Eq. (61): fluid must be Acoustic, not {fluid!r}")

@@ -216,6 +216,8 @@ class ModalSolution:
         t = np.atleast_1d(np.asarray(t, dtype=object if self.digits is not None else float))
         if self.digits is not None:
             t = np.array([mpmath.mpf(x) for x in t.flat], dtype=object)
+        if not all(mpmath.isfinite(x) for x in t.flat) if t.dtype == object else not np.all(np.isfinite(t)):
+            raise ValueError("t contains non-finite values: every t must be finite and >= 0")
         if np.any(t < 0):
             raise ValueError("t contains negative times: every t must be >= 0")
         return t

@@ -20,7 +20,12 @@ from . import beam
 from .excitations import SineShock
 from .maxima import max_abs
 from .modal import ModalSolution, instantaneous_kernels
-from .validation import check_digits, check_int, check_real
+from .validation import check_digits, check_fluid, check_int, check_real, check_times
+from .warnings import ValidityWarning
+
+#: largest number of time samples of the first maximum pass (24 per period of the highest mode over
+#: the window): W·λ_N²·t_max beyond ~1e6 periods is refused rather than exhausting the memory
+MAX_SAMPLES = 2 * 10**7
 
 __all__ = ["ShockResult", "default_window", "solve_shock", "response_functions"]
 
@@ -121,6 +126,16 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
     if t_max is None:
         t_max = default_window(W, digits)
     t_max = check_real("t_max", t_max, lo=0, lo_open=True, what="end of the time window")
+    check_fluid(fluid, N, digits)
+    if Q is not None:
+        Q = check_int("Q", Q, lo=1, what="number of vertical fluid modes q = 0..Q-1")
+    n_est = _samples(max(float(W) * float(beam.eigenvalue(N)) ** 2, 1.0), t_max)
+    if n_est > MAX_SAMPLES:
+        raise ValueError(f"W = {W!r}, N = {N}, t_max = {float(t_max):.6g}: resolving the highest mode "
+                         f"(omega_N = W lambda_N^2 = {float(W) * float(beam.eigenvalue(N)) ** 2:.4g}) over the window "
+                         f"needs {n_est:.3g} samples (limit {MAX_SAMPLES:.0e}): W * lambda_N^2 * t_max must be "
+                         f"<= {MAX_SAMPLES * 2 * math.pi / 24:.3g}")
+    _warn_layer_growth(fluid, t_max)
     excitation = SineShock(digits)
     if method is None:
         method = "modal" if fluid.instantaneous else "dehoog"
@@ -160,8 +175,36 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
                        settings={"max_frequency": float(sol.omega_max), "samples": sol.samples_drawn})
 
 
+def _warn_layer_growth(fluid, t_max):
+    """ValidityWarning when the viscous layer has grown across the gap by the end of the window.
+
+    The unsteady layer of Eq. (51) has thickness 2√(t/β) (erfc argument (r − 1)/2·√(β/t)); the
+    model (§3.2.3) needs it thin compared with α − 1 at every t of the window, i.e.
+    β^{1/2}(α − 1) ≫ 2√t_max, not only β^{1/2}(α − 1) ≫ 1 (the time scale 1/ω_i).
+    """
+    if getattr(fluid, "name", "") != "viscous":
+        return
+    ratio = math.sqrt(float(fluid.beta)) * (float(fluid.alpha) - 1) / (2 * math.sqrt(float(t_max)))
+    if ratio < 1:
+        import warnings
+
+        warnings.warn(f"viscous boundary-layer model outside its domain by the end of the window: the layer "
+                      f"thickness 2(t_max/beta)^(1/2) = {2 * math.sqrt(float(t_max) / float(fluid.beta)):.3g} "
+                      f"exceeds the gap alpha - 1 = {float(fluid.alpha) - 1:.3g} (t_max = {float(t_max):.4g}, "
+                      f"beta = {fluid.beta!r}); the model assumes beta^(1/2)(alpha-1) >> 2 t_max^(1/2)",
+                      ValidityWarning, stacklevel=3)
+
+
 def response_functions(fluid, W, M, t, N=6, digits=None, Q=None, method=None):
-    """H_n(t) of Eq. (42) at the times t: array (len(t), N)."""
+    """H_n(t) of Eq. (42) at the times t ≥ 0 (finite, at least one): array (len(t), N)."""
+    N = check_int("N", N, lo=1, what="number of beam modes")
+    W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
+    M = check_real("M", M, lo=0, what="density ratio")
+    if digits is not None:
+        digits = check_digits(digits)
+    if not (isinstance(t, np.ndarray) and t.dtype == object):
+        t = check_times("t", t)
+    check_fluid(fluid, N, digits)
     if method is None:
         method = "modal" if fluid.instantaneous else "dehoog"
     if method == "modal":

@@ -21,7 +21,11 @@ import sys
 
 import numpy as np
 
-from .validation import check_array, check_int, check_real
+from .validation import check_array, check_choice, check_int, check_real
+
+#: the fluid models by their CLI names, and which swept parameter each one has (besides W)
+FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
+_FLUID_PARAMETERS = {"vacuo": (), "potential": (), "viscous": ("beta",), "acoustic": ("Omega",)}
 
 __all__ = ["sweep", "stokes_number", "compressibility_number", "QUANTITIES"]
 
@@ -93,8 +97,12 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
 
     from .modal import instantaneous_kernels
 
+    check_choice("fluid", fluid, FLUIDS)
     if param not in ("W", "beta", "Omega"):
         raise ValueError(f"param = {param!r} is not sweepable: param must be 'W', 'beta' or 'Omega'")
+    if param != "W" and param not in _FLUID_PARAMETERS[fluid]:
+        raise ValueError(f"param = {param!r} is not a parameter of the {fluid} model: param must be one of "
+                         f"{', '.join(map(repr, ('W',) + _FLUID_PARAMETERS[fluid]))} for fluid = {fluid!r}")
     if quantity not in QUANTITIES:
         raise ValueError(f"quantity = {quantity!r} is unknown: quantity must be one of {', '.join(QUANTITIES)}")
     values = check_array(param, values, lo=0, lo_open=True)

@@ -13,10 +13,20 @@ import numbers
 import mpmath
 import numpy as np
 
-__all__ = ["check_real", "check_int", "check_digits", "check_array", "MIN_DIGITS"]
+__all__ = ["check_real", "check_int", "check_digits", "check_array", "check_times", "check_choice",
+           "check_fluid", "MIN_DIGITS", "MAX_ALPHA", "MAX_DIRECT_FLUID_MODES"]
 
 #: smallest working precision accepted for high-precision evaluation (double precision is 15-16)
 MIN_DIGITS = 15
+#: largest confinement ratio alpha = R2/R1 accepted by the solvers: measured, the added-mass matrix
+#: of the potential model is finite up to alpha = 1e7 and NaN from 1e8 (alpha^2 terms in double
+#: precision); alpha = 1e6 is indistinguishable from the unconfined limit to 1e-13 (fsilib 0.1.0)
+MAX_ALPHA = 1e6
+#: largest number Q0 of directly summed vertical fluid modes before the closed-form tail
+#: (Potential.tail_start; Q0 ~ (D+1) ln10 / (2 pi gamma (alpha - 1)) grows without bound as
+#: alpha -> 1 or gamma -> 0): double precision 1e6 (alpha = 1.0001 gives 3e5 in 0.8 s), mpmath
+#: 2e4 (each term is a Bessel-function evaluation at D digits)
+MAX_DIRECT_FLUID_MODES = {"double": 10**6, "mpmath": 2 * 10**4}
 
 
 def _describe_range(lo, hi, lo_open, hi_open):
@@ -82,3 +92,58 @@ def check_array(name, values, lo=None, hi=None, lo_open=False, hi_open=False, wh
         first = arr[bad].flat[0]
         raise ValueError(f"{name} = {first!r} is out of range: every {name} must be {rng}{suffix}")
     return arr
+
+
+def check_times(name, values, lo=0.0, what="times"):
+    """A non-empty 1-d float array of finite times >= lo (default 0): for time grids t."""
+    try:
+        arr = np.atleast_1d(np.asarray(values, dtype=float)).ravel()
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {values!r} is not an array of numbers: every {name} must be a real >= {lo} "
+                         f"({what})") from None
+    if arr.size == 0:
+        raise ValueError(f"{name} is empty: {name} must hold at least one value >= {lo} ({what})")
+    return check_array(name, arr, lo=lo, what=what)
+
+
+def check_choice(name, value, choices):
+    """One of a fixed set of values (strings): the message lists them."""
+    if not isinstance(value, str) or value not in choices:
+        raise ValueError(f"{name} = {value!r} is not valid: {name} must be one of {', '.join(map(repr, choices))}")
+    return value
+
+
+def _potential_of(fluid):
+    """The Potential model underneath a fluid model (itself, Viscous.potential, Acoustic._potential)."""
+    for obj in (fluid, getattr(fluid, "potential", None), getattr(fluid, "_potential", None)):
+        if obj is not None and hasattr(obj, "tail_start"):
+            return obj
+    return None
+
+
+def check_fluid(fluid, N=None, digits=None):
+    """A fluid model usable by the solvers: a FluidModel whose geometry the q-series can handle.
+
+    Checks that ``fluid`` is a :class:`fsilib.fluids.base.FluidModel`, that alpha <= MAX_ALPHA and
+    that the number of directly summed vertical fluid modes Q0 the model needs for N beam modes at
+    this precision is at most MAX_DIRECT_FLUID_MODES (alpha -> 1 and gamma -> 0 make it unbounded).
+    """
+    from .fluids.base import FluidModel
+
+    if not isinstance(fluid, FluidModel):
+        raise ValueError(f"fluid = {fluid!r} is not a fluid model: fluid must be InVacuo(), Potential(alpha, gamma), "
+                         "Viscous(alpha, gamma, beta) or Acoustic(alpha, gamma, Omega) from fsilib.fluids")
+    alpha = getattr(fluid, "alpha", None)
+    if alpha is not None and alpha > MAX_ALPHA:
+        raise ValueError(f"alpha = {alpha!r} is out of range: alpha must be > 1 and <= {MAX_ALPHA:g} "
+                         "(confinement ratio R2/R1; beyond, use the unconfined limit alpha = 1e6)")
+    pot = _potential_of(fluid)
+    if pot is not None and N is not None:
+        Q0 = pot.tail_start(N, digits)
+        limit = MAX_DIRECT_FLUID_MODES["double" if digits is None else "mpmath"]
+        if Q0 > limit:
+            raise ValueError(
+                f"alpha = {pot.alpha!r}, gamma = {pot.gamma!r} need Q0 = {Q0} directly summed vertical fluid modes "
+                f"(limit {limit} at digits = {digits}): alpha - 1 = {pot.alpha - 1:.3g} and gamma too small "
+                "(Q0 ~ (D+1) ln10 / (2 pi gamma (alpha - 1)))")
+    return fluid
