@@ -75,6 +75,9 @@ def _cmd_solve(args):
     from .responses import solve_shock
 
     fluid = _fluid(args)
+    if args.history and not fluid.instantaneous:
+        raise UsageError(f"--history is available for --fluid vacuo and potential only (exact modal solution), "
+                         f"not {args.fluid}")
     res = solve_shock(fluid, args.W, args.M, N=args.modes, t_max=args.t_max, digits=args.digits, Q=args.fluid_modes)
     d = args.digits
     out = {
@@ -155,6 +158,9 @@ def _cmd_sweep(args):
 
     if args.points < 1:
         raise UsageError(f"--points = {args.points} is out of range: --points must be >= 1")
+    for opt, value in (("--digits", args.digits), ("--fluid-modes", args.fluid_modes)):
+        if value is not None:
+            raise UsageError(f"{opt} = {value} is not supported by sweep (double precision, automatic Q): omit it")
     if args.param == "W" and args.W is not None:
         raise UsageError("--W is the swept parameter: give --from/--to instead of --W")
     if args.param != "W" and args.W is None:
@@ -239,16 +245,27 @@ def build_parser():
 
 
 def main(argv=None) -> int:
-    try:
-        args = build_parser().parse_args(argv)
-        args.run(args)
-        return 0
-    except UsageError as exc:
-        print(str(exc).splitlines()[0], file=sys.stderr)
-        return 2
-    except ValueError as exc:  # validation errors name the parameter and its range
-        print(f"python -m fsilib: {str(exc).splitlines()[0]}", file=sys.stderr)
-        return 2
+    import warnings
+
+    # warnings (ValidityWarning, ...) are printed as one line each after a successful run; on a bad
+    # argument only the error line is printed (exit 2, one line, no traceback)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            args = build_parser().parse_args(argv)
+            args.run(args)
+        except UsageError as exc:
+            print(str(exc).splitlines()[0], file=sys.stderr)
+            return 2
+        except ValueError as exc:  # validation errors name the parameter and its range
+            print(f"python -m fsilib: {str(exc).splitlines()[0]}", file=sys.stderr)
+            return 2
+        except OSError as exc:  # an output path that cannot be written
+            print(f"python -m fsilib: cannot write {exc.filename!r}: {exc.strerror or exc}", file=sys.stderr)
+            return 2
+    for w in caught:
+        print(f"python -m fsilib: {w.category.__name__}: {str(w.message).splitlines()[0]}", file=sys.stderr)
+    return 0
 
 
 if __name__ == "__main__":

@@ -129,7 +129,7 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
     check_fluid(fluid, N, digits)
     if Q is not None:
         Q = check_int("Q", Q, lo=1, what="number of vertical fluid modes q = 0..Q-1")
-    n_est = _samples(max(float(W) * float(beam.eigenvalue(N)) ** 2, 1.0), t_max)
+    n_est = 24 * max(float(W) * float(beam.eigenvalue(N)) ** 2, 1.0) * float(t_max) / (2 * math.pi)  # as _samples, in float
     if n_est > MAX_SAMPLES:
         raise ValueError(f"W = {W!r}, N = {N}, t_max = {float(t_max):.6g}: resolving the highest mode "
                          f"(omega_N = W lambda_N^2 = {float(W) * float(beam.eigenvalue(N)) ** 2:.4g}) over the window "

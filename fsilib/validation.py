@@ -89,7 +89,7 @@ def check_array(name, values, lo=None, hi=None, lo_open=False, hi_open=False, wh
     if hi is not None:
         bad |= arr >= hi if hi_open else arr > hi
     if np.any(bad):
-        first = arr[bad].flat[0]
+        first = float(arr[bad].flat[0])
         raise ValueError(f"{name} = {first!r} is out of range: every {name} must be {rng}{suffix}")
     return arr
 
@@ -139,11 +139,14 @@ def check_fluid(fluid, N=None, digits=None):
                          "(confinement ratio R2/R1; beyond, use the unconfined limit alpha = 1e6)")
     pot = _potential_of(fluid)
     if pot is not None and N is not None:
-        Q0 = pot.tail_start(N, digits)
+        try:
+            Q0 = pot.tail_start(N, digits)
+        except (OverflowError, ZeroDivisionError):  # gamma (alpha - 1) so small that Q0 is not even a float
+            Q0 = math.inf
         limit = MAX_DIRECT_FLUID_MODES["double" if digits is None else "mpmath"]
         if Q0 > limit:
             raise ValueError(
-                f"alpha = {pot.alpha!r}, gamma = {pot.gamma!r} need Q0 = {Q0} directly summed vertical fluid modes "
+                f"alpha = {pot.alpha!r}, gamma = {pot.gamma!r} need Q0 = {float(Q0):.3g} directly summed vertical fluid modes "
                 f"(limit {limit} at digits = {digits}): alpha - 1 = {pot.alpha - 1:.3g} and gamma too small "
                 "(Q0 ~ (D+1) ln10 / (2 pi gamma (alpha - 1)))")
     return fluid
