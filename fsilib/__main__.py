@@ -156,8 +156,8 @@ def _cmd_sweep(args):
 
     from .sweeps import sweep
 
-    if args.points < 1:
-        raise UsageError(f"--points = {args.points} is out of range: --points must be >= 1")
+    if not 1 <= args.points <= 10**5:
+        raise UsageError(f"--points = {args.points} is out of range: --points must be between 1 and 100000")
     for opt, value in (("--digits", args.digits), ("--fluid-modes", args.fluid_modes)):
         if value is not None:
             raise UsageError(f"{opt} = {value} is not supported by sweep (double precision, automatic Q): omit it")

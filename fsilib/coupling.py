@@ -23,7 +23,7 @@ import mpmath
 import numpy as np
 
 from . import beam
-from .validation import check_digits, check_int, check_real
+from .validation import check_modes, check_digits, check_int, check_real
 
 __all__ = ["ModalSystem"]
 
@@ -50,7 +50,7 @@ class ModalSystem:
     digits: int | None = None
 
     def __post_init__(self):
-        check_int("N", self.N, lo=1, what="number of beam modes")
+        check_modes(self.N)
         check_real("W", self.W, lo=0, lo_open=True, what="dimensionless frequency")
         check_real("M", self.M, lo=0, what="density ratio")
         if self.digits is not None:

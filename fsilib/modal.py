@@ -24,7 +24,7 @@ import numpy as np
 import scipy.linalg
 
 from . import beam
-from .validation import check_digits, check_int, check_real
+from .validation import check_modes, check_digits, check_int, check_real
 
 __all__ = ["ModalSolution", "instantaneous_kernels"]
 
@@ -102,7 +102,7 @@ class ModalSolution:
                 f"fluid = {self.fluid!r} has memory (Ĉ depends on s): the exact modal solution applies "
                 "only to InVacuo and Potential; use a Laplace inversion method ('dehoog' or 'talbot')"
             )
-        check_int("N", self.N, lo=1, what="number of beam modes")
+        check_modes(self.N)
         check_real("W", self.W, lo=0, lo_open=True, what="dimensionless frequency")
         check_real("M", self.M, lo=0, what="density ratio")
         if self.digits is not None:

@@ -21,7 +21,7 @@ import sys
 
 import numpy as np
 
-from .validation import check_array, check_choice, check_int, check_real
+from .validation import check_modes, check_array, check_choice, check_int, check_real
 
 #: the fluid models by their CLI names, and which swept parameter each one has (besides W)
 FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
@@ -30,6 +30,8 @@ _FLUID_PARAMETERS = {"vacuo": (), "potential": (), "viscous": ("beta",), "acoust
 __all__ = ["sweep", "stokes_number", "compressibility_number", "QUANTITIES"]
 
 QUANTITIES = ("max_tip_acceleration_ratio", "max_tip_displacement")
+#: largest number of points of one sweep
+MAX_POINTS = 10**5
 
 
 def stokes_number(omega_i, R1, nu):
@@ -106,7 +108,10 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     if quantity not in QUANTITIES:
         raise ValueError(f"quantity = {quantity!r} is unknown: quantity must be one of {', '.join(QUANTITIES)}")
     values = check_array(param, values, lo=0, lo_open=True)
-    N = check_int("N", N, lo=1, what="number of beam modes")
+    if values.ndim != 1 or not 1 <= values.size <= MAX_POINTS:
+        raise ValueError(f"{param} has {values.size} values (shape {values.shape}): a sweep takes a 1-d array of "
+                         f"1 to {MAX_POINTS} values")
+    N = check_modes(N)
     M = check_real("M", M, lo=0, what="density ratio")
     if param != "W":
         W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")

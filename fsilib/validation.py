@@ -14,10 +14,17 @@ import mpmath
 import numpy as np
 
 __all__ = ["check_real", "check_int", "check_digits", "check_array", "check_times", "check_choice",
-           "check_fluid", "MIN_DIGITS", "MAX_ALPHA", "MAX_DIRECT_FLUID_MODES"]
+           "check_fluid", "check_modes", "MIN_DIGITS", "MAX_DIGITS", "MAX_MODES", "MAX_ALPHA",
+           "MAX_DIRECT_FLUID_MODES"]
 
 #: smallest working precision accepted for high-precision evaluation (double precision is 15-16)
 MIN_DIGITS = 15
+#: largest working precision accepted (the library's own uses stay below ~120 digits, inversion
+#: methods included; beyond, a single solve would take hours)
+MAX_DIGITS = 1000
+#: largest number of beam modes N (and mode index m, n) accepted: the paper uses 3-9, the
+#: convergence study of fsilib.convergence 24; the cost grows like N^3 and the time sampling like N^2
+MAX_MODES = 200
 #: largest confinement ratio alpha = R2/R1 accepted by the solvers: measured, the added-mass matrix
 #: of the potential model is finite up to alpha = 1e7 and NaN from 1e8 (alpha^2 terms in double
 #: precision); alpha = 1e6 is indistinguishable from the unconfined limit to 1e-13 (fsilib 0.1.0)
@@ -73,7 +80,12 @@ def check_int(name, value, lo=None, hi=None, what=""):
 
 def check_digits(digits):
     """Working precision in decimal digits for mpmath evaluation: an integer >= MIN_DIGITS."""
-    return check_int("digits", digits, lo=MIN_DIGITS, what="decimal digits of working precision")
+    return check_int("digits", digits, lo=MIN_DIGITS, hi=MAX_DIGITS, what="decimal digits of working precision")
+
+
+def check_modes(N, name="N", what="number of beam modes"):
+    """A number of beam modes (or a mode index): an integer in [1, MAX_MODES]."""
+    return check_int(name, N, lo=1, hi=MAX_MODES, what=what)
 
 
 def check_array(name, values, lo=None, hi=None, lo_open=False, hi_open=False, what=""):
