@@ -128,7 +128,7 @@ def check_choice(name, value, choices):
 def _potential_of(fluid):
     """The Potential model underneath a fluid model (itself, Viscous.potential, Acoustic._potential)."""
     for obj in (fluid, getattr(fluid, "potential", None), getattr(fluid, "_potential", None)):
-        if obj is not None and hasattr(obj, "tail_start"):
+        if obj is not None and getattr(obj, "name", "") == "potential" and hasattr(obj, "tail_start"):
             return obj
     return None
 
