@@ -129,7 +129,8 @@ import numpy as np
 
 from fsilib.validation import check_array, check_digits, check_int, check_real
 
-__all__ = ["Inversion", "invert", "invert_delayed", "METHODS", "SINGULARITIES"]
+__all__ = ["Inversion", "invert", "invert_delayed", "prepare", "prepare_delayed", "PreparedInversion",
+           "PreparedDelayed", "METHODS", "SINGULARITIES"]
 
 METHODS = ("dehoog", "fourier", "talbot")
 #: what the caller declares about the singularities of F (Talbot needs it; informative otherwise)
@@ -179,6 +180,8 @@ IVT_S0 = 1e3
 #: with −Δ² log|a_k| ≤ 0.025 (max over τ/T). Threshold in between (a heuristic: documented as such).
 RESONANCE_CURVATURE = 0.035
 IVT_NODES = 6
+#: a prepared inversion without a grid hint draws the bands t_top = t_max/ratio^j, j ≤ DEFAULT_BANDS, at once
+DEFAULT_BANDS = 16
 #: Talbot: contour parameter r >= TALBOT_POLE_FACTOR * poles_bound (crossing of the imaginary axis
 #: at r π/2 = 1.57 ω_max·TALBOT_POLE_FACTOR). Measured at 30 digits, sin(ωt)/ω, ωt = 50 ... 100:
 #: factor 0.5 (poles outside): 1e-2 errors *with tiny error estimates*; 2/π (poles on the contour):
@@ -258,21 +261,17 @@ def invert(F, t, method="dehoog", digits=None, **settings):
         raise ValueError(f"method = {method!r} is not known: method must be one of {METHODS}")
     if digits is not None:
         digits = check_digits(digits)
-    if isinstance(t, np.ndarray) and t.dtype == object:
-        t_float = check_array("t", np.array([float(x) for x in t.ravel()]), lo=0, what="times")
-        t_exact = list(t.ravel())
-    else:
-        t_float = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)).ravel(), lo=0, what="times")
-        t_exact = None
-    if t_float.size == 0:
-        raise ValueError("t is empty: t must hold at least one time >= 0")
+    t_float, t_exact = _parse_times(t, digits)
     common = _common_settings(method, settings)
     if method == "talbot":
         return _talbot(F, t_float, t_exact, digits, common, settings)
     if method == "fourier" and digits is not None:
         raise ValueError(f"digits = {digits!r} is not supported by method 'fourier' (double precision "
                          "only): use method='dehoog' with digits for high precision")
-    return _fourier_type(F, t_float, t_exact, method, digits, common, settings)
+    t_max = settings.get("t_max", float(t_float.max()) if t_float.max() > 0 else 1.0)
+    rest = {k: v for k, v in settings.items() if k != "t_max"}
+    prep = PreparedInversion(F, method, digits, common, rest, t_max, grid=t_float)
+    return prep(t if t_exact is not None else t_float)
 
 
 def invert_delayed(pieces, t, method="dehoog", digits=None, **settings):
@@ -291,48 +290,12 @@ def invert_delayed(pieces, t, method="dehoog", digits=None, **settings):
     """
     t = np.asarray(t)
     tf = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)).ravel(), lo=0, what="times")
-    if not pieces:
-        raise ValueError("pieces = [] is empty: pieces must be a list of (delay, F) pairs")
-    values = None
-    err = None
-    info = []
-    for k, piece in enumerate(pieces):
-        try:
-            tau, Fk = piece
-        except (TypeError, ValueError):
-            raise ValueError(f"pieces[{k}] = {piece!r} is not a (delay, F) pair") from None
-        tau = check_real(f"pieces[{k}] delay", tau, lo=0, what="delay τ_k ≥ 0")
-        mask = tf >= float(tau)
-        if not mask.any():
-            info.append({"delay": tau, "points": 0})
-            continue
-        if digits is None:
-            tk = tf[mask] - float(tau)
-        else:
-            with mpmath.workdps(digits + 10):
-                src = t.ravel() if t.dtype == object else tf
-                tk = np.array([mpmath.mpf(x) - mpmath.mpf(tau) for x, m in zip(src, mask) if m], dtype=object)
-                tk = np.array([max(x, mpmath.mpf(0)) for x in tk], dtype=object)
-        kw = dict(settings)
-        if method != "talbot" and float(tf.max()) > float(tau):
-            kw.setdefault("t_max", float(tf.max()) - float(tau))
-        res = invert(Fk, tk, method=method, digits=digits, **kw)
-        if values is None:
-            shape = (tf.size,) + res.values.shape[1:]
-            values = np.zeros(shape, dtype=float if digits is None else object)
-            if digits is not None:
-                values[...] = mpmath.mpf(0)
-            err = np.zeros(shape)
-        if digits is None:
-            values[mask] = values[mask] + res.values
-        else:
-            with mpmath.workdps(digits + 10):  # object-array sums round to the current precision
-                values[mask] = values[mask] + res.values
-        err[mask] += res.error_estimate
-        info.append({"delay": tau, "points": int(mask.sum()), "settings": res.settings})
-    if values is None:
-        raise ValueError("t: no time of the grid lies after any delay of pieces")
-    return Inversion(values, err, method, {"method": method, "digits": digits, "pieces": info})
+    rest = dict(settings)
+    piece_t_max = None if method == "talbot" else rest.pop("t_max", None)
+    if method not in METHODS:
+        raise ValueError(f"method = {method!r} is not known: method must be one of {METHODS}")
+    prep = PreparedDelayed(pieces, float(tf.max()), method, digits, t, piece_t_max, None, rest)
+    return prep(t)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -398,24 +361,18 @@ def _qd(a):
 def _cf(d, z, sqrt):
     """Value at z (array (nt,)) of d_0/(1 + d_1 z/(1 + ... d_{2M−1} z/(1 + R_{2M}(z)))), shape (nt, P).
 
-    Recurrences A_n = A_{n−1} + d_n z A_{n−2} (same for B), renormalised by B_n at every step; the
-    last step uses the published remainder R_{2M} (de Hoog et al. 1982, Eq. 12).
+    Evaluated backwards, u ← d_k z/(1 + u) from u = R_{2M}(z), the published improved remainder
+    (de Hoog et al. 1982, Eq. 12): three array operations per level instead of the ~ten of the
+    forward recurrences A_n = A_{n−1} + d_n z A_{n−2} (the same value; backward evaluation of a
+    continued fraction is the numerically stable order).
     """
     n = d.shape[0]
     zz = z[:, None]
-    one = np.ones((len(z), d.shape[1]), dtype=d.dtype) if d.dtype != object else \
-        np.full((len(z), d.shape[1]), mpmath.mpc(1), dtype=object)
-    Am2 = one * 0
-    Am1 = one * d[0][None, :]
-    Bm2 = one.copy()
-    Bm1 = one.copy()
-    for k in range(1, n - 1):
-        A = Am1 + d[k][None, :] * zz * Am2
-        B = Bm1 + d[k][None, :] * zz * Bm2
-        Am2, Am1, Bm2, Bm1 = Am1 / B, A / B, Bm1 / B, one
     h = (1 + (d[n - 2][None, :] - d[n - 1][None, :]) * zz) / 2
-    R = -h * (1 - sqrt(1 + d[n - 1][None, :] * zz / (h * h)))
-    return (Am1 + R * Am2) / (Bm1 + R * Bm2)
+    u = -h * (1 - sqrt(1 + d[n - 1][None, :] * zz / (h * h)))
+    for k in range(n - 2, 0, -1):
+        u = (d[k][None, :] * zz) / (1 + u)
+    return d[0][None, :] / (1 + u)
 
 
 def _wynn(S):
@@ -446,23 +403,6 @@ def _wynn(S):
 # ---------------------------------------------------------------------------------------------
 # Fourier-series methods ("dehoog", "fourier")
 # ---------------------------------------------------------------------------------------------
-def _bands(t, t_max, ratio):
-    """Group the positive t into bands (t_top/ratio, t_top], t_top = t_max / ratio^j.
-
-    Returns ([(t_top, indices), ...], indices of t == 0)."""
-    remaining = t > 0
-    bands = []
-    top = t_max
-    while remaining.any():
-        lo = top / ratio
-        sel = np.nonzero(remaining & (t > lo))[0]
-        if sel.size:
-            bands.append((top, sel))
-            remaining[sel] = False
-        top = lo
-    return bands, np.nonzero(t == 0)[0]
-
-
 def _uniform(tb):
     """(t0, dt) if the sorted band tb is a uniform grid (relative tolerance 1e-9), else None."""
     if tb.size < 8:
@@ -535,28 +475,8 @@ def _envelope(est, tb, width):
     return env
 
 
-def _accelerate_double(ak, x, K0, method, n_acc, head):
-    """Σ_k a_k z^k, z = e^{iπx}: head (K0 terms, given) + accelerated tail (n_acc terms)."""
-    if method == "dehoog":
-        z = _phase(np.array([1.0]), x)[0]
-        zK = _phase(np.array([float(K0)]), x)[0][:, None]
-        with np.errstate(all="ignore"):
-            tail = _cf(_qd(ak[K0:K0 + n_acc]), z, np.sqrt)
-        return head + zK * tail
-    kk = np.arange(K0, K0 + n_acc)
-    terms = _phase(kk, x)[:, :, None] * ak[K0:K0 + n_acc][:, None, :]
-    S = head[None] + np.concatenate([np.zeros((1,) + terms.shape[1:], complex), np.cumsum(terms, axis=0)[:-1]])
-    with np.errstate(all="ignore"):
-        return _wynn(S)[0]
-
-
-def _accelerate_mp(ak, z, zK, K0, n_acc, head, qd_digits):
-    with mpmath.workdps(qd_digits):
-        tail = _cf(_qd(ak[K0:K0 + n_acc]), z, np.vectorize(mpmath.sqrt, otypes=[object]))
-    return head + zK * tail
-
-
-def _fourier_type(F, t, t_exact, method, digits, common, settings):
+def _fourier_config(method, digits, common, settings, t_max):
+    """Settings of the Fourier-series methods after defaults were filled in (validated)."""
     mp = digits is not None
     wmax = common["max_frequency"]
     if common["singularities"] == "imaginary-axis" and wmax == 0:
@@ -564,120 +484,297 @@ def _fourier_type(F, t, t_exact, method, digits, common, settings):
                          "needs max_frequency = the highest |Im s| of the poles to derive its number of "
                          "terms (without it the series misses the resonance and its error estimate "
                          "cannot see that)")
-    sigma = float(check_real("sigma", settings.get("sigma", 0.0), what="abscissa of convergence of F"))
-    t_max = float(check_real("t_max", settings.get("t_max", float(t.max()) if t.max() > 0 else 1.0),
-                             lo=0, lo_open=True, what="end of the time window"))
-    if t.max() > t_max * (1 + 1e-12):
-        raise ValueError(f"t_max = {t_max!r} is out of range: t_max must be >= max(t) = {t.max()!r}")
-    scale = float(check_real("scale", settings.get("scale", SCALE), lo=1, what="T = scale * t_top"))
-    ratio = float(check_real("band_ratio", settings.get("band_ratio", BAND_RATIO), lo=1, lo_open=True,
-                             what="ratio of the ends of one band of t"))
+    c = {"method": method, "digits": digits, "mp": mp, "wmax": wmax}
+    c["sigma"] = float(check_real("sigma", settings.get("sigma", 0.0), what="abscissa of convergence of F"))
+    c["t_max"] = float(check_real("t_max", t_max, lo=0, lo_open=True, what="end of the time window"))
+    c["scale"] = float(check_real("scale", settings.get("scale", SCALE), lo=1, what="T = scale * t_top"))
+    c["ratio"] = float(check_real("band_ratio", settings.get("band_ratio", BAND_RATIO), lo=1, lo_open=True,
+                                  what="ratio of the ends of one band of t"))
     estimate = settings.get("estimate", "midpoint")
     if estimate not in ("midpoint", "order"):
         raise ValueError(f"estimate = {estimate!r} is not known: estimate must be 'midpoint' (second "
                          "series on the frequencies (k+1/2)pi/T, twice the samples) or 'order' (same samples)")
+    c["estimate"] = estimate
     # target accuracy and working precision -------------------------------------------------
     if mp:
         default_tol = mpmath.mpf(10) ** (-(digits + 2))
         tol = check_real("tol", settings.get("tol", default_tol), lo=0, hi=1, lo_open=True, hi_open=True,
                          what="aliasing target e^{-2aT}")
         # rounding amplification e^{a t_top} = tol^(-1/(2 scale)): carried by extra working digits
-        amp_digits = -float(mpmath.log10(tol)) / (2 * scale)
-        work = digits + int(math.ceil(amp_digits)) + 5
-        qd_digits = work + QD_GUARD_DIGITS
-        eps_s = 10.0 ** (-work)
+        amp_digits = -float(mpmath.log10(tol)) / (2 * c["scale"])
+        c["work"] = digits + int(math.ceil(amp_digits)) + 5
+        c["qd_digits"] = c["work"] + QD_GUARD_DIGITS
+        c["eps_s"] = 10.0 ** (-c["work"])
         M_default = max(M_DOUBLE, int(math.ceil(M_PER_DIGIT * digits)))
     else:
-        default_tol = _EPS_DOUBLE ** (2 * scale / (2 * scale + 1))
+        default_tol = _EPS_DOUBLE ** (2 * c["scale"] / (2 * c["scale"] + 1))
         tol = float(check_real("tol", settings.get("tol", default_tol), lo=0, hi=1, lo_open=True,
                                hi_open=True, what="aliasing target e^{-2aT}"))
-        work = qd_digits = None
-        eps_s = _EPS_DOUBLE
+        c["work"] = c["qd_digits"] = None
+        c["eps_s"] = _EPS_DOUBLE
         M_default = M_DOUBLE
-    margin = check_int("head_margin", settings.get("head_margin", HEAD_MARGIN), lo=0,
-                       what="terms summed directly beyond the resonance index")
+    c["tol"] = tol
+    c["margin"] = check_int("head_margin", settings.get("head_margin", HEAD_MARGIN), lo=0,
+                            what="terms summed directly beyond the resonance index")
     if method == "dehoog":
-        M = check_int("M", settings.get("M", M_default), lo=3, what="QD order: 2M+1 accelerated terms")
-        n_acc, n_low = 2 * M + 1, 2 * M - 3
+        c["M"] = check_int("M", settings.get("M", M_default), lo=3, what="QD order: 2M+1 accelerated terms")
+        c["n_acc"], c["n_low"] = 2 * c["M"] + 1, 2 * c["M"] - 3
     else:
-        p = check_int("p", settings.get("p", P_DOUBLE), lo=2, what="Wynn epsilon order: 2p+1 partial sums")
-        n_acc, n_low = 2 * p + 1, 2 * p - 1
-    ln_tol = float(mpmath.log(tol))
-    shifts = (0.0, 0.5) if estimate == "midpoint" else (0.0,)
+        c["p"] = check_int("p", settings.get("p", P_DOUBLE), lo=2, what="Wynn epsilon order: 2p+1 partial sums")
+        c["n_acc"], c["n_low"] = 2 * c["p"] + 1, 2 * c["p"] - 1
+    c["ln_tol"] = float(mpmath.log(tol))
+    c["shifts"] = (0.0, 0.5) if estimate == "midpoint" else (0.0,)
+    used = {"max_frequency": wmax, "singularities": common["singularities"], "delay": common["delay"],
+            "sigma": c["sigma"], "t_max": c["t_max"], "scale": c["scale"], "band_ratio": c["ratio"],
+            "tol": float(tol), "head_margin": c["margin"], "estimate": estimate}
+    if method == "dehoog":
+        used["M"] = c["M"]
+    else:
+        used["p"] = c["p"]
+    used.update({"method": method, "digits": digits, "working_digits": c["work"], "qd_digits": c["qd_digits"]})
+    c["used"] = used
+    return c
 
-    bands, zero_idx = _bands(t, t_max, ratio)
-    plan = []
-    for top, sel in bands:
-        T = scale * top
-        uni = None if mp else _uniform(t[sel])
+
+def _parse_times(t, digits):
+    """(float times (n,), exact times or None): t as given to invert / a prepared inversion."""
+    if isinstance(t, np.ndarray) and t.dtype == object:
+        t_float = check_array("t", np.array([float(x) for x in t.ravel()]), lo=0, what="times")
+        t_exact = list(t.ravel())
+    else:
+        t_float = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)).ravel(), lo=0, what="times")
+        t_exact = None
+    if t_float.size == 0:
+        raise ValueError("t is empty: t must hold at least one time >= 0")
+    return t_float, t_exact
+
+
+class PreparedInversion:
+    r"""A Fourier-series inversion ("dehoog", "fourier") prepared for one window [0, t_max].
+
+    Made by :func:`prepare`. The samples F(s_k) of every band of the window are drawn once (one call
+    of F; a band of t below the pre-drawn ones is drawn when first asked for), and so are the
+    t-independent parts of the method: per band the halved series a_k, the quotient-difference
+    coefficients d_0..d_2M of the accelerated tail (for both orders and both series of the error
+    estimate) and the tail-resonance check. Calling the object evaluates, for any t in [0, t_max],
+    only what depends on t: the head Σ_{k<K₀} a_k z^k (FFT on a uniform band whose step divides
+    2T, direct sum otherwise), the continued fraction at z = e^{iπt/T} and the prefactor e^{at}/T
+    (paper Eq. 40; the method of :func:`invert`, whose results it reproduces).
+
+    Derivatives: ``derivative=m`` evaluates L⁻¹[s^m F(s)](t) from the *same* samples (the series
+    s_k^m a_k; its own QD table, computed once per band). For t > 0 this is f^{(m)}(t) when
+    f(0+) = … = f^{(m−1)}(0+) = 0 (a system starting from rest), and in general f^{(m)}(t) for t > 0
+    (the Dirac terms f^{(j)}(0+) δ^{(m−1−j)}(t) vanish there; their constant or polynomially
+    growing contribution to s^m F is rational in z and the continued fraction represents it).
+    At t = 0 the initial-value theorem gives lim s^{m+1} F(s).
+    """
+
+    def __init__(self, F, method, digits, common, settings, t_max, grid=None, t_min=None):
+        self.F, self.method, self.digits = F, method, digits
+        self._c = _fourier_config(method, digits, common, settings, t_max)
+        self.t_max = self._c["t_max"]
+        self._tops = [self.t_max]
+        self._bands = {}
+        self._ivt = None
+        self.n_samples = 0
+        self.n_calls = 0
+        uni = {}
+        if grid is not None:
+            g, _ = _parse_times(grid, digits)
+            self._check_window(g)
+            js = self._band_index(g)
+            need = sorted(set(js[g > 0].tolist()))
+            if not self._c["mp"]:
+                for j in need:
+                    uni[j] = _uniform(g[js == j])
+            ivt = bool(np.any(g == 0))
+        else:
+            if t_min is None:
+                t_min = self.t_max / self._c["ratio"] ** DEFAULT_BANDS
+            t_min = float(check_real("t_min", t_min, lo=0, lo_open=True, hi=self.t_max,
+                                     what="smallest t whose band is drawn at once"))
+            need = list(range(int(self._band_index(np.array([t_min]))[0]) + 1))
+            ivt = True
+        self._draw(need, uni, ivt)
+
+    # -- bands --------------------------------------------------------------------------------
+    def _check_window(self, t):
+        if t.max() > self.t_max * (1 + 1e-12):
+            raise ValueError(f"t_max = {self.t_max!r} is out of range: t_max must be >= max(t) = {t.max()!r}")
+
+    def _band_index(self, t):
+        """Band j of each t: t in (t_top_j / ratio, t_top_j], t_top_j = t_max / ratio^j (−1 for t = 0)."""
+        pos = t[t > 0]
+        low = pos.min() if pos.size else self.t_max
+        while self._tops[-1] >= low:
+            self._tops.append(self._tops[-1] / self._c["ratio"])
+        lows = np.array(self._tops[1:])
+        j = np.sum(lows[None, :] >= t[:, None], axis=1)
+        return np.where(t > 0, j, -1)
+
+    def _new_band(self, j, uni):
+        c = self._c
+        top = self._tops[j]
+        T = c["scale"] * top
         if uni is not None:  # FFT grid: 2T = L dt exactly
             T = math.ceil(2 * T / uni[1] - 1e-9) * uni[1] / 2
-        plan.append({"t_top": float(top), "T": float(T), "_sel": sel, "_uni": uni})
-    for b in plan:
-        b["a"] = float(sigma - ln_tol / (2 * b["T"]))
+        b = {"t_top": float(top), "T": float(T)}
+        b["a"] = float(c["sigma"] - c["ln_tol"] / (2 * b["T"]))
         # "fourier" always sums the first head_margin terms directly (ε on S_10..S_50 of e^{-t}:
         # 3e-13 instead of 1.4e-11 from S_0..S_40); "dehoog" with max_frequency = 0 is the
         # published algorithm (K0 = 0)
-        b["K0"] = int(math.ceil(wmax * b["T"] / math.pi)) + margin if (wmax > 0 or method == "fourier") else 0
-        b["n_terms"] = b["K0"] + n_acc
-        b["uniform"] = b["_uni"] is not None
-    # all samples, every band and both series, in one call of F --------------------------------
-    if mp:
-        with mpmath.workdps(work):
-            s_all = []
-            for b in plan:
-                T = mpmath.mpf(b["T"])
-                b["_T_mp"] = T
-                b["_a_mp"] = a = mpmath.mpf(sigma) - mpmath.log(tol) / (2 * T)
-                for sh in shifts:
-                    s_all.extend(mpmath.mpc(a, (k + sh) * mpmath.pi / T) for k in range(b["n_terms"]))
-            if zero_idx.size:
-                s_ivt = _ivt_nodes(wmax, sigma, digits)
-                s_all.extend(s_ivt)
-            s_all = np.array(s_all, dtype=object)
-            Fs = _call_F(F, s_all, method)
-    else:
-        parts = [b["a"] + 1j * (np.pi / b["T"]) * (np.arange(b["n_terms"]) + sh) for b in plan for sh in shifts]
-        if zero_idx.size:
-            s_ivt = _ivt_nodes(wmax, sigma, None)
-            parts.append(s_ivt.astype(complex))
-        s_all = np.concatenate(parts)
-        Fs = np.asarray(_call_F(F, s_all, method), dtype=complex)
-    out_shape = Fs.shape[1:]
-    P = int(np.prod(out_shape)) if out_shape else 1
-    Fs = Fs.reshape(len(s_all), P)
-    values = np.zeros((t.size, P), dtype=object if mp else float)
-    if mp:
-        values[...] = mpmath.mpf(0)
-    err = np.zeros((t.size, P))
-    pos = 0
-    for b in plan:
+        wmax = c["wmax"]
+        b["K0"] = int(math.ceil(wmax * b["T"] / math.pi)) + c["margin"] if (wmax > 0 or c["method"] == "fourier") else 0
+        b["n_terms"] = b["K0"] + c["n_acc"]
+        b["uniform"] = uni is not None
+        return b
+
+    def _draw(self, js, uni, ivt):
+        """Draw the samples of bands js (and of the initial-value nodes) in one call of F."""
+        c = self._c
+        js = [j for j in js if j not in self._bands]
+        ivt = ivt and self._ivt is None
+        if not js and not ivt:
+            return
+        new = [(j, self._new_band(j, uni.get(j))) for j in js]
+        if c["mp"]:
+            with mpmath.workdps(c["work"]):
+                s_all = []
+                for _, b in new:
+                    T = mpmath.mpf(b["T"])
+                    b["_T_mp"] = T
+                    b["_a_mp"] = a = mpmath.mpf(c["sigma"]) - mpmath.log(c["tol"]) / (2 * T)
+                    b["_s"] = []
+                    for sh in c["shifts"]:
+                        sk = np.array([mpmath.mpc(a, (k + sh) * mpmath.pi / T) for k in range(b["n_terms"])], dtype=object)
+                        b["_s"].append(sk)
+                        s_all.extend(sk)
+                if ivt:
+                    s_ivt = _ivt_nodes(c["wmax"], c["sigma"], self.digits)
+                    s_all.extend(s_ivt)
+                s_all = np.array(s_all, dtype=object)
+                Fs = _call_F(self.F, s_all, self.method)
+        else:
+            parts = []
+            for _, b in new:
+                b["_s"] = [b["a"] + 1j * (np.pi / b["T"]) * (np.arange(b["n_terms"]) + sh) for sh in c["shifts"]]
+                parts.extend(b["_s"])
+            if ivt:
+                s_ivt = _ivt_nodes(c["wmax"], c["sigma"], None)
+                parts.append(s_ivt.astype(complex))
+            s_all = np.concatenate(parts)
+            Fs = np.asarray(_call_F(self.F, s_all, self.method), dtype=complex)
+        self.n_calls += 1
+        self.n_samples += int(len(s_all))
+        out_shape = Fs.shape[1:]
+        if hasattr(self, "out_shape") and out_shape != self.out_shape:
+            raise ValueError(f"F returned shape {Fs.shape} for {len(s_all)} values of s: the shape after the "
+                             f"first axis must stay {self.out_shape}")
+        self.out_shape = out_shape
+        self.P = int(np.prod(out_shape)) if out_shape else 1
+        Fs = Fs.reshape(len(s_all), self.P)
+        pos = 0
+        for j, b in new:
+            b["_raw"] = []
+            for _ in c["shifts"]:
+                b["_raw"].append(Fs[pos:pos + b["n_terms"]])
+                pos += b["n_terms"]
+            b["_series"] = {}
+            self._bands[j] = b
+        if ivt:
+            self._ivt = (s_ivt, Fs[pos:pos + len(s_ivt)])
+
+    def _series(self, b, m):
+        """Per band and derivative order m: the series s_k^m a_k (a_0 halved), QD tables, resonance."""
+        if m in b["_series"]:
+            return b["_series"][m]
+        c = self._c
+        mp = c["mp"]
         series = []
-        for sh in shifts:
-            ak = Fs[pos:pos + b["n_terms"]].copy()
-            pos += b["n_terms"]
-            if sh == 0:
-                with mpmath.workdps(work or 15):  # mpmath rounds to the working precision
+        for sh, raw, sk in zip(c["shifts"], b["_raw"], b["_s"]):
+            if mp:
+                with mpmath.workdps(c["work"]):  # mpmath rounds to the working precision
+                    ak = raw * (sk ** m)[:, None] if m else raw.copy()
+                    if sh == 0:
+                        ak[0] = ak[0] / 2
+            else:
+                ak = raw * (sk ** m)[:, None] if m else raw.copy()
+                if sh == 0:
                     ak[0] = ak[0] / 2
             series.append(ak)
-        groups = [(b["_sel"], b["_uni"])]
-        k_start = max(b["K0"], 2)  # (a_0 is halved)
+        out = {"ak": series}
+        K0, n_acc, n_low = b["K0"], c["n_acc"], c["n_low"]
+        k_start = max(K0, 2)  # (a_0 is halved)
         tail_abs = np.abs(series[0][k_start:].astype(complex))
         with np.errstate(divide="ignore", invalid="ignore"):
             la = np.log(tail_abs)
         d2 = la[2:] - 2 * la[1:-1] + la[:-2]
         peak = (tail_abs[1:-1] > tail_abs[:-2]) & (tail_abs[1:-1] > tail_abs[2:]) & (-d2 > RESONANCE_CURVATURE)
-        b["tail_resonance"] = None
+        out["tail_resonance"] = None
         if peak.any():
             kpk = int(np.nonzero(peak.any(axis=1))[0][0]) + 1 + k_start
-            b["tail_resonance"] = float(kpk * math.pi / b["T"])  # frequency of the first peak
-            b["_tail_bound"] = 2 * float(b["a"]) * tail_abs.max(axis=0)
-        K0 = b["K0"]
-        for sel, uni in groups:
-            if sel.size == 0:
-                continue
+            out["tail_resonance"] = float(kpk * math.pi / b["T"])  # frequency of the first peak
+            out["tail_bound"] = 2 * float(b["a"]) * tail_abs.max(axis=0)
+        out["ssq"] = np.sqrt((np.abs(series[0].astype(complex)) ** 2).sum(0))[None, :]
+        if self.method == "dehoog":
+            # quotient-difference coefficients of the tail: independent of t, computed once
+            qd = {}
+            for i, ak in enumerate(series):
+                orders = (n_acc, n_low) if i == 0 else (n_acc,)
+                for n in orders:
+                    if mp:
+                        with mpmath.workdps(c["qd_digits"]):
+                            qd[i, n] = _qd(ak[K0:K0 + n])
+                    else:
+                        with np.errstate(all="ignore"):
+                            qd[i, n] = _qd(ak[K0:K0 + n])
+            out["qd"] = qd
+        if m == 0:
+            b["tail_resonance"] = out["tail_resonance"]
+        b["_series"][m] = out
+        return out
+
+    def fft_step(self, h):
+        """The largest step dt ≤ h with 2T/dt a power of two for every band of the window.
+
+        A uniform grid t = t₀ + j dt with this step (inside a band) has its head summed by an FFT
+        (bands drawn without a ``grid`` hint have T = scale·t_max/ratio^j exactly; with
+        ``band_ratio = 2`` one power-of-two step serves all of them).
+        """
+        T0 = self._c["scale"] * self.t_max
+        L = 2 ** int(math.ceil(math.log2(2 * T0 / float(h)) - 1e-12))
+        return 2 * T0 / L
+
+    # -- evaluation ---------------------------------------------------------------------------
+    def __call__(self, t, estimate=True, derivative=0):
+        """f(t) (or L⁻¹[s^m F](t) with ``derivative=m``) at the times t: an :class:`Inversion`.
+
+        ``estimate=False`` skips the second series and the second order (about a third of the
+        work): ``error_estimate`` is then NaN.
+        """
+        c = self._c
+        mp = c["mp"]
+        derivative = check_int("derivative", derivative, lo=0, hi=3, what="order m of s^m F")
+        t, t_exact = _parse_times(t, self.digits)
+        self._check_window(t)
+        js = self._band_index(t)
+        missing = sorted(set(js[t > 0].tolist()) - set(self._bands))
+        self._draw(missing, {}, bool(np.any(t == 0)))
+        P = self.P
+        values = np.zeros((t.size, P), dtype=object if mp else float)
+        if mp:
+            values[...] = mpmath.mpf(0)
+        err = np.zeros((t.size, P))
+        work, qd_digits = c["work"], c["qd_digits"]
+        K_used = []
+        for j in sorted(set(js[t > 0].tolist())):
+            b = self._bands[j]
+            ser = self._series(b, derivative)
+            sel = np.nonzero(js == j)[0]
             tb = t[sel]
-            results = []  # (value array (nt, P) of the main setting, list of second settings)
+            K0 = b["K0"]
+            results = []
+            shifts = c["shifts"] if estimate else (0.0,)
             if mp:
                 with mpmath.workdps(work):
                     T, a = b["_T_mp"], b["_a_mp"]
@@ -686,67 +783,270 @@ def _fourier_type(F, t, t_exact, method, digits, common, settings):
                     zK = np.array([mpmath.expjpi(K0 * x / T) for x in tex], dtype=object)[:, None]
                     pref = np.array([mpmath.exp(a * x) / T for x in tex], dtype=object)[:, None]
                     half = np.array([mpmath.expjpi(x / (2 * T)) for x in tex], dtype=object)[:, None]
-                    for sh, ak in zip(shifts, series):
+                    for i, sh in enumerate(shifts):
+                        ak = ser["ak"][i]
                         head = _head_mp(ak[:K0], z)
-                        S = _accelerate_mp(ak, z, zK, K0, n_acc, head, qd_digits)
+                        S = self._tail_mp(ser, i, c["n_acc"], z, zK, head, ak, K0)
                         if sh:
                             S = S * half
                         results.append(pref * S)
-                        if sh == 0:  # second order on the same samples: sees a failing accelerator
-                            results.append(pref * _accelerate_mp(ak, z, zK, K0, n_low, head, qd_digits))
-                    re = np.vectorize(mpmath.re, otypes=[object])
-                    vals = re(results[0])
-                    dif = np.vectorize(lambda u, v: float(abs(mpmath.re(u - v))), otypes=[float])
-                    diff = np.max([dif(results[0], other) for other in results[1:]], axis=0)
+                        if sh == 0 and estimate:  # second order on the same samples
+                            results.append(pref * self._tail_mp(ser, i, c["n_low"], z, zK, head, ak, K0))
+                    vals = np.vectorize(mpmath.re, otypes=[object])(results[0])
+                    if estimate:
+                        dif = np.vectorize(lambda u, v: float(abs(mpmath.re(u - v))), otypes=[float])
+                        diff = np.max([dif(results[0], other) for other in results[1:]], axis=0)
                     pref_f = np.array([[float(x)] for x in pref[:, 0]])
             else:
-                T, a = b["T"], b["a"]
+                T = b["T"]
                 x = tb / T
-                pref_f = (np.exp(a * tb) / T)[:, None]
-                for sh, ak in zip(shifts, series):
+                pref_f = (np.exp(b["a"] * tb) / T)[:, None]
+                uni = _uniform(tb)
+                if uni is not None:
+                    L = 2 * T / uni[1]
+                    if abs(L - round(L)) > 1e-9 * L:
+                        uni = None  # the band's step does not divide 2T: direct sums
+                for i, sh in enumerate(shifts):
+                    ak = ser["ak"][i]
                     head = _head_double(ak[:K0], tb, T, uni)
-                    S = _accelerate_double(ak, x, K0, method, n_acc, head)
+                    S = self._tail_double(ser, i, c["n_acc"], x, head, ak, K0)
                     if sh:
                         S = S * _phase(np.array([sh]), x)[0][:, None]
                     results.append(pref_f * S)
-                    if sh == 0:  # second order on the same samples: sees a failing accelerator
-                        results.append(pref_f * _accelerate_double(ak, x, K0, method, n_low, head))
+                    if sh == 0 and estimate:
+                        results.append(pref_f * self._tail_double(ser, i, c["n_low"], x, head, ak, K0))
                 vals = results[0].real
-                diff = np.max([np.abs(results[0].real - other.real) for other in results[1:]], axis=0)
-            est = ERROR_SAFETY * _envelope(diff, tb, ENVELOPE_WIDTH)
-            if b["tail_resonance"] is not None:
-                # a pole above max_frequency resonates inside the accelerated tail: no accelerator
-                # applies there; its mode R e^{iωt} (|R| = a max|a_k| at the peak) is missed or
-                # garbled, and the bound 2 a max|a_k| is added (per component)
-                est = est + b["_tail_bound"][None, :]
-            if estimate == "order":
-                # bounds for what a second order on the same samples cannot see: rounding of the
-                # sum (eps_s e^{at}/T (Σ|a_k|²)^½ √n) and aliasing (tol max|f|)
-                ssq = np.sqrt((np.abs(series[0].astype(complex)) ** 2).sum(0))[None, :]
-                est = est + eps_s * pref_f * ssq * math.sqrt(b["n_terms"]) \
-                    + float(tol) * np.max(np.abs(vals.astype(float)), axis=0)[None, :]
+                if estimate:
+                    diff = np.max([np.abs(results[0].real - other.real) for other in results[1:]], axis=0)
+            if estimate:
+                est = ERROR_SAFETY * _envelope(diff, tb, ENVELOPE_WIDTH)
+                if ser["tail_resonance"] is not None:
+                    # a pole above max_frequency resonates inside the accelerated tail: no accelerator
+                    # applies there; its mode R e^{iωt} (|R| = a max|a_k| at the peak) is missed or
+                    # garbled, and the bound 2 a max|a_k| is added (per component)
+                    est = est + ser["tail_bound"][None, :]
+                if c["estimate"] == "order":
+                    # bounds for what a second order on the same samples cannot see: rounding of the
+                    # sum (eps_s e^{at}/T (Σ|a_k|²)^½ √n) and aliasing (tol max|f|)
+                    est = est + c["eps_s"] * pref_f * ser["ssq"] * math.sqrt(b["n_terms"]) \
+                        + float(c["tol"]) * np.max(np.abs(vals.astype(float)), axis=0)[None, :]
+            else:
+                est = np.full(vals.shape, np.nan)
             values[sel] = vals
             err[sel] = est
-        b["n_points"] = int(b["_sel"].size)
-    ivt = None
-    if zero_idx.size:
-        v0, e0 = _ivt_value(Fs[pos:pos + len(s_ivt)], s_ivt, digits, work)
-        values[zero_idx] = v0[None, :]
-        err[zero_idx] = e0[None, :]
-        ivt = {"nodes": len(s_ivt), "s_first": float(abs(s_ivt[0])), "s_last": float(abs(s_ivt[-1]))}
-    values = values.reshape((t.size,) + out_shape)
-    err = err.reshape((t.size,) + out_shape)
-    used = {"max_frequency": wmax, "singularities": common["singularities"], "delay": common["delay"],
-            "sigma": sigma, "t_max": t_max, "scale": scale, "band_ratio": ratio, "tol": float(tol),
-            "head_margin": margin, "estimate": estimate}
-    if method == "dehoog":
-        used["M"] = M
-    else:
-        used["p"] = p
-    used.update({"method": method, "digits": digits, "working_digits": work, "qd_digits": qd_digits,
-                 "n_samples": int(len(s_all)), "n_calls": 1, "t0_initial_value": ivt,
-                 "bands": [{k: v for k, v in b.items() if not k.startswith("_")} for b in plan]})
-    return Inversion(values, err, method, used)
+            K_used.append(j)
+        zero_idx = np.nonzero(t == 0)[0]
+        ivt = None
+        if zero_idx.size:
+            s_ivt, Fv = self._ivt
+            if derivative:
+                if mp:
+                    with mpmath.workdps(work):
+                        Fv = Fv * (np.array(s_ivt, dtype=object) ** derivative)[:, None]
+                else:
+                    Fv = Fv * (np.asarray(s_ivt, dtype=float) ** derivative)[:, None]
+            v0, e0 = _ivt_value(Fv, s_ivt, self.digits, work)
+            values[zero_idx] = v0[None, :]
+            err[zero_idx] = e0[None, :] if estimate else np.nan
+            ivt = {"nodes": len(s_ivt), "s_first": float(abs(s_ivt[0])), "s_last": float(abs(s_ivt[-1]))}
+        values = values.reshape((t.size,) + self.out_shape)
+        err = err.reshape((t.size,) + self.out_shape)
+        used = dict(c["used"])
+        bands = []
+        for j in K_used:
+            b = self._bands[j]
+            info = {k: v for k, v in b.items() if not k.startswith("_")}
+            info["n_points"] = int(np.sum(js == j))
+            bands.append(info)
+        used.update({"n_samples": self.n_samples, "n_calls": self.n_calls, "t0_initial_value": ivt,
+                     "bands": bands, "derivative": derivative})
+        return Inversion(values, err, self.method, used)
+
+    def _tail_double(self, ser, i, n, x, head, ak, K0):
+        """head + z^{K0} · (accelerated tail of n terms) at z = e^{iπx}, double precision."""
+        if self.method == "dehoog":
+            z = _phase(np.array([1.0]), x)[0]
+            zK = _phase(np.array([float(K0)]), x)[0][:, None]
+            with np.errstate(all="ignore"):
+                tail = _cf(ser["qd"][i, n], z, np.sqrt)
+            return head + zK * tail
+        kk = np.arange(K0, K0 + n)
+        terms = _phase(kk, x)[:, :, None] * ak[K0:K0 + n][:, None, :]
+        S = head[None] + np.concatenate([np.zeros((1,) + terms.shape[1:], complex), np.cumsum(terms, axis=0)[:-1]])
+        with np.errstate(all="ignore"):
+            return _wynn(S)[0]
+
+    def _tail_mp(self, ser, i, n, z, zK, head, ak, K0):
+        with mpmath.workdps(self._c["qd_digits"]):
+            tail = _cf(ser["qd"][i, n], z, np.vectorize(mpmath.sqrt, otypes=[object]))
+        return head + zK * tail
+
+
+class _PreparedTalbot:
+    """Talbot has one contour per t (optimal r = 2M/(5t)): nothing to share; each call inverts."""
+
+    def __init__(self, F, digits, common, settings):
+        self.F, self.digits, self._common, self._settings = F, digits, common, settings
+        self.method = "talbot"
+        self.n_samples = 0
+        self.n_calls = 0
+
+    def __call__(self, t, estimate=True, derivative=0):
+        derivative = check_int("derivative", derivative, lo=0, hi=3, what="order m of s^m F")
+        t_float, t_exact = _parse_times(t, self.digits)
+        F = self.F
+        if derivative:
+            def F(s, F=self.F, m=derivative):  # evaluated inside the method's workdps
+                out = np.asarray(F(s))
+                return out * (s ** m).reshape((-1,) + (1,) * (out.ndim - 1))
+        res = _talbot(F, t_float, t_exact, self.digits, self._common, self._settings)
+        self.n_samples += res.settings["n_samples"]
+        self.n_calls += 1
+        return res
+
+    def fft_step(self, h):
+        return float(h)
+
+
+def prepare(F, t_max, method="dehoog", digits=None, grid=None, t_min=None, **settings):
+    r"""Prepare the inversion of F on the window 0 ≤ t ≤ t_max: draw the samples once.
+
+    Parameters
+    ----------
+    F : callable
+        Vectorised transform, as for :func:`invert`.
+    t_max : float
+        End of the window (the bands are t_max/ratio^j; ignored by "talbot").
+    method, digits, **settings
+        As for :func:`invert` (``t_max`` is this argument).
+    grid : array_like, optional
+        Times the object will be asked for: only their bands are drawn, and a uniform band of the
+        grid gets its T adjusted so that 2T is a whole number of steps (FFT head), exactly as
+        :func:`invert` does (``invert(F, t)`` is ``prepare(F, max t, grid=t)(t)``).
+    t_min : float, optional
+        Without ``grid``: bands down to the one containing t_min are drawn at once (default
+        t_max / ratio^DEFAULT_BANDS); smaller t draw their band when first asked for (a further
+        call of F).
+
+    Returns
+    -------
+    PreparedInversion
+        Callable ``(t, estimate=True, derivative=0) -> Inversion`` for any t in [0, t_max];
+        ``fft_step(h)`` gives a step for FFT-summed uniform grids; ``n_samples`` and ``n_calls``
+        count the F evaluations.
+    """
+    if method not in METHODS:
+        raise ValueError(f"method = {method!r} is not known: method must be one of {METHODS}")
+    if digits is not None:
+        digits = check_digits(digits)
+    common = _common_settings(method, settings)
+    if method == "talbot":
+        return _PreparedTalbot(F, digits, common, settings)
+    if method == "fourier" and digits is not None:
+        raise ValueError(f"digits = {digits!r} is not supported by method 'fourier' (double precision "
+                         "only): use method='dehoog' with digits for high precision")
+    settings = {k: v for k, v in settings.items() if k != "t_max"}
+    return PreparedInversion(F, method, digits, common, settings, t_max, grid=grid, t_min=t_min)
+
+
+class PreparedDelayed:
+    r"""Σ_k u(t − τ_k) f_k(t − τ_k) for pieces [(τ_k, F_k)], each piece prepared once (see :func:`prepare_delayed`)."""
+
+    def __init__(self, pieces, t_max, method, digits, grid, piece_t_max, t_min, settings):
+        if not pieces:
+            raise ValueError("pieces = [] is empty: pieces must be a list of (delay, F) pairs")
+        self.method, self.digits = method, digits
+        self.t_max = float(check_real("t_max", t_max, lo=0, what="end of the time window"))
+        self.pieces = []
+        g = None
+        if grid is not None:
+            g_arr = np.asarray(grid)
+            g = check_array("t", np.atleast_1d(np.asarray(g_arr, dtype=float)).ravel(), lo=0, what="times")
+        for k, piece in enumerate(pieces):
+            try:
+                tau, Fk = piece
+            except (TypeError, ValueError):
+                raise ValueError(f"pieces[{k}] = {piece!r} is not a (delay, F) pair") from None
+            tau = check_real(f"pieces[{k}] delay", tau, lo=0, what="delay τ_k ≥ 0")
+            if float(tau) > self.t_max or (g is not None and not np.any(g >= float(tau))):
+                self.pieces.append((tau, None))
+                continue
+            window = piece_t_max
+            if window is None:
+                window = self.t_max - float(tau) if self.t_max > float(tau) else 1.0
+            gk = self._shifted(g_arr, tau) if (g is not None and method != "talbot") else None
+            prep = prepare(Fk, window, method=method, digits=digits, grid=gk,
+                           t_min=None if gk is not None else t_min, **settings)
+            self.pieces.append((tau, prep))
+
+    def _shifted(self, t, tau):
+        """t − τ for the t ≥ τ (exactly, in mpmath at digits + 10, when digits is given)."""
+        tf = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+        mask = tf >= float(tau)
+        if self.digits is None:
+            return tf[mask] - float(tau)
+        with mpmath.workdps(self.digits + 10):
+            tt = np.asarray(t)
+            src = tt.ravel() if tt.dtype == object else tf
+            tk = np.array([mpmath.mpf(x) - mpmath.mpf(tau) for x, m in zip(src, mask) if m], dtype=object)
+            return np.array([max(x, mpmath.mpf(0)) for x in tk], dtype=object)
+
+    @property
+    def n_samples(self):
+        return sum(p.n_samples for _, p in self.pieces if p is not None)
+
+    def fft_step(self, h):
+        steps = [p.fft_step(h) for _, p in self.pieces if p is not None]
+        return min(steps) if steps else float(h)
+
+    def __call__(self, t, estimate=True, derivative=0):
+        """Σ_k u(t−τ_k) L⁻¹[s^m F_k](t−τ_k): an :class:`Inversion` (estimates add over the pieces)."""
+        t = np.asarray(t)
+        tf = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)).ravel(), lo=0, what="times")
+        values = err = None
+        info = []
+        for tau, prep in self.pieces:
+            mask = tf >= float(tau)
+            if prep is None or not mask.any():
+                info.append({"delay": tau, "points": 0})
+                continue
+            res = prep(self._shifted(t, tau), estimate=estimate, derivative=derivative)
+            if values is None:
+                shape = (tf.size,) + res.values.shape[1:]
+                values = np.zeros(shape, dtype=float if self.digits is None else object)
+                if self.digits is not None:
+                    values[...] = mpmath.mpf(0)
+                err = np.zeros(shape)
+            if self.digits is None:
+                values[mask] = values[mask] + res.values
+            else:
+                with mpmath.workdps(self.digits + 10):  # object-array sums round to the current precision
+                    values[mask] = values[mask] + res.values
+            err[mask] += res.error_estimate
+            info.append({"delay": tau, "points": int(mask.sum()), "settings": res.settings})
+        if values is None:
+            raise ValueError("t: no time of the grid lies after any delay of pieces")
+        return Inversion(values, err, self.method, {"method": self.method, "digits": self.digits, "pieces": info})
+
+
+def prepare_delayed(pieces, t_max, method="dehoog", digits=None, grid=None, piece_t_max=None, t_min=None,
+                    **settings):
+    r"""Prepare Σ_k u(t − τ_k) f_k(t − τ_k), i.e. L⁻¹[Σ_k e^{−τ_k s} F_k(s)], on 0 ≤ t ≤ t_max.
+
+    Each piece is prepared with :func:`prepare` on its own window (the shifted times t − τ_k never
+    see e^{−τs}: sine shock of Eq. 64). ``piece_t_max=None`` gives piece k the window t_max − τ_k
+    (the rule of :func:`invert_delayed`); a value gives every piece that window, so that pieces
+    whose F_k share a factor (the tip transform φ(1)ᵀĤ(s) of the two sine-shock pieces) draw the
+    same s and a memoised factor is computed once.
+
+    Returns
+    -------
+    PreparedDelayed
+        Callable ``(t, estimate=True, derivative=0) -> Inversion``.
+    """
+    if method not in METHODS:
+        raise ValueError(f"method = {method!r} is not known: method must be one of {METHODS}")
+    return PreparedDelayed(pieces, t_max, method, digits, grid, piece_t_max, t_min, settings)
 
 
 def _ivt_nodes(wmax, sigma, digits):

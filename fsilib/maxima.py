@@ -43,7 +43,41 @@ def _golden_max(g, a, b, tol):
     return t, g(t)
 
 
-def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0, coarse=None, derivative=None):
+def _newton(fp, fpp, x0, lo, hi, tol, iterations=12):
+    """Safeguarded Newton iteration for roots of f' in the brackets [lo, hi], all candidates at once.
+
+    x ← x − f'(x)/f''(x), vectorised over the candidates (one call of f' and one of f'' per step);
+    a step leaving its bracket is replaced by bisection of the bracket towards the root side (the
+    bracket is narrowed with the sign of f'). Returns (x, converged mask).
+    """
+    x = np.array(x0, dtype=float)
+    lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    sign_lo = np.sign(np.asarray(fp(lo), dtype=float))
+    done = np.zeros(x.size, dtype=bool)
+    for _ in range(iterations):
+        act = np.flatnonzero(~done)
+        if act.size == 0:
+            break
+        xa = x[act]
+        d1 = np.asarray(fp(xa), dtype=float)
+        d2 = np.asarray(fpp(xa), dtype=float)
+        # narrow the bracket with the sign of f'
+        left = np.sign(d1) == sign_lo[act]
+        lo[act] = np.where(left, xa, lo[act])
+        hi[act] = np.where(left, hi[act], xa)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = d1 / d2
+        new = xa - step
+        bad = ~np.isfinite(new) | (new <= lo[act]) | (new >= hi[act])
+        new = np.where(bad, (lo[act] + hi[act]) / 2, new)
+        conv = (np.abs(new - xa) <= tol) | (hi[act] - lo[act] <= tol) | (d1 == 0)
+        x[act] = new
+        done[act] = conv
+    return x, done
+
+
+def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0, coarse=None, derivative=None,
+            second_derivative=None, grid=None):
     """max over t_start ≤ t ≤ t_end of |f(t)|, and the time where it is reached.
 
     Parameters
@@ -55,37 +89,74 @@ def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0, coarse=No
     digits : None (double precision) or mpmath digits for the refinement
     candidates : number of sampled local maxima refined
     coarse : optional double-precision version of f for the first (sampling) pass at high precision
-    derivative : optional f' (same calling convention as f): at high precision the maximum is then
+    derivative : optional f' (same calling convention as f). At high precision the maximum is
         refined as the root of f' in the bracket (Anderson–Björck, superlinear) instead of by
-        golden-section search
+        golden-section search. In double precision, together with ``second_derivative``, by a
+        safeguarded Newton iteration on f' for all candidates at once (vectorised calls;
+        quadratic convergence: 3–5 calls instead of the ~10–25 scalar calls of Brent's method
+        per candidate); a candidate where f' does not change sign in its bracket (a maximum at a
+        kink or at the window's end) or that does not converge falls back to Brent's method.
+    second_derivative : optional f'' (double precision, with ``derivative``)
+    grid : optional explicit sampling grid (sorted, inside [t_start, t_end]; replaces the uniform
+        grid of ``samples`` points; the window's end points are evaluated in addition)
 
     Returns
     -------
     (value, t_at_max)
     """
     check_real("t_end", t_end, lo=t_start, lo_open=True, what="end of the time window")
+    if grid is not None:
+        grid = np.asarray(grid, dtype=float)
+        ends = [x for x in (float(t_start), float(t_end)) if not np.any(grid == x)]
     if digits is None:
-        grid = np.linspace(t_start, t_end, int(samples))
+        if grid is None:
+            grid, ends = np.linspace(t_start, t_end, int(samples)), []
         vals = np.asarray(f(grid), dtype=float)
         best = (abs(vals[0]), grid[0])
-        step = grid[1] - grid[0]
-        for i in _candidates(vals, candidates):
-            lo, hi = max(t_start, grid[i] - step), min(t_end, grid[i] + step)
-            res = scipy.optimize.minimize_scalar(lambda x: -abs(float(np.asarray(f(np.array([x])))[0])),
-                                                 bounds=(lo, hi), method="bounded",
-                                                 options={"xatol": 1e-12 * max(1.0, t_end)})
-            for x, v in ((res.x, -res.fun), (grid[i], abs(vals[i]))):
+        if ends:
+            ev = np.asarray(f(np.array(ends)), dtype=float)
+            for x, v in zip(ends, np.abs(ev)):
                 if v > best[0]:
                     best = (v, x)
+        cand = _candidates(vals, candidates)
+        lo = np.maximum(t_start, grid[np.maximum(cand - 1, 0)])
+        hi = np.minimum(t_end, grid[np.minimum(cand + 1, grid.size - 1)])
+        lo = np.where(cand == 0, max(t_start, 2 * grid[0] - grid[min(1, grid.size - 1)]), lo)
+        hi = np.where(cand == grid.size - 1, min(t_end, 2 * grid[-1] - grid[max(grid.size - 2, 0)]), hi)
+        brent = list(range(cand.size))
+        refined = []
+        if derivative is not None and second_derivative is not None:
+            dlo = np.asarray(derivative(lo), dtype=float)
+            dhi = np.asarray(derivative(hi), dtype=float)
+            sign_change = dlo * dhi < 0
+            idx = np.flatnonzero(sign_change)
+            if idx.size:
+                x, conv = _newton(derivative, second_derivative, grid[cand[idx]], lo[idx], hi[idx],
+                                  tol=1e-13 * max(1.0, abs(float(t_end))))
+                v = np.abs(np.asarray(f(x), dtype=float))
+                ok = conv & (v >= np.abs(vals[cand[idx]]))
+                refined = list(zip(v[ok], x[ok]))
+                good = set(idx[ok].tolist())
+                brent = [i for i in range(cand.size) if i not in good]
+        for i in brent:
+            res = scipy.optimize.minimize_scalar(lambda x: -abs(float(np.asarray(f(np.array([x])))[0])),
+                                                 bounds=(lo[i], hi[i]), method="bounded",
+                                                 options={"xatol": 1e-12 * max(1.0, t_end)})
+            refined.append((-res.fun, res.x))
+        for i in cand:
+            refined.append((abs(vals[i]), grid[i]))
+        for v, x in refined:
+            if v > best[0]:
+                best = (v, x)
         return best
     with mpmath.workdps(digits):
-        grid = np.linspace(float(t_start), float(t_end), int(samples))
+        if grid is None:
+            grid = np.linspace(float(t_start), float(t_end), int(samples))
         if coarse is not None:
             vals = np.asarray(coarse(grid), dtype=float)
         else:
             vals = np.array([float(v) for v in f(np.array([mpmath.mpf(x) for x in grid], dtype=object))])
         t_start, t_end = mpmath.mpf(t_start), mpmath.mpf(t_end)
-        step = mpmath.mpf(grid[1] - grid[0])
         tol = mpmath.mpf(10) ** (-(digits // 2 + 2)) * max(1, t_end)
 
         def g(x):
@@ -96,7 +167,8 @@ def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0, coarse=No
         if end_value > best[0]:
             best = (end_value, t_end)
         for i in _candidates(vals, candidates):
-            lo, hi = max(t_start, mpmath.mpf(grid[i]) - step), min(t_end, mpmath.mpf(grid[i]) + step)
+            lo = max(t_start, mpmath.mpf(grid[max(i - 1, 0)]) if i > 0 else t_start)
+            hi = min(t_end, mpmath.mpf(grid[min(i + 1, grid.size - 1)]) if i < grid.size - 1 else t_end)
             x = None
             if derivative is not None:
                 d = lambda y: np.asarray(derivative(np.array([y], dtype=object)))[0]
