@@ -24,7 +24,7 @@ import numpy as np
 import scipy.linalg
 
 from . import beam
-from .validation import check_modes, check_digits, check_int, check_real
+from .validation import check_array, check_digits, check_int, check_modes, check_real
 
 __all__ = ["ModalSolution", "instantaneous_kernels"]
 
@@ -216,8 +216,9 @@ class ModalSolution:
         t = np.atleast_1d(np.asarray(t, dtype=object if self.digits is not None else float))
         if self.digits is not None:
             t = np.array([mpmath.mpf(x) for x in t.flat], dtype=object)
-        if not all(mpmath.isfinite(x) for x in t.flat) if t.dtype == object else not np.all(np.isfinite(t)):
-            raise ValueError("t contains non-finite values: every t must be finite and >= 0")
-        if np.any(t < 0):
-            raise ValueError("t contains negative times: every t must be >= 0")
+        if t.dtype != object:
+            return check_array("t", t, lo=0, what="times")
+        for x in t.flat:
+            if not mpmath.isfinite(x) or x < 0:
+                raise ValueError(f"t = {x} is out of range: every t must be finite and >= 0 (times)")
         return t
