@@ -20,14 +20,19 @@ from . import beam
 from .excitations import SineShock
 from .maxima import max_abs
 from .modal import ModalSolution, instantaneous_kernels
-from .validation import check_digits, check_fluid, check_int, check_real, check_times
-from .warnings import ValidityWarning
+from .validation import MAX_DIRECT_FLUID_MODES, check_modes, check_digits, check_fluid, check_int, check_real, check_times
+from .warnings import ValidityWarning  # noqa: F401 (re-exported for callers)
+from .warnings import warn_viscous_layer_growth as _warn_layer_growth
 
 #: largest number of time samples of the first maximum pass (24 per period of the highest mode over
 #: the window): W·λ_N²·t_max beyond ~1e6 periods is refused rather than exhausting the memory
 MAX_SAMPLES = 2 * 10**7
+#: largest ω_N·t_max a Laplace inversion is asked to cover: the Fourier series needs ~ω_N T/π terms
+#: per band (T = 2 t_max), each a linear solve of the N×N system (Fig. 7 with N = 9 at W = 10: 5e4)
+MAX_INVERSION_PERIODS = 2e5
 
-__all__ = ["ShockResult", "default_window", "solve_shock", "response_functions"]
+__all__ = ["ShockResult", "SharedKernels", "InvertedSolution", "default_window", "solve_shock",
+           "response_functions"]
 
 
 def default_window(W, digits=None):
@@ -112,13 +117,15 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
     method : "modal" (exact, fluids without memory; the default for them) or a Laplace inversion
         method of :mod:`fsilib.laplace`
     kernels : precomputed fluid kernels to reuse across a sweep (for "modal": the s-independent
-        kernels of :func:`fsilib.modal.instantaneous_kernels`)
+        kernels of :func:`fsilib.modal.instantaneous_kernels`; for an inversion method: a
+        :class:`SharedKernels`, whose window and frequency coverage the inversion then uses — the
+        maxima are still taken over 0 ≤ t ≤ t_max)
 
     Returns
     -------
     ShockResult
     """
-    N = check_int("N", N, lo=1, what="number of beam modes")
+    N = check_modes(N)
     W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
     M = check_real("M", M, lo=0, what="density ratio")
     if digits is not None:
@@ -128,7 +135,8 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
     t_max = check_real("t_max", t_max, lo=0, lo_open=True, what="end of the time window")
     check_fluid(fluid, N, digits)
     if Q is not None:
-        Q = check_int("Q", Q, lo=1, what="number of vertical fluid modes q = 0..Q-1")
+        Q = check_int("Q", Q, lo=1, hi=MAX_DIRECT_FLUID_MODES["double" if digits is None else "mpmath"],
+                      what="number of vertical fluid modes q = 0..Q-1")
     n_est = 24 * max(float(W) * float(beam.eigenvalue(N)) ** 2, 1.0) * float(t_max) / (2 * math.pi)  # as _samples, in float
     if n_est > MAX_SAMPLES:
         raise ValueError(f"W = {W!r}, N = {N}, t_max = {float(t_max):.6g}: resolving the highest mode "
@@ -163,41 +171,52 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
         return ShockResult(xd, td, xa / excitation.peak, ta, t_max, N, sol.fluid_modes, "modal", err, digits,
                            settings={"coupled_frequencies": [float(w) for w in sol.coupled_frequencies],
                                      "added_mass_error_bound": float(kernels.tail_estimate)})
-    sol = InvertedSolution(fluid, N, W, M, t_max, Q=Q, digits=digits, method=method)
-    n = _samples(max(float(sol.omega_max), 1.0), t_max, minimum=1000)
-    if digits is not None:
-        n = min(n, 2000)
-    xd, td = max_abs(lambda t: sol.tip_displacement(t).values, t_max, n, digits=digits)
-    xa, ta = max_abs(lambda t: sol.tip_acceleration(t).values, t_max, n, digits=digits)
+    sol = InvertedSolution(fluid, N, W, M, t_max, Q=Q, digits=digits, method=method,
+                           kernels=kernels if isinstance(kernels, SharedKernels) else None)
+    (xd, td), (xa, ta) = _inverted_tip_maxima(sol, t_max, digits)
     err = {"max_tip_displacement": float(np.max(sol.tip_displacement([td]).error_estimate)),
            "max_tip_acceleration_ratio": float(np.max(sol.tip_acceleration([ta]).error_estimate)) / float(excitation.peak)}
     return ShockResult(xd, td, xa / excitation.peak, ta, t_max, N, sol.fluid_modes, method, err, digits,
-                       settings={"max_frequency": float(sol.omega_max), "samples": sol.samples_drawn})
+                       settings={"max_frequency": float(sol.omega_max), "samples": sol.samples_drawn,
+                                 "inversion_window": sol.t_max})
 
 
-def _warn_layer_growth(fluid, t_max):
-    """ValidityWarning when the viscous layer has grown across the gap by the end of the window.
+def _inverted_tip_maxima(sol, t_max, digits):
+    """(max |x(1,t)|, t), (max |ẍ_a(1,t)|, t) over [0, t_max] for an InvertedSolution.
 
-    The unsteady layer of Eq. (51) has thickness 2√(t/β) (erfc argument (r − 1)/2·√(β/t)); the
-    model (§3.2.3) needs it thin compared with α − 1 at every t of the window, i.e.
-    β^{1/2}(α − 1) ≫ 2√t_max, not only β^{1/2}(α − 1) ≫ 1 (the time scale 1/ω_i).
+    Sampling pass on a uniform grid whose step divides every band's 2T (heads summed by FFT), no
+    error estimate; each candidate refined by Newton on the derivative, ẋ and ẍ (resp. the jerk
+    and its derivative) inverted from the *same* samples as s·F and s²·F (no new transform
+    evaluations, see :func:`fsilib.maxima.max_abs`). At high precision the sampling pass runs on a
+    double-precision copy and the candidates are refined as roots of the derivative at ``digits``.
     """
-    if getattr(fluid, "name", "") != "viscous":
-        return
-    ratio = math.sqrt(float(fluid.beta)) * (float(fluid.alpha) - 1) / (2 * math.sqrt(float(t_max)))
-    if ratio < 1:
-        import warnings
-
-        warnings.warn(f"viscous boundary-layer model outside its domain by the end of the window: the layer "
-                      f"thickness 2(t_max/beta)^(1/2) = {2 * math.sqrt(float(t_max) / float(fluid.beta)):.3g} "
-                      f"exceeds the gap alpha - 1 = {float(fluid.alpha) - 1:.3g} (t_max = {float(t_max):.4g}, "
-                      f"beta = {fluid.beta!r}); the model assumes beta^(1/2)(alpha-1) >> 2 t_max^(1/2)",
-                      ValidityWarning, stacklevel=3)
+    n = _samples(max(float(sol.omega_max), 1.0), t_max, minimum=1000)
+    if digits is None:
+        coarse_sol = sol
+    else:
+        coarse_sol = InvertedSolution(sol.fluid, sol.N, sol.system.W, sol.system.M, sol.t_max, Q=sol.system.Q,
+                                      method="dehoog" if sol.method == "talbot" else sol.method,
+                                      max_frequency=sol.omega_max)
+    dt = coarse_sol.fft_step(float(t_max) / (n - 1))
+    grid = dt * np.arange(int(math.floor(float(t_max) / dt * (1 + 1e-12))) + 1)
+    grid = grid[grid <= float(t_max)]
+    out = []
+    for q in (sol.tip_displacement, sol.tip_acceleration):
+        cq = coarse_sol.tip_displacement if q == sol.tip_displacement else coarse_sol.tip_acceleration
+        coarse = lambda t, cq=cq: cq(t, estimate=False).values
+        if digits is None:
+            out.append(max_abs(lambda t, q=q: q(t, estimate=False).values, t_max, n, grid=grid,
+                               derivative=lambda t, q=q: q(t, 1, estimate=False).values,
+                               second_derivative=lambda t, q=q: q(t, 2, estimate=False).values))
+        else:
+            out.append(max_abs(lambda t, q=q: q(t, estimate=False).values, t_max, n, digits=digits, grid=grid,
+                               coarse=coarse, derivative=lambda t, q=q: q(t, 1, estimate=False).values))
+    return out
 
 
 def response_functions(fluid, W, M, t, N=6, digits=None, Q=None, method=None):
     """H_n(t) of Eq. (42) at the times t ≥ 0 (finite, at least one): array (len(t), N)."""
-    N = check_int("N", N, lo=1, what="number of beam modes")
+    N = check_modes(N)
     W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
     M = check_real("M", M, lo=0, what="density ratio")
     if digits is not None:
@@ -228,33 +247,92 @@ def _kernels_at_infinity(fluid, N, Q, digits):
     return kern.C[0], kern.C_i[0]
 
 
+class SharedKernels:
+    """Fluid kernels shared by the solutions of a W sweep on one inversion window (§5.2–5.4).
+
+    The kernels Ĉ_i(s), Ĉ(s) depend on the fluid, N and Q but not on W or M (coupling.py). The
+    s-grid of a Fourier-series inversion depends only on its window ``t_max`` and its
+    ``max_frequency``: solutions built with the same ``SharedKernels`` (same fluid, N, window and
+    frequency coverage) draw identical s arrays, and each array's kernels are computed once here
+    (memoised by the bytes of s). A chunk of a W sweep uses the largest window and the highest
+    frequency of its W values (see :func:`fsilib.sweeps.chunk_W`).
+
+    Parameters
+    ----------
+    fluid : FluidModel (with memory: Viscous, Acoustic)
+    N : number of beam modes
+    t_max : the inversion window shared by the chunk (≥ every W's own window)
+    max_frequency : the highest frequency covered (≥ every W's max(ω_N, 1))
+    Q : vertical fluid modes (None: automatic)
+    """
+
+    def __init__(self, fluid, N, t_max, max_frequency, Q=None):
+        self.fluid, self.N, self.Q = fluid, N, Q
+        self.t_max = float(check_real("t_max", t_max, lo=0, lo_open=True, what="end of the shared window"))
+        self.max_frequency = float(check_real("max_frequency", max_frequency, lo=0, lo_open=True,
+                                              what="highest frequency of the shared s-grid"))
+        self._memo = {}
+        self.evaluations = 0
+
+    def kernels(self, s, digits=None):
+        """The fluid kernels on the array s, computed once per distinct array."""
+        key = (digits, mpmath.mp.dps if digits is not None else None,
+               s.tobytes() if s.dtype != object else tuple((x.real, x.imag) for x in s))
+        if key not in self._memo:
+            self._memo[key] = self.fluid.kernels(s, self.N, Q=self.Q, digits=digits)
+            self.evaluations += s.size
+        return self._memo[key]
+
+
 class InvertedSolution:
     """Responses of the coupled system obtained by numerical Laplace inversion (Eq. 40).
 
-    One object per (fluid, N, W, M, window): the transforms are memoised per s-array, so that the
-    max refinement and every quantity reuse the same samples of the fluid kernels.
+    One object per (fluid, N, W, M, window). Each quantity is a *prepared* inversion
+    (:func:`fsilib.laplace.prepare_delayed`): its samples are drawn once for the whole window
+    (the transforms are also memoised per s-array, so that the two sine-shock pieces and the
+    displacement and acceleration share one evaluation of the fluid kernels), and any t in
+    [0, t_max] — a history, a max refinement — costs only the t-dependent part of the method.
 
     * tip displacement x(1, t) = L⁻¹[φ(1)ᵀ Ĥ(s) ẍ̂_i(s)];
     * absolute tip acceleration ẍ_a(1, t) = L⁻¹[φ(1)ᵀ (s² Ĥ(s) − G∞) ẍ̂_i(s)] + (φ(1)ᵀ G∞ + 1) ẍ_i(t),
       G∞ = lim s² Ĥ(s), subtracted analytically so that the transform inverted decays (DESIGN.md);
+    * their time derivatives (``derivative=m``) from the same samples, by inverting s^m times the
+      transform (both start from rest: x, ẋ, ẍ and the relative ẍ, d/dt ẍ vanish at t = 0+);
     * the sine shock as two delayed pieces (never e^{−2πs} inside a series).
+
+    ``max_frequency`` (default max(ω_N, 1)) and ``kernels`` (a :class:`SharedKernels`, whose
+    window and frequency then apply) serve the sweeps.
     """
 
-    def __init__(self, fluid, N, W, M, t_max, Q=None, digits=None, method="dehoog"):
+    def __init__(self, fluid, N, W, M, t_max, Q=None, digits=None, method="dehoog", kernels=None,
+                 max_frequency=None):
         from .coupling import ModalSystem
 
         self.system = ModalSystem(fluid, N, W, M, Q=Q, digits=digits)
         self.fluid, self.N, self.digits, self.method = fluid, N, digits, method
+        self.shared = kernels
         self.t_max = float(t_max)
         self.excitation = SineShock(digits)
         self.omega_max = max(float(self.system.omega[-1]), 1.0)
+        if self.omega_max * self.t_max > MAX_INVERSION_PERIODS:
+            raise ValueError(f"t_max = {self.t_max:.6g} is out of range for W = {W!r}, N = {N}: the Laplace inversion must "
+                             f"cover omega_N t_max = {self.omega_max * self.t_max:.3g} (omega_N = {self.omega_max:.4g}); "
+                             f"omega_N * t_max must be <= {MAX_INVERSION_PERIODS:.0e}")
+        if max_frequency is not None:
+            self.omega_max = max(self.omega_max, float(max_frequency))
+        if kernels is not None:
+            self.t_max = max(self.t_max, kernels.t_max)
+            self.omega_max = max(self.omega_max, kernels.max_frequency)
         self.tip_shape = np.array([beam.mode_shape(n, 1.0, digits=digits) for n in range(1, N + 1)],
                                   dtype=object if digits is not None else float)
         C_inf, C_i_inf = _kernels_at_infinity(fluid, N, Q, digits)
         G_inf = self.system.instantaneous_gain((C_inf, C_i_inf))
         self.G_inf = np.real(G_inf) if digits is None else np.array([mpmath.re(g) for g in G_inf], dtype=object)
+        with mpmath.workdps(digits or 15):
+            self.g_tip = self.G_inf.dot(self.tip_shape)
         self._memo = {}
         self._systems = {}
+        self._prepared = {}
         self.samples_drawn = 0
         self.fluid_modes = None
 
@@ -282,14 +360,17 @@ class InvertedSolution:
         key = ("H", self._key(s))
         if key not in self._memo:
             system = self.system if s.dtype != object else self._system_at(mpmath.mp.dps)
-            kern = system.kernels(s)
+            if self.shared is not None:
+                kern = self.shared.kernels(s, None if s.dtype != object else mpmath.mp.dps)
+            else:
+                kern = system.kernels(s)
             self.fluid_modes = kern.Q
             self._memo[key] = np.ascontiguousarray(system.response_functions(s, kern))
             self.samples_drawn += s.size
         return self._memo[key]
 
     def _tip_H(self, s):
-        """φ(1)ᵀ Ĥ(s), memoised (the max refinement asks for the same samples many times)."""
+        """φ(1)ᵀ Ĥ(s), memoised (the pieces and both quantities ask for the same samples)."""
         key = ("tip", self._key(s))
         if key not in self._memo:
             self._memo[key] = self._H(s).dot(self.tip_shape)
@@ -299,19 +380,38 @@ class InvertedSolution:
         # acoustic kernels have infinitely many poles on the imaginary axis (Talbot refuses them);
         # the other models' poles lie within |Im s| <= max(ω_N, 1) (the fluid lowers frequencies)
         infinite = getattr(self.fluid, "name", "") == "acoustic"
-        kw = {"max_frequency": self.omega_max,
-              "singularities": "imaginary-axis-infinite" if infinite else "imaginary-axis"}
-        if self.method != "talbot":
-            kw["t_max"] = self.t_max
-        return kw
+        return {"max_frequency": self.omega_max,
+                "singularities": "imaginary-axis-infinite" if infinite else "imaginary-axis"}
 
     def _pieces(self, transform):
         return [(p.delay, (lambda s, p=p: transform(s) * p.transform(s)[:, None])) for p in self.excitation.pieces]
 
-    def _invert(self, pieces, t):
-        from .laplace import invert_delayed
+    def _relative(self, s):
+        """φ(1)ᵀ (s² Ĥ(s) − G∞), the decaying part of the tip acceleration's transform."""
+        return (s * s * self._tip_H(s) - self.g_tip)[:, None]
 
-        return invert_delayed(pieces, t, method=self.method, digits=self.digits, **self._settings())
+    def prepared(self, quantity):
+        """The prepared inversion of "displacement", "relative_acceleration" or "response_functions"."""
+        from .laplace import prepare, prepare_delayed
+
+        if quantity not in self._prepared:
+            kw = self._settings()
+            if quantity == "response_functions":
+                self._prepared[quantity] = prepare(self._H, self.t_max, method=self.method, digits=self.digits, **kw)
+            else:
+                tr = (lambda s: self._tip_H(s)[:, None]) if quantity == "displacement" else self._relative
+                if self.method == "talbot":
+                    self._prepared[quantity] = prepare_delayed(self._pieces(tr), self.t_max, method="talbot",
+                                                               digits=self.digits, **kw)
+                else:
+                    # every piece on the full window: both pieces draw the same s (one kernel evaluation)
+                    self._prepared[quantity] = prepare_delayed(self._pieces(tr), self.t_max, method=self.method,
+                                                               digits=self.digits, piece_t_max=self.t_max, **kw)
+        return self._prepared[quantity]
+
+    def fft_step(self, h):
+        """A time step ≤ h whose uniform grids are summed by FFT in every band (see PreparedInversion)."""
+        return self.prepared("displacement").fft_step(h)
 
     @staticmethod
     def _from_rest(res, t):
@@ -329,31 +429,53 @@ class InvertedSolution:
 
     def response_functions(self, t):
         """H_n(t) (Eq. 42), an Inversion with values (len(t), N)."""
-        from .laplace import invert
-
         t = np.atleast_1d(t)
-        return self._from_rest(invert(self._H, t, method=self.method, digits=self.digits, **self._settings()), t)
+        return self._from_rest(self.prepared("response_functions")(t), t)
 
-    def tip_displacement(self, t):
-        """x(1, t): an Inversion with values (len(t),)."""
+    def tip_displacement(self, t, derivative=0, estimate=True):
+        """x(1, t) (or its m-th time derivative, ``derivative=m`` ≤ 2): an Inversion with values (len(t),).
+
+        ``estimate=False`` skips the error estimate (NaN), for sampling passes.
+        """
         t = np.atleast_1d(t)
-        res = self._from_rest(self._invert(self._pieces(lambda s: self._tip_H(s)[:, None]), t), t)
+        res = self.prepared("displacement")(t, estimate=estimate, derivative=derivative)
+        if derivative < 3:  # F ~ s^-4: x, ẋ, ẍ vanish at 0+
+            res = self._from_rest(res, t)
         return type(res)(res.values[:, 0], res.error_estimate[:, 0], res.method, res.settings)
 
-    def tip_acceleration(self, t):
-        """ẍ_a(1, t) = ẍ(1, t) + ẍ_i(t): an Inversion with values (len(t),)."""
-        with mpmath.workdps(self.digits or 15):
-            g_tip = self.G_inf.dot(self.tip_shape)
-
-        def relative(s):  # φ(1)ᵀ (s² Ĥ(s) − G∞)
-            return (s * s * self._tip_H(s) - g_tip)[:, None]
-
+    def tip_acceleration(self, t, derivative=0, estimate=True):
+        """ẍ_a(1, t) = ẍ(1, t) + ẍ_i(t) (or its m-th time derivative, m ≤ 2): an Inversion (len(t),)."""
         t = np.atleast_1d(t)
-        res = self._from_rest(self._invert(self._pieces(relative), t), t)
+        res = self.prepared("relative_acceleration")(t, estimate=estimate, derivative=derivative)
+        if derivative < 2:  # the relative part ~ s^-3: it and its first derivative vanish at 0+
+            res = self._from_rest(res, t)
         if self.digits is None:
-            values = res.values[:, 0] + (g_tip + 1) * self.excitation.acceleration(np.asarray(t, dtype=float))
+            tt = np.asarray(t, dtype=float)
+            values = res.values[:, 0] + (self.g_tip + 1) * _excitation_derivative(self.excitation, tt, derivative)
         else:
             with mpmath.workdps(self.digits):  # object-array arithmetic rounds to the current precision
                 t_arr = np.array([mpmath.mpf(x) for x in np.asarray(t).ravel()], dtype=object)
-                values = res.values[:, 0] + (g_tip + 1) * self.excitation.acceleration(t_arr)
+                values = res.values[:, 0] + (self.g_tip + 1) * _excitation_derivative(self.excitation, t_arr, derivative)
         return type(res)(values, res.error_estimate[:, 0], res.method, res.settings)
+
+
+def _excitation_derivative(excitation, t, m):
+    """d^m/dt^m ẍ_i(t) for sine pieces (amplitude·sin(t − τ + mπ/2) after each delay), t > 0."""
+    if m == 0:
+        return excitation.acceleration(t)
+    t = np.asarray(t)
+    out = np.zeros(t.shape, dtype=t.dtype)
+    if t.dtype == object:
+        out[...] = mpmath.mpf(0)
+    for p in excitation.pieces:
+        if p.kind != "sine":
+            raise ValueError(f"excitation piece kind = {p.kind!r}: derivatives of ẍ_i are implemented for sine pieces")
+        on = (t - p.delay) >= 0
+        if np.any(on):
+            tau = t[on] - p.delay
+            if t.dtype == object:
+                v = np.array([mpmath.sin(x + m * mpmath.pi / 2) for x in tau], dtype=object)
+            else:
+                v = np.sin(tau + m * np.pi / 2)
+            out[on] = out[on] + p.amplitude * v
+    return out
