@@ -230,3 +230,25 @@ def test_fig2b_viscous_H1_coincides_early_then_is_damped_faster_for_smaller_beta
     assert late_amp[250.0] < late_amp[1000.0] < 0.9 * np.max(np.abs(H_pot[late]))
     # leading order: damping ∝ Re(2/√(β iΩ)) ∝ β^{-1/2}, so the rate doubles from β = 1000 to 250
     assert 1.9 < rates[250.0] / rates[1000.0] < 2.1, rates
+
+
+# ------------------------------------------------------------------------- Fig. 3 claims
+def test_fig3_shear_wave_moves_out_like_sqrt_t_with_no_slip_at_the_wall():
+    """Eq. (51): no slip, Q_3(1, z, t) = −φ_3(z) (Eq. 32); the correction is a function of
+    (r − 1)√(β/t) only (erfc), so the 1 % front moves like √t; beyond it the field is the potential one."""
+    from fsilib.figures import fig3
+    from fsilib.figures.fig3 import shear_front
+
+    times = (0.5, 2.0)
+    _, d = fig3(times=times, nr=41, nz=41, Q=50)
+    n = 41 * 41
+    assert all(v.shape == (2 * n,) for v in d.values())          # long format: one row per (t, r, z)
+    wall = d["r_dimensionless"] == 1.0
+    assert np.allclose(d["Q_viscous_dimensionless"][wall], -d["phi_m_dimensionless"][wall], atol=1e-12)
+    assert np.allclose(d["phi_m_dimensionless"][:n], beam.mode_shape(3, d["z_dimensionless"][:n]), atol=1e-12)
+    f0, f1 = (shear_front(d, t) for t in times)
+    assert 1.0 < f0 < f1 < 1.5
+    assert 1.6 < (f1 - 1) / (f0 - 1) < 2.4                         # √(2.0/0.5) = 2 (grid step 0.0125)
+    outer = (d["r_dimensionless"] == 1.5) & (d["t_dimensionless"] == 0.5)
+    rel = np.abs(d["Q_viscous_dimensionless"] - d["Q_potential_dimensionless"])[outer]
+    assert np.max(rel) < 1e-12                  # erfc((r−1)/2·√(β/t)) = erfc(0.25·√1000) ≈ 1e-28
