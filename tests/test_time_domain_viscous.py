@@ -35,6 +35,10 @@ def test_talbot_and_dehoog_agree_on_viscous_tip_displacement_and_H1():
     hoo = InvertedSolution(fl, SMALL["N"], SMALL["W"], SMALL["M"], 7.0, Q=SMALL["Q"], method="dehoog")
     x_t, x_d = tal.tip_displacement(t), hoo.tip_displacement(t)
     H_t, H_d = tal.response_functions(t[:3]), hoo.response_functions(t[:3])
+    omega_N = float(beam.frequencies(SMALL["N"], SMALL["W"])[-1])
+    assert H_t.settings["singularities"] == "imaginary-axis"
+    assert H_t.settings["poles_bound"] == pytest.approx(max(omega_N, 1.0))
+    assert min(H_t.settings["nodes_per_t"]) >= 2.5 * omega_N * 0.5
     assert np.max(np.abs(x_t.values.astype(float) - x_d.values)) < 1e-10
     assert np.max(np.abs(H_t.values.astype(float)[:, 0] - H_d.values[:, 0])) < 1e-10
     # the two differ by de Hoog's double-precision floor, not by Talbot's (20-digit) error
