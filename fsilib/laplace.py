@@ -703,7 +703,7 @@ class PreparedInversion:
                     ak[0] = ak[0] / 2
             series.append(ak)
         out = {"ak": series}
-        K0, n_acc, n_low = b["K0"], c["n_acc"], c["n_low"]
+        K0 = b["K0"]
         k_start = max(K0, 2)  # (a_0 is halved)
         tail_abs = np.abs(series[0][k_start:].astype(complex))
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -716,45 +716,44 @@ class PreparedInversion:
             out["tail_resonance"] = float(kpk * math.pi / b["T"])  # frequency of the first peak
             out["tail_bound"] = 2 * float(b["a"]) * tail_abs.max(axis=0)
         out["ssq"] = np.sqrt((np.abs(series[0].astype(complex)) ** 2).sum(0))[None, :]
-        if self.method == "dehoog":
-            # quotient-difference coefficients of the tail: independent of t, computed once
-            qd = {}
-            for i, ak in enumerate(series):
-                orders = (n_acc, n_low) if i == 0 else (n_acc,)
-                for n in orders:
-                    if mp:
-                        with mpmath.workdps(c["qd_digits"]):
-                            qd[i, n] = _qd(ak[K0:K0 + n])
-                    else:
-                        with np.errstate(all="ignore"):
-                            qd[i, n] = _qd(ak[K0:K0 + n])
-            out["qd"] = qd
+        out["qd"] = {}  # quotient-difference coefficients, per (series, order): see _qd_of
         if m == 0:
             b["tail_resonance"] = out["tail_resonance"]
         b["_series"][m] = out
         return out
 
     def fft_step(self, h):
-        """The largest step dt ≤ h with 2T/dt a power of two for every band of the window.
+        """A step dt ≤ h (within 1/8) with 2T_j/dt whole for the bands j ≤ k of the window.
 
-        A uniform grid t = t₀ + j dt with this step (inside a band) has its head summed by an FFT
-        (bands drawn without a ``grid`` hint have T = scale·t_max/ratio^j exactly; with
-        ``band_ratio = 2`` one power-of-two step serves all of them).
+        A uniform grid t = t₀ + i dt with this step has the heads of those bands summed by an FFT
+        (bands drawn without a ``grid`` hint have T_j = scale·t_max/2^j exactly, ``band_ratio``
+        = 2): 2T₀/dt = L = m·2^k with k = min(12, ⌊log₂ L⌋ − 3), so that only bands j > k, which
+        hold ≲ 2^{-k} of the grid's points, are summed directly.
         """
         T0 = self._c["scale"] * self.t_max
-        L = 2 ** int(math.ceil(math.log2(2 * T0 / float(h)) - 1e-12))
+        L_min = 2 * T0 / float(h)
+        k = max(0, min(12, int(math.floor(math.log2(max(L_min, 1.0)))) - 3))
+        L = int(math.ceil(L_min / 2 ** k - 1e-9)) * 2 ** k
         return 2 * T0 / L
 
     # -- evaluation ---------------------------------------------------------------------------
-    def __call__(self, t, estimate=True, derivative=0):
+    def __call__(self, t, estimate=True, derivative=0, order=None):
         """f(t) (or L⁻¹[s^m F](t) with ``derivative=m``) at the times t: an :class:`Inversion`.
 
         ``estimate=False`` skips the second series and the second order (about a third of the
-        work): ``error_estimate`` is then NaN.
+        work): ``error_estimate`` is then NaN. ``order`` (≤ the prepared M, resp. p) evaluates a
+        lower accelerator order on the same samples — cheaper, less accurate: for sampling passes
+        that only rank candidates (with ``estimate=False``).
         """
         c = self._c
         mp = c["mp"]
         derivative = check_int("derivative", derivative, lo=0, hi=3, what="order m of s^m F")
+        n_main = c["n_acc"]
+        if order is not None:
+            top = c["M"] if self.method == "dehoog" else c["p"]
+            order = check_int("order", order, lo=2, hi=top, what="accelerator order (M or p) of this evaluation")
+            n_main = 2 * order + 1
+        n_low = n_main - (c["n_acc"] - c["n_low"])
         t, t_exact = _parse_times(t, self.digits)
         self._check_window(t)
         js = self._band_index(t)
@@ -786,12 +785,12 @@ class PreparedInversion:
                     for i, sh in enumerate(shifts):
                         ak = ser["ak"][i]
                         head = _head_mp(ak[:K0], z)
-                        S = self._tail_mp(ser, i, c["n_acc"], z, zK, head, ak, K0)
+                        S = self._tail_mp(ser, i, n_main, z, zK, head, ak, K0)
                         if sh:
                             S = S * half
                         results.append(pref * S)
                         if sh == 0 and estimate:  # second order on the same samples
-                            results.append(pref * self._tail_mp(ser, i, c["n_low"], z, zK, head, ak, K0))
+                            results.append(pref * self._tail_mp(ser, i, n_low, z, zK, head, ak, K0))
                     vals = np.vectorize(mpmath.re, otypes=[object])(results[0])
                     if estimate:
                         dif = np.vectorize(lambda u, v: float(abs(mpmath.re(u - v))), otypes=[float])
@@ -809,12 +808,12 @@ class PreparedInversion:
                 for i, sh in enumerate(shifts):
                     ak = ser["ak"][i]
                     head = _head_double(ak[:K0], tb, T, uni)
-                    S = self._tail_double(ser, i, c["n_acc"], x, head, ak, K0)
+                    S = self._tail_double(ser, i, n_main, x, head, ak, K0)
                     if sh:
                         S = S * _phase(np.array([sh]), x)[0][:, None]
                     results.append(pref_f * S)
                     if sh == 0 and estimate:
-                        results.append(pref_f * self._tail_double(ser, i, c["n_low"], x, head, ak, K0))
+                        results.append(pref_f * self._tail_double(ser, i, n_low, x, head, ak, K0))
                 vals = results[0].real
                 if estimate:
                     diff = np.max([np.abs(results[0].real - other.real) for other in results[1:]], axis=0)
@@ -862,13 +861,25 @@ class PreparedInversion:
                      "bands": bands, "derivative": derivative})
         return Inversion(values, err, self.method, used)
 
+    def _qd_of(self, ser, i, n, K0):
+        """QD coefficients of the tail a_{K0} .. a_{K0+n-1} of series i: independent of t, computed once."""
+        if (i, n) not in ser["qd"]:
+            ak = ser["ak"][i]
+            if self._c["mp"]:
+                with mpmath.workdps(self._c["qd_digits"]):
+                    ser["qd"][i, n] = _qd(ak[K0:K0 + n])
+            else:
+                with np.errstate(all="ignore"):
+                    ser["qd"][i, n] = _qd(ak[K0:K0 + n])
+        return ser["qd"][i, n]
+
     def _tail_double(self, ser, i, n, x, head, ak, K0):
         """head + z^{K0} · (accelerated tail of n terms) at z = e^{iπx}, double precision."""
         if self.method == "dehoog":
             z = _phase(np.array([1.0]), x)[0]
             zK = _phase(np.array([float(K0)]), x)[0][:, None]
             with np.errstate(all="ignore"):
-                tail = _cf(ser["qd"][i, n], z, np.sqrt)
+                tail = _cf(self._qd_of(ser, i, n, K0), z, np.sqrt)
             return head + zK * tail
         kk = np.arange(K0, K0 + n)
         terms = _phase(kk, x)[:, :, None] * ak[K0:K0 + n][:, None, :]
@@ -878,7 +889,7 @@ class PreparedInversion:
 
     def _tail_mp(self, ser, i, n, z, zK, head, ak, K0):
         with mpmath.workdps(self._c["qd_digits"]):
-            tail = _cf(ser["qd"][i, n], z, np.vectorize(mpmath.sqrt, otypes=[object]))
+            tail = _cf(self._qd_of(ser, i, n, K0), z, np.vectorize(mpmath.sqrt, otypes=[object]))
         return head + zK * tail
 
 
@@ -891,7 +902,8 @@ class _PreparedTalbot:
         self.n_samples = 0
         self.n_calls = 0
 
-    def __call__(self, t, estimate=True, derivative=0):
+    def __call__(self, t, estimate=True, derivative=0, order=None):
+        """Per-t Talbot inversion of s^m F (``estimate`` and ``order`` have no effect)."""
         derivative = check_int("derivative", derivative, lo=0, hi=3, what="order m of s^m F")
         t_float, t_exact = _parse_times(t, self.digits)
         F = self.F
@@ -999,7 +1011,7 @@ class PreparedDelayed:
         steps = [p.fft_step(h) for _, p in self.pieces if p is not None]
         return min(steps) if steps else float(h)
 
-    def __call__(self, t, estimate=True, derivative=0):
+    def __call__(self, t, estimate=True, derivative=0, order=None):
         """Σ_k u(t−τ_k) L⁻¹[s^m F_k](t−τ_k): an :class:`Inversion` (estimates add over the pieces)."""
         t = np.asarray(t)
         tf = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)).ravel(), lo=0, what="times")
@@ -1010,7 +1022,7 @@ class PreparedDelayed:
             if prep is None or not mask.any():
                 info.append({"delay": tau, "points": 0})
                 continue
-            res = prep(self._shifted(t, tau), estimate=estimate, derivative=derivative)
+            res = prep(self._shifted(t, tau), estimate=estimate, derivative=derivative, order=order)
             if values is None:
                 shape = (tf.size,) + res.values.shape[1:]
                 values = np.zeros(shape, dtype=float if self.digits is None else object)

@@ -52,6 +52,7 @@ def _newton(fp, fpp, x0, lo, hi, tol, iterations=12):
     """
     x = np.array(x0, dtype=float)
     lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    tol = np.broadcast_to(np.asarray(tol, dtype=float), x.shape)
     sign_lo = np.sign(np.asarray(fp(lo), dtype=float))
     done = np.zeros(x.size, dtype=bool)
     for _ in range(iterations):
@@ -70,7 +71,7 @@ def _newton(fp, fpp, x0, lo, hi, tol, iterations=12):
         new = xa - step
         bad = ~np.isfinite(new) | (new <= lo[act]) | (new >= hi[act])
         new = np.where(bad, (lo[act] + hi[act]) / 2, new)
-        conv = (np.abs(new - xa) <= tol) | (hi[act] - lo[act] <= tol) | (d1 == 0)
+        conv = (np.abs(new - xa) <= tol[act]) | (hi[act] - lo[act] <= tol[act]) | (d1 == 0)
         x[act] = new
         done[act] = conv
     return x, done
@@ -88,7 +89,9 @@ def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0, coarse=No
         ~10 points per shortest period)
     digits : None (double precision) or mpmath digits for the refinement
     candidates : number of sampled local maxima refined
-    coarse : optional double-precision version of f for the first (sampling) pass at high precision
+    coarse : optional cheaper version of f for the first (sampling) pass: double precision at high
+        precision; in double precision e.g. a lower accelerator order (it only ranks candidates;
+        every reported value is one of f)
     derivative : optional f' (same calling convention as f). At high precision the maximum is
         refined as the root of f' in the bracket (Anderson–Björck, superlinear) instead of by
         golden-section search. In double precision, together with ``second_derivative``, by a
@@ -111,8 +114,8 @@ def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0, coarse=No
     if digits is None:
         if grid is None:
             grid, ends = np.linspace(t_start, t_end, int(samples)), []
-        vals = np.asarray(f(grid), dtype=float)
-        best = (abs(vals[0]), grid[0])
+        vals = np.asarray((coarse or f)(grid), dtype=float)
+        best = (0.0, grid[0])
         if ends:
             ev = np.asarray(f(np.array(ends)), dtype=float)
             for x, v in zip(ends, np.abs(ev)):
@@ -131,8 +134,10 @@ def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0, coarse=No
             sign_change = dlo * dhi < 0
             idx = np.flatnonzero(sign_change)
             if idx.size:
+                # |Δt| ≤ 1e-7 of the bracket (≈ 2 steps of a grid resolving the highest frequency
+                # ω): the value at the maximum is then off by ~(ω Δt)²/2 ≲ 1e-16 relative
                 x, conv = _newton(derivative, second_derivative, grid[cand[idx]], lo[idx], hi[idx],
-                                  tol=1e-13 * max(1.0, abs(float(t_end))))
+                                  tol=1e-7 * (hi[idx] - lo[idx]))
                 v = np.abs(np.asarray(f(x), dtype=float))
                 ok = conv & (v >= np.abs(vals[cand[idx]]))
                 refined = list(zip(v[ok], x[ok]))
@@ -143,8 +148,9 @@ def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0, coarse=No
                                                  bounds=(lo[i], hi[i]), method="bounded",
                                                  options={"xatol": 1e-12 * max(1.0, t_end)})
             refined.append((-res.fun, res.x))
-        for i in cand:
-            refined.append((abs(vals[i]), grid[i]))
+        # the sampled candidates themselves (evaluated by f when the sampling pass used `coarse`)
+        at_cand = np.abs(np.asarray(f(grid[cand]), dtype=float)) if coarse is not None else np.abs(vals[cand])
+        refined.extend(zip(at_cand, grid[cand]))
         for v, x in refined:
             if v > best[0]:
                 best = (v, x)

@@ -30,6 +30,10 @@ MAX_SAMPLES = 2 * 10**7
 #: largest ω_N·t_max a Laplace inversion is asked to cover: the Fourier series needs ~ω_N T/π terms
 #: per band (T = 2 t_max), each a linear solve of the N×N system (Fig. 7 with N = 9 at W = 10: 5e4)
 MAX_INVERSION_PERIODS = 2e5
+#: QD order of the sampling pass of the maxima (it only ranks candidates; each is then refined at the
+#: full order): measured on (sin t − sin ωt/ω)/(ω² − 1), ω = 1, 30, 90 over [0, 25]: M = 6 leaves
+#: 2e-11 of the peak, M = 4 6e-9, M = 24 (the full order) 4e-13
+SAMPLING_ORDER = 6
 
 __all__ = ["ShockResult", "SharedKernels", "InvertedSolution", "default_window", "solve_shock",
            "response_functions"]
@@ -203,9 +207,10 @@ def _inverted_tip_maxima(sol, t_max, digits):
     out = []
     for q in (sol.tip_displacement, sol.tip_acceleration):
         cq = coarse_sol.tip_displacement if q == sol.tip_displacement else coarse_sol.tip_acceleration
-        coarse = lambda t, cq=cq: cq(t, estimate=False).values
+        coarse = lambda t, cq=cq: cq(t, estimate=False, order=SAMPLING_ORDER).values
         if digits is None:
-            out.append(max_abs(lambda t, q=q: q(t, estimate=False).values, t_max, n, grid=grid,
+            coarse = lambda t, q=q: q(t, estimate=False, order=SAMPLING_ORDER).values
+            out.append(max_abs(lambda t, q=q: q(t, estimate=False).values, t_max, n, grid=grid, coarse=coarse,
                                derivative=lambda t, q=q: q(t, 1, estimate=False).values,
                                second_derivative=lambda t, q=q: q(t, 2, estimate=False).values))
         else:
@@ -383,31 +388,72 @@ class InvertedSolution:
         return {"max_frequency": self.omega_max,
                 "singularities": "imaginary-axis-infinite" if infinite else "imaginary-axis"}
 
-    def _pieces(self, transform):
-        return [(p.delay, (lambda s, p=p: transform(s) * p.transform(s)[:, None])) for p in self.excitation.pieces]
-
     def _relative(self, s):
         """φ(1)ᵀ (s² Ĥ(s) − G∞), the decaying part of the tip acceleration's transform."""
         return (s * s * self._tip_H(s) - self.g_tip)[:, None]
 
     def prepared(self, quantity):
-        """The prepared inversion of "displacement", "relative_acceleration" or "response_functions"."""
-        from .laplace import prepare, prepare_delayed
+        """The prepared inversion of "displacement", "relative_acceleration" or "response_functions".
+
+        For the tip quantities it is the inversion of the response to one *unit* sine piece,
+        transform(s)/(s² + 1): the sine shock's pieces ±½ sin(t − τ_k) u(t − τ_k) are that one
+        function evaluated at the shifted times (one sample set and one set of QD tables serve
+        both pieces, and one call evaluates both; see :meth:`_shock_sum`).
+        """
+        from .laplace import prepare
 
         if quantity not in self._prepared:
             kw = self._settings()
             if quantity == "response_functions":
-                self._prepared[quantity] = prepare(self._H, self.t_max, method=self.method, digits=self.digits, **kw)
+                F = self._H
             else:
                 tr = (lambda s: self._tip_H(s)[:, None]) if quantity == "displacement" else self._relative
-                if self.method == "talbot":
-                    self._prepared[quantity] = prepare_delayed(self._pieces(tr), self.t_max, method="talbot",
-                                                               digits=self.digits, **kw)
-                else:
-                    # every piece on the full window: both pieces draw the same s (one kernel evaluation)
-                    self._prepared[quantity] = prepare_delayed(self._pieces(tr), self.t_max, method=self.method,
-                                                               digits=self.digits, piece_t_max=self.t_max, **kw)
+                F = lambda s, tr=tr: tr(s) / (s * s + 1)[:, None]
+            self._prepared[quantity] = prepare(F, self.t_max, method=self.method, digits=self.digits, **kw)
         return self._prepared[quantity]
+
+    def _shock_sum(self, quantity, t, estimate, derivative, order=None):
+        """Σ_k a_k u(t − τ_k) g(t − τ_k) over the sine pieces (a_k, τ_k), g the unit-piece response.
+
+        One prepared inversion serves every piece (t − τ_k formed at digits + 10 with mpmath: exact
+        delays 2π). Error estimates add (weighted by |a_k|).
+        """
+        from .laplace import Inversion
+
+        pieces = self.excitation.pieces
+        if any(p.kind != "sine" for p in pieces):
+            raise ValueError(f"excitation = {self.excitation.name!r}: InvertedSolution's tip quantities "
+                             "are written for sine pieces")
+        t = np.atleast_1d(np.asarray(t))
+        tf = np.asarray(t, dtype=float).ravel()
+        masks, shifted = [], []
+        for p in pieces:
+            mask = tf >= float(p.delay)
+            masks.append(mask)
+            if self.digits is None:
+                shifted.append(tf[mask] - float(p.delay))
+            else:
+                with mpmath.workdps(self.digits + 10):
+                    src = t.ravel() if t.dtype == object else tf
+                    shifted.append(np.array([max(mpmath.mpf(x) - mpmath.mpf(p.delay), mpmath.mpf(0))
+                                             for x, m in zip(src, mask) if m], dtype=object))
+        mp = self.digits is not None
+        values = np.zeros(tf.size, dtype=object if mp else float)
+        if mp:
+            values[...] = mpmath.mpf(0)
+        err = np.zeros(tf.size)
+        prep = self.prepared(quantity)
+        info = []
+        for p, mask, tk in zip(pieces, masks, shifted):
+            if not mask.any():
+                continue
+            # one call per piece: each piece's shifted grid stays uniform (FFT heads)
+            res = prep(tk, estimate=estimate, derivative=derivative, order=order)
+            with mpmath.workdps((self.digits or 5) + 10):  # object-array sums round to the current precision
+                values[mask] = values[mask] + p.amplitude * res.values[:, 0]
+            err[mask] += abs(float(p.amplitude)) * res.error_estimate[:, 0]
+            info.append({"delay": p.delay, "points": int(mask.sum()), "settings": res.settings})
+        return Inversion(values, err, prep.method, {"method": prep.method, "digits": self.digits, "pieces": info})
 
     def fft_step(self, h):
         """A time step ≤ h whose uniform grids are summed by FFT in every band (see PreparedInversion)."""
@@ -432,31 +478,31 @@ class InvertedSolution:
         t = np.atleast_1d(t)
         return self._from_rest(self.prepared("response_functions")(t), t)
 
-    def tip_displacement(self, t, derivative=0, estimate=True):
+    def tip_displacement(self, t, derivative=0, estimate=True, order=None):
         """x(1, t) (or its m-th time derivative, ``derivative=m`` ≤ 2): an Inversion with values (len(t),).
 
         ``estimate=False`` skips the error estimate (NaN), for sampling passes.
         """
         t = np.atleast_1d(t)
-        res = self.prepared("displacement")(t, estimate=estimate, derivative=derivative)
+        res = self._shock_sum("displacement", t, estimate, derivative, order)
         if derivative < 3:  # F ~ s^-4: x, ẋ, ẍ vanish at 0+
             res = self._from_rest(res, t)
-        return type(res)(res.values[:, 0], res.error_estimate[:, 0], res.method, res.settings)
+        return res
 
-    def tip_acceleration(self, t, derivative=0, estimate=True):
+    def tip_acceleration(self, t, derivative=0, estimate=True, order=None):
         """ẍ_a(1, t) = ẍ(1, t) + ẍ_i(t) (or its m-th time derivative, m ≤ 2): an Inversion (len(t),)."""
         t = np.atleast_1d(t)
-        res = self.prepared("relative_acceleration")(t, estimate=estimate, derivative=derivative)
+        res = self._shock_sum("relative_acceleration", t, estimate, derivative, order)
         if derivative < 2:  # the relative part ~ s^-3: it and its first derivative vanish at 0+
             res = self._from_rest(res, t)
         if self.digits is None:
             tt = np.asarray(t, dtype=float)
-            values = res.values[:, 0] + (self.g_tip + 1) * _excitation_derivative(self.excitation, tt, derivative)
+            values = res.values + (self.g_tip + 1) * _excitation_derivative(self.excitation, tt, derivative)
         else:
             with mpmath.workdps(self.digits):  # object-array arithmetic rounds to the current precision
                 t_arr = np.array([mpmath.mpf(x) for x in np.asarray(t).ravel()], dtype=object)
-                values = res.values[:, 0] + (self.g_tip + 1) * _excitation_derivative(self.excitation, t_arr, derivative)
-        return type(res)(values, res.error_estimate[:, 0], res.method, res.settings)
+                values = res.values + (self.g_tip + 1) * _excitation_derivative(self.excitation, t_arr, derivative)
+        return type(res)(values, res.error_estimate, res.method, res.settings)
 
 
 def _excitation_derivative(excitation, t, m):
