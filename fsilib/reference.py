@@ -1,0 +1,960 @@
+r"""``python -m fsilib reference``: validation data with full provenance (issue 5).
+
+A *reference dataset* is a set of data files plus one JSON sidecar that says how they were made:
+
+* ``<name>_histories.csv`` — time histories on the requested grid: tip displacement x(1, t), absolute
+  tip acceleration ẍ_a(1, t) (§5.1), the response functions H_n(t) (Eq. 42) and the fluid kernels
+  C_i^n(t), C_m^n(t), c_i(t) (Eqs. 47, 54–56, 61–62), each value column followed by its per-point
+  error estimate; every column name carries its unit ("dimensionless", Table 1a).
+* ``<name>_field.nc`` — the displacement field x(z, t) = Σ_n x_n(t) φ_n(z) (Eq. 41) on a (t, z) grid,
+  NetCDF 3 written by xarray (scipy backend), with its error estimate and CF-style attributes.
+* ``<name>_maxima.csv`` — sine-shock design quantities (§5.2–5.3) over a swept parameter.
+* ``<name>.columns.txt`` — one line per column: name, unit, meaning.
+* ``<name>.json`` — the sidecar: fsilib version, git commit and dirty flag, the specification as
+  given and every parameter converted (Eqs. 3, 16, 17), N and Q, the method and its settings, the
+  working precision, the largest error estimate of each column, the sha256 of each data file, the
+  UTC date and the command line. ``--from-sidecar FILE.json`` re-runs exactly that specification and
+  checks that every data file is byte-identical (the date lives only in the sidecar).
+
+A dataset is described by a *spec*: a catalogued paper case (``--case NAME``, :data:`CASES`, built
+from :mod:`fsilib.cases`) or a TOML file (``--spec FILE.toml``)::
+
+    name = "my-beam"                     # file prefix (default: the spec file's stem)
+    description = "free text"
+    fluid = "viscous"                    # vacuo | potential | viscous | acoustic
+
+    [parameters]                         # dimensionless (Eqs. 3, 16, 17) ...
+    W = 0.3
+    M = 0.125
+    alpha = 2.0
+    gamma = 0.2
+    beta = 1000.0
+
+    # ... or, instead of [parameters], dimensional SI values converted with Eqs. (3), (16), (17):
+    # [dimensional]
+    # R1 = 0.2      R2 = 0.4   L = 1.0  (m)       E = 2.1e11 (Pa)   I = 1.2566e-3 (m^4, default π R1⁴/4)
+    # rho_s = 7800  rho_f = 1000 (kg/m^3)         nu = 1e-6 (m^2/s) c_f = 1500 (m/s)  omega_i = 100 (1/s)
+
+    [excitation]                         # for the tip and field outputs
+    kind = "sine-shock"                  # Eqs. (63)-(64); or "record" with file = "shock.csv"
+    # file = "shock.csv"; units = "dimensionless" | "SI" (then U_i = ... m/s and [dimensional] omega_i)
+
+    [time]
+    t_max = 20.0
+    points = 401                         # or step = 0.05, or values = [0.0, 0.5, ...]
+
+    [outputs]
+    tip_displacement = true
+    tip_acceleration = true
+    response_functions = true            # H_n(t), n = 1..N
+    kernels = ["C_i", "C"]               # and "c_i" (acoustic)
+    field = { z = [0.0, 0.25, 0.5, 0.75, 1.0] }   # or { z_points = 11 }
+    maxima = { param = "W", from = 0.02, to = 10.0, points = 50, log = true }   # or values = [...]
+
+    [numerics]
+    N = 6                                # beam modes
+    # Q = 200                            # vertical fluid modes (default: automatic)
+    precision = "double"                 # or a number of digits, e.g. 30
+    method = "auto"                      # modal | dehoog | fourier | talbot
+
+Every key is checked: an unknown key, a missing or out-of-range parameter, a bad record ends with
+one line naming the field (``ValueError``; exit code 2 on the command line). Files are written to
+temporary names and renamed only when every file is complete; on an error the temporaries are
+removed.
+
+Error estimates are those of the numerical steps (Laplace inversion, q-series tail of the added
+mass, rounding, the record superposition); the truncation to N beam modes is *not* estimated (the
+paper's convergence statement: three to nine modes) — run two N to see it.
+"""
+from __future__ import annotations
+
+import copy
+import datetime
+import hashlib
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mpmath
+import numpy as np
+
+from . import __version__, beam, cases
+
+__all__ = ["CASES", "FLUIDS", "load_spec", "resolve", "generate", "regenerate", "dimensionless_parameters"]
+
+FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
+#: dimensionless parameters each fluid model needs (W and M only when a beam output is asked for)
+FLUID_PARAMETERS = {"vacuo": (), "potential": ("alpha", "gamma"), "viscous": ("alpha", "gamma", "beta"),
+                    "acoustic": ("alpha", "gamma", "Omega")}
+PARAMETER_RANGES = {  # name: (lo, lo_open, meaning)
+    "W": (0.0, True, "dimensionless frequency, Eq. 3"), "M": (0.0, False, "density ratio rho_f/rho_s, Eq. 3"),
+    "alpha": (1.0, True, "confinement ratio R2/R1"), "gamma": (0.0, True, "aspect ratio R1/L"),
+    "beta": (0.0, True, "Stokes number R1^2 omega_i/nu, Eq. 16"),
+    "Omega": (0.0, True, "compressibility number R1 omega_i/c_f, Eq. 17"),
+}
+DIMENSIONAL = {  # name: (unit, meaning)
+    "R1": ("m", "beam radius"), "R2": ("m", "outer tube radius"), "L": ("m", "beam length"),
+    "E": ("Pa", "elastic modulus"), "I": ("m^4", "area moment of inertia (default pi R1^4/4)"),
+    "rho_s": ("kg/m^3", "beam density"), "rho_f": ("kg/m^3", "fluid density"),
+    "nu": ("m^2/s", "kinematic viscosity"), "c_f": ("m/s", "speed of sound"),
+    "omega_i": ("1/s", "characteristic frequency of the imposed motion"),
+}
+TOP_KEYS = ("name", "description", "fluid", "parameters", "dimensional", "excitation", "time", "outputs", "numerics")
+OUTPUT_KEYS = ("tip_displacement", "tip_acceleration", "response_functions", "kernels", "field", "maxima")
+METHODS = ("auto", "modal", "dehoog", "fourier", "talbot")
+KERNELS = ("c_i", "C_i", "C")
+
+
+class SpecError(ValueError):
+    """A bad specification: the message is one line naming the field."""
+
+
+# ---------------------------------------------------------------------------------------------
+# the catalogue of the paper's cases (from fsilib.cases)
+# ---------------------------------------------------------------------------------------------
+def _case(fluid, params, description, outputs, time=None, N=6, excitation=None):
+    spec = {"description": description, "fluid": fluid, "parameters": dict(params), "outputs": outputs,
+            "numerics": {"N": N, "precision": "double", "method": "auto"}}
+    if time is not None:
+        spec["time"] = time
+    if excitation is not None:
+        spec["excitation"] = excitation
+    return spec
+
+
+def _catalogue():
+    f2, f7, f9 = cases.FIG2, cases.FIG7, cases.FIG9
+    H = {"response_functions": True}
+    t30 = {"t_max": 30.0, "points": 1201}  # Fig. 2 and 6 show 0 <= t <= 30
+    geo = lambda a, b, n: {"from": a, "to": b, "points": n, "log": True}
+    out = {
+        "fig2-potential": _case("potential", f2, "Fig. 2(a): H_n(t), potential flow", H, t30),
+        "fig2-vacuo": _case("vacuo", {k: f2[k] for k in ("W", "M")}, "Fig. 2(a): H_n(t), in vacuo", H, t30),
+    }
+    for beta in (1000.0, 250.0):
+        out[f"fig2b-viscous-beta{beta:g}"] = _case("viscous", dict(f2, beta=beta),
+                                                   f"Fig. 2(b): H_n(t), viscous boundary layer, beta = {beta:g}", H, t30)
+    for alpha in cases.FIG5A_ALPHAS:
+        out[f"fig5a-alpha{alpha:g}"] = _case("acoustic", dict(cases.FIG4, alpha=alpha),
+                                             f"Fig. 5(a): acoustic kernel c_i(t), Omega = 1, alpha = {alpha:g}",
+                                             {"kernels": ["c_i"]}, {"t_max": 10.0, "points": 501}, N=1)
+    out["fig5b-C2m"] = _case("acoustic", cases.FIG4, "Fig. 5(b): acoustic kernels C_m^n(t), n, m <= 3, Omega = 1",
+                             {"kernels": ["C"]}, {"t_max": 10.0, "points": 501}, N=3)
+    for Om in (0.05, 1.0):
+        out[f"fig6{'a' if Om < 1 else 'b'}-Omega{Om:g}"] = _case(
+            "acoustic", dict(f2, Omega=Om), f"Fig. 6: H_n(t), acoustic model, Omega = {Om:g}", H, t30)
+    W7a = geo(0.02, 10.0, 200)
+    out["fig7a-vacuo"] = _case("vacuo", {"M": f7["M"]}, "Fig. 7(a): sine-shock maxima over W, in vacuo",
+                               {"maxima": dict(param="W", **W7a)})
+    out["fig7a-potential"] = _case("potential", {k: f7[k] for k in ("M", "alpha", "gamma")},
+                                   "Fig. 7(a): sine-shock maxima over W, potential flow", {"maxima": dict(param="W", **W7a)})
+    out["fig7b-viscous-beta1000"] = _case("viscous", dict({k: f7[k] for k in ("M", "alpha", "gamma")}, beta=1000.0),
+                                          "Fig. 7(b): sine-shock maxima over W, viscous, beta = 1000",
+                                          {"maxima": dict(param="W", **geo(0.003, 10.0, 200))})
+    for Om, tag in ((1.0, "a"), (0.4, "b")):
+        out[f"fig8{tag}-Omega{Om:g}"] = _case("acoustic", dict({k: f7[k] for k in ("M", "alpha", "gamma")}, Omega=Om),
+                                              f"Fig. 8({tag}): sine-shock maxima over W, acoustic, Omega = {Om:g}",
+                                              {"maxima": dict(param="W", **W7a)})
+    for alpha in cases.FIG9_ALPHAS:
+        base = {"W": f9["W"], "M": f9["M"], "gamma": f9["gamma"], "alpha": alpha}
+        out[f"fig9a-alpha{alpha:g}"] = _case("viscous", base, f"Fig. 9(a): sine-shock maxima over beta, alpha = {alpha:g}",
+                                             {"maxima": dict(param="beta", **geo(1e2, 1e7, 200))})
+        out[f"fig9b-alpha{alpha:g}"] = _case("acoustic", base, f"Fig. 9(b): sine-shock maxima over Omega, alpha = {alpha:g}",
+                                             {"maxima": dict(param="Omega", **geo(1e-2, 1e2, 200))})
+    shock = {"tip_displacement": True, "tip_acceleration": True, "field": {"z_points": 11}}
+    tw = {"t_max": 40.0, "points": 2001}
+    out["shock-potential-W0.3"] = _case("potential", {k: f9[k] for k in ("W", "M", "gamma")} | {"alpha": 2.0},
+                                        "Sine shock (Eq. 63) at W = 0.3 (Figs. 7-9): tip histories and x(z, t), potential flow",
+                                        shock, tw, excitation={"kind": "sine-shock"})
+    out["shock-viscous-W0.3-beta1000"] = _case("viscous", {k: f9[k] for k in ("W", "M", "gamma")} | {"alpha": 2.0, "beta": 1000.0},
+                                               "Sine shock at W = 0.3: tip histories and x(z, t), viscous, beta = 1000",
+                                               shock, tw, excitation={"kind": "sine-shock"})
+    for name, spec in out.items():
+        spec["name"] = name
+    return out
+
+
+#: the paper's cases by name (each a spec dict in the TOML schema); acoustic cases need fsilib.fluids.Acoustic
+CASES = _catalogue()
+
+
+# ---------------------------------------------------------------------------------------------
+# reading and checking a spec
+# ---------------------------------------------------------------------------------------------
+def load_spec(path):
+    """Read a TOML spec (tomllib); relative record paths are taken relative to the spec's folder."""
+    import tomllib
+
+    path = Path(path)
+    try:
+        with open(path, "rb") as fh:
+            spec = tomllib.load(fh)
+    except OSError as exc:
+        raise SpecError(f"--spec {str(path)!r}: cannot read the file ({exc.strerror})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError(f"--spec {str(path)!r}: invalid TOML: {str(exc).splitlines()[0]}") from None
+    spec.setdefault("name", path.stem)
+    exc_ = spec.get("excitation")
+    if isinstance(exc_, dict) and isinstance(exc_.get("file"), str) and not os.path.isabs(exc_["file"]):
+        exc_["file"] = str((path.parent / exc_["file"]).resolve())
+    return spec
+
+
+def _real(where, value, lo=None, lo_open=False, what=""):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SpecError(f"{where} = {value!r} is not a number{f' ({what})' if what else ''}")
+    v = float(value)
+    if not math.isfinite(v) or (lo is not None and (v <= lo if lo_open else v < lo)):
+        rng = f"{'>' if lo_open else '>='} {lo:g}" if lo is not None else "finite"
+        raise SpecError(f"{where} = {value!r} is out of range: {where} must be {rng}{f' ({what})' if what else ''}")
+    return v
+
+
+def _int(where, value, lo):
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise SpecError(f"{where} = {value!r} is not an integer: {where} must be an integer >= {lo}")
+    if value < lo:
+        raise SpecError(f"{where} = {value!r} is out of range: {where} must be an integer >= {lo}")
+    return value
+
+
+def _table(where, value, keys):
+    if not isinstance(value, dict):
+        raise SpecError(f"{where} = {value!r} is not a table")
+    for k in value:
+        if k not in keys:
+            raise SpecError(f"{where}.{k} is an unknown key: {where} takes {', '.join(keys)}")
+    return value
+
+
+def dimensionless_parameters(dim, fluid):
+    """Eqs. (3), (16), (17) from SI values: W, M, alpha, gamma and beta / Omega as the fluid needs.
+
+    W = sqrt(E I / (rho_s S L^4 omega_i^2)) with S = π R1² (and I = π R1⁴/4 unless given),
+    M = rho_f/rho_s, alpha = R2/R1, gamma = R1/L, beta = R1² omega_i/nu, Omega = R1 omega_i/c_f.
+    Returns (dimensionless dict, derived dict with S and I used).
+    """
+    need = ["R1", "L", "E", "rho_s", "rho_f", "omega_i"]
+    if fluid != "vacuo":
+        need.append("R2")
+    if fluid == "viscous":
+        need.append("nu")
+    if fluid == "acoustic":
+        need.append("c_f")
+    for k in need:
+        if k not in dim:
+            raise SpecError(f"dimensional.{k} is missing: fluid {fluid!r} needs {', '.join(need)} ({DIMENSIONAL[k][1]}, {DIMENSIONAL[k][0]})")
+    v = {k: _real(f"dimensional.{k}", x, lo=0.0, lo_open=True, what=f"{DIMENSIONAL[k][1]}, {DIMENSIONAL[k][0]}")
+         for k, x in dim.items()}
+    S = math.pi * v["R1"] ** 2
+    I = v.get("I", math.pi * v["R1"] ** 4 / 4)
+    out = {"W": math.sqrt(v["E"] * I / (v["rho_s"] * S * v["L"] ** 4 * v["omega_i"] ** 2)), "M": v["rho_f"] / v["rho_s"]}
+    if fluid != "vacuo":
+        out["alpha"] = v["R2"] / v["R1"]
+        out["gamma"] = v["R1"] / v["L"]
+    if fluid == "viscous":
+        out["beta"] = v["R1"] ** 2 * v["omega_i"] / v["nu"]
+    if fluid == "acoustic":
+        out["Omega"] = v["R1"] * v["omega_i"] / v["c_f"]
+    return out, {"S_m2": S, "I_m4": I}
+
+
+@dataclass
+class Resolved:
+    """A checked spec: everything needed to compute, in plain Python values."""
+
+    spec: dict
+    name: str
+    fluid: str
+    params: dict
+    derived: dict
+    t: np.ndarray | None
+    outputs: dict
+    N: int
+    Q: int | None
+    digits: int | None
+    method: str
+    excitation: dict
+    record: object = None
+    record_sha256: str | None = None
+    sweep_values: np.ndarray | None = None
+    z: np.ndarray | None = None
+    notes: list = field(default_factory=list)
+
+
+def resolve(spec):
+    """Check a spec dict (TOML schema, see the module docstring) and convert it: a :class:`Resolved`."""
+    spec = copy.deepcopy(spec)
+    _table("spec", spec, TOP_KEYS)
+    name = spec.get("name", "reference")
+    if not isinstance(name, str) or not name or any(c in name for c in "/\\\0") or name.startswith("."):
+        raise SpecError(f"name = {name!r} is not a usable file prefix (a non-empty string without '/')")
+    fluid = spec.get("fluid")
+    if fluid is None:
+        raise SpecError(f"fluid is missing: fluid must be one of {', '.join(FLUIDS)}")
+    if fluid not in FLUIDS:
+        raise SpecError(f"fluid = {fluid!r} is unknown: fluid must be one of {', '.join(FLUIDS)}")
+    outputs = _table("outputs", spec.get("outputs", {}), OUTPUT_KEYS)
+    if not any(outputs.get(k) for k in OUTPUT_KEYS):
+        raise SpecError(f"outputs is empty: ask for at least one of {', '.join(OUTPUT_KEYS)}")
+    for k in ("tip_displacement", "tip_acceleration", "response_functions"):
+        if k in outputs and not isinstance(outputs[k], bool):
+            raise SpecError(f"outputs.{k} = {outputs[k]!r} is not true/false")
+    beam_out = any(outputs.get(k) for k in ("tip_displacement", "tip_acceleration", "response_functions", "field", "maxima"))
+    # parameters
+    if "parameters" in spec and "dimensional" in spec:
+        raise SpecError("parameters and dimensional are both given: give one of them (dimensionless or SI)")
+    derived = {}
+    if "dimensional" in spec:
+        dim = _table("dimensional", spec["dimensional"], tuple(DIMENSIONAL))
+        params, derived = dimensionless_parameters(dim, fluid)
+    else:
+        raw = _table("parameters", spec.get("parameters", {}), tuple(PARAMETER_RANGES))
+        params = {}
+        for k, v in raw.items():
+            lo, lo_open, what = PARAMETER_RANGES[k]
+            params[k] = _real(f"parameters.{k}", v, lo=lo, lo_open=lo_open, what=what)
+        allowed = set(FLUID_PARAMETERS[fluid]) | {"W", "M"}
+        for k in params:
+            if k not in allowed:
+                raise SpecError(f"parameters.{k} is not a parameter of fluid {fluid!r}: it takes {', '.join(sorted(allowed))}")
+    maxima = outputs.get("maxima")
+    swept = maxima.get("param") if isinstance(maxima, dict) else None
+    need = list(FLUID_PARAMETERS[fluid]) + (["W", "M"] if beam_out else [])
+    for k in need:
+        if k not in params and k != swept:
+            raise SpecError(f"parameters.{k} is missing: fluid {fluid!r} with these outputs needs {', '.join(need)} "
+                            f"({PARAMETER_RANGES[k][2]})")
+    # numerics
+    num = _table("numerics", spec.get("numerics", {}), ("N", "Q", "precision", "method"))
+    N = _int("numerics.N", num.get("N", 6), 1)
+    Q = _int("numerics.Q", num["Q"], 1) if "Q" in num else None
+    prec = num.get("precision", "double")
+    if prec == "double":
+        digits = None
+    elif isinstance(prec, int) and not isinstance(prec, bool) and prec >= 15:
+        digits = prec
+    else:
+        raise SpecError(f"numerics.precision = {prec!r} is invalid: it must be \"double\" or a number of digits >= 15")
+    method = num.get("method", "auto")
+    if method not in METHODS:
+        raise SpecError(f"numerics.method = {method!r} is unknown: it must be one of {', '.join(METHODS)}")
+    instantaneous = fluid in ("vacuo", "potential")
+    if method == "auto":
+        method = "modal" if instantaneous else "dehoog"
+    if method == "modal" and not instantaneous:
+        raise SpecError(f"numerics.method = 'modal' is exact only for vacuo and potential flow, not {fluid!r}: "
+                        "use 'dehoog', 'fourier' or 'talbot'")
+    res = Resolved(spec=spec, name=name, fluid=fluid, params=params, derived=derived, t=None, outputs=outputs,
+                   N=N, Q=Q, digits=digits, method=method, excitation={})
+    # time grid
+    time_out = any(outputs.get(k) for k in ("tip_displacement", "tip_acceleration", "response_functions", "kernels", "field"))
+    if time_out:
+        res.t = _time_grid(spec.get("time"))
+    elif "time" in spec:
+        _time_grid(spec["time"])
+    # excitation
+    if any(outputs.get(k) for k in ("tip_displacement", "tip_acceleration", "field")):
+        ex = _table("excitation", spec.get("excitation", {"kind": "sine-shock"}), ("kind", "file", "units", "U_i"))
+        kind = ex.get("kind", "sine-shock")
+        if kind not in ("sine-shock", "record"):
+            raise SpecError(f"excitation.kind = {kind!r} is unknown: it must be 'sine-shock' or 'record'")
+        res.excitation = {"kind": kind}
+        if kind == "record":
+            _record(res, ex, spec)
+        elif any(k in ex for k in ("file", "units", "U_i")):
+            raise SpecError("excitation.file/units/U_i belong to kind = 'record', not 'sine-shock'")
+    if outputs.get("field"):
+        fz = _table("outputs.field", outputs["field"], ("z", "z_points"))
+        if "z" in fz:
+            z = fz["z"]
+            if not isinstance(z, list) or not z:
+                raise SpecError(f"outputs.field.z = {z!r} is not a non-empty list of heights in [0, 1]")
+            res.z = np.array([_real("outputs.field.z", v, lo=0.0) for v in z])
+            if np.any(res.z > 1):
+                raise SpecError(f"outputs.field.z = {float(res.z.max())!r} is out of range: every z must be in [0, 1]")
+        else:
+            res.z = np.linspace(0.0, 1.0, _int("outputs.field.z_points", fz.get("z_points", 11), 2))
+    if outputs.get("kernels"):
+        ks = outputs["kernels"]
+        if not isinstance(ks, list) or not ks or any(k not in KERNELS for k in ks):
+            raise SpecError(f"outputs.kernels = {ks!r} is invalid: it must be a list of {', '.join(KERNELS)}")
+        if fluid == "vacuo":
+            raise SpecError("outputs.kernels: fluid 'vacuo' has no fluid kernels")
+        if "c_i" in ks and fluid != "acoustic":
+            raise SpecError(f"outputs.kernels: 'c_i' is the acoustic kernel of Eq. (61), not one of fluid {fluid!r}")
+    if maxima:
+        _sweep(res, maxima)
+    if digits is not None and method == "fourier":
+        raise SpecError("numerics.method = 'fourier' is double precision only: use 'dehoog' with numerics.precision digits")
+    return res
+
+
+def _time_grid(tspec):
+    if tspec is None:
+        raise SpecError("time is missing: give time.t_max with time.points or time.step, or time.values")
+    _table("time", tspec, ("t_max", "points", "step", "values"))
+    if "values" in tspec:
+        if any(k in tspec for k in ("t_max", "points", "step")):
+            raise SpecError("time.values excludes time.t_max/points/step")
+        vals = tspec["values"]
+        if not isinstance(vals, list) or not vals:
+            raise SpecError(f"time.values = {vals!r} is not a non-empty list of times >= 0")
+        return np.array([_real("time.values", v, lo=0.0) for v in vals])
+    if "t_max" not in tspec:
+        raise SpecError("time.t_max is missing: the end of the time grid (dimensionless, > 0)")
+    t_max = _real("time.t_max", tspec["t_max"], lo=0.0, lo_open=True, what="end of the time grid")
+    if ("points" in tspec) == ("step" in tspec):
+        raise SpecError("time: give exactly one of time.points and time.step")
+    if "points" in tspec:
+        return np.linspace(0.0, t_max, _int("time.points", tspec["points"], 2))
+    step = _real("time.step", tspec["step"], lo=0.0, lo_open=True, what="time step")
+    n = int(math.floor(t_max / step * (1 + 1e-12)))
+    if n > 10**6:
+        raise SpecError(f"time.step = {step!r} gives {n} times: at most 1e6")
+    return np.arange(n + 1) * step
+
+
+def _sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _record(res, ex, spec):
+    from .records import read_record
+
+    if "file" not in ex or not isinstance(ex["file"], str):
+        raise SpecError("excitation.file is missing: kind = 'record' needs a CSV file of t, acceleration")
+    units = ex.get("units", "dimensionless")
+    omega_i = spec.get("dimensional", {}).get("omega_i")
+    if units == "SI" and "dimensional" not in spec:
+        raise SpecError("excitation.units = 'SI' needs the [dimensional] table (omega_i) to convert the record")
+    U_i = ex.get("U_i")
+    if units == "SI":
+        U_i = _real("excitation.U_i", U_i if U_i is not None else float("nan"), lo=0.0, lo_open=True,
+                    what="characteristic velocity of the imposed motion, m/s")
+    elif "U_i" in ex:
+        raise SpecError("excitation.U_i is only used with excitation.units = 'SI'")
+    try:
+        res.record = read_record(ex["file"], units=units, omega_i=omega_i, U_i=U_i, name=f"excitation.file {ex['file']!r}")
+    except ValueError as exc:
+        raise SpecError(str(exc).splitlines()[0]) from None
+    res.record_sha256 = _sha256(ex["file"])
+    res.excitation = {"kind": "record", "file": ex["file"], "units": units, "sha256": res.record_sha256,
+                      "samples": int(res.record.t.size), "t_first": float(res.record.t[0]), "t_last": float(res.record.t[-1])}
+    if res.digits is not None:
+        raise SpecError(f"numerics.precision = {res.digits!r}: records are evaluated in double precision only")
+    if res.method == "talbot":
+        raise SpecError("numerics.method = 'talbot' cannot invert the record's delayed pieces: use 'dehoog'")
+
+
+def _sweep(res, mx):
+    _table("outputs.maxima", mx, ("param", "values", "from", "to", "points", "log"))
+    p = mx.get("param")
+    if p not in ("W", "beta", "Omega"):
+        raise SpecError(f"outputs.maxima.param = {p!r} is invalid: it must be 'W', 'beta' or 'Omega'")
+    if p == "beta" and res.fluid != "viscous" or p == "Omega" and res.fluid != "acoustic":
+        raise SpecError(f"outputs.maxima.param = {p!r} is not a parameter of fluid {res.fluid!r}")
+    if p in res.params:
+        raise SpecError(f"parameters.{p} is the swept parameter of outputs.maxima: remove it from the parameters")
+    if "values" in mx:
+        vals = mx["values"]
+        if not isinstance(vals, list) or not vals:
+            raise SpecError(f"outputs.maxima.values = {vals!r} is not a non-empty list")
+        res.sweep_values = np.array([_real("outputs.maxima.values", v, lo=0.0, lo_open=True) for v in vals])
+    else:
+        for k in ("from", "to", "points"):
+            if k not in mx:
+                raise SpecError(f"outputs.maxima.{k} is missing: give values = [...] or from, to, points")
+        a = _real("outputs.maxima.from", mx["from"], lo=0.0, lo_open=True)
+        b = _real("outputs.maxima.to", mx["to"], lo=0.0, lo_open=True)
+        n = _int("outputs.maxima.points", mx["points"], 1)
+        log = mx.get("log", False)
+        if not isinstance(log, bool):
+            raise SpecError(f"outputs.maxima.log = {log!r} is not true/false")
+        res.sweep_values = np.geomspace(a, b, n) if log else np.linspace(a, b, n)
+
+
+# ---------------------------------------------------------------------------------------------
+# computing
+# ---------------------------------------------------------------------------------------------
+@dataclass
+class Column:
+    name: str
+    values: np.ndarray
+    description: str
+    error: np.ndarray | None = None  # per-point error estimate (absolute)
+
+
+def _fluid(res, overrides=None):
+    from . import fluids
+
+    p = dict(res.params, **(overrides or {}))
+    if res.fluid == "vacuo":
+        return fluids.InVacuo()
+    if res.fluid == "potential":
+        return fluids.Potential(p["alpha"], p["gamma"])
+    if res.fluid == "viscous":
+        return fluids.Viscous(p["alpha"], p["gamma"], p["beta"])
+    if not hasattr(fluids, "Acoustic"):
+        raise SpecError("fluid = 'acoustic': the acoustic model (fsilib.fluids.Acoustic) is not available in this build")
+    return fluids.Acoustic(p["alpha"], p["gamma"], p["Omega"])
+
+
+def _eps(digits):
+    return 2.220446049250313e-16 if digits is None else float(mpmath.mpf(10) ** (-digits))
+
+
+def _abs_float(a):
+    return np.array([float(abs(v)) for v in np.asarray(a).ravel()]).reshape(np.shape(a))
+
+
+def _diff_float(a, b, digits):
+    if digits is None:
+        return np.abs(np.asarray(a, dtype=float) - np.asarray(b, dtype=float))
+    with mpmath.workdps(digits + 5):
+        return _abs_float(np.asarray(a) - np.asarray(b))
+
+
+class _Modal:
+    """Exact modal solution plus a second one with the added mass moved by its tail bound (error)."""
+
+    def __init__(self, res, fluid):
+        from .modal import ModalSolution, instantaneous_kernels
+
+        self.digits = res.digits
+        kern = instantaneous_kernels(fluid, res.N, Q=res.Q, digits=res.digits)
+        self.sol = ModalSolution(fluid, res.N, res.params["W"], res.params["M"], Q=res.Q, digits=res.digits, kernels=kern)
+        self.other = None
+        if kern.tail_estimate:
+            if res.digits is None:
+                moved = kern.C + kern.tail_estimate
+            else:
+                with mpmath.workdps(res.digits):  # object-array arithmetic rounds to the current precision
+                    moved = kern.C + mpmath.mpf(kern.tail_estimate)
+            self.other = ModalSolution(fluid, res.N, res.params["W"], res.params["M"], Q=res.Q, digits=res.digits,
+                                       kernels=type(kern)(C_i=kern.C_i, C=moved, Q=kern.Q))
+        self.info = {"Q": int(kern.Q), "added_mass_error_bound": float(kern.tail_estimate),
+                     "coupled_frequencies": [float(w) for w in self.sol.coupled_frequencies]}
+
+    def evaluate(self, f):
+        """(values, per-point error): f(solution) and |f(moved) − f| + 100 eps |f|."""
+        v = f(self.sol)
+        err = 100 * _eps(self.digits) * _abs_float(v)
+        if self.other is not None:
+            err = err + _diff_float(f(self.other), v, self.digits)
+        return v, err
+
+
+def _compute(res):
+    """All outputs: (list of (file kind, suffix, payload)), info dict for the sidecar."""
+    info = {"Q": None, "method": res.method, "settings": {}}
+    files = []
+    t = res.t
+    cols = [Column("t_dimensionless", t, "time t = omega_i t~ (Table 1a)")] if t is not None else []
+    o = res.outputs
+    fluid = _fluid(res) if any(o.get(k) for k in OUTPUT_KEYS if k != "maxima") else None
+    beam_hist = any(o.get(k) for k in ("tip_displacement", "tip_acceleration", "response_functions", "field"))
+    modal = inv = rec = None
+    if beam_hist:
+        if res.excitation.get("kind") == "record":
+            from .records import record_response
+
+            rec = record_response(fluid, res.N, res.params["W"], res.params["M"], res.record, t, Q=res.Q,
+                                  method=res.method)
+            info["settings"]["record"] = rec.settings
+            info["Q"] = rec.settings.get("Q")
+        if res.method == "modal":
+            modal = _Modal(res, fluid)
+            info["Q"] = modal.info["Q"]
+            info["settings"]["modal"] = modal.info
+        elif rec is None or o.get("response_functions"):
+            from .responses import InvertedSolution
+
+            inv = InvertedSolution(fluid, res.N, res.params["W"], res.params["M"], max(float(t.max()), 1e-3),
+                                   Q=res.Q, digits=res.digits, method=res.method)
+    from .excitations import SineShock
+
+    exc = SineShock(res.digits)
+    kind = res.excitation.get("kind")
+    label = "the record's piecewise-linear interpolant" if kind == "record" else "the sine shock of Eq. (63)"
+    if o.get("tip_displacement"):
+        if rec is not None:
+            v, e = rec.tip_displacement()
+        elif modal is not None:
+            v, e = modal.evaluate(lambda s: s.tip(s.modal_response(exc, t, 0)))
+        else:
+            r = inv.tip_displacement(t)
+            v, e = r.values, r.error_estimate
+        cols.append(Column("tip_displacement_dimensionless", v, f"relative tip displacement x(1, t) (Eq. 41), response to {label}; unit U_i/omega_i", e))
+    if o.get("tip_acceleration"):
+        if rec is not None:
+            v, e = rec.tip_acceleration()
+        elif modal is not None:
+            def acc(s):
+                with mpmath.workdps(res.digits or 15):
+                    return s.tip(s.modal_response(exc, t, 2)) + exc.acceleration(s._times(t))
+            v, e = modal.evaluate(acc)
+        else:
+            r = inv.tip_acceleration(t)
+            v, e = r.values, r.error_estimate
+        cols.append(Column("tip_absolute_acceleration_dimensionless", v,
+                           f"absolute tip acceleration x_a''(1, t) = x''(1, t) + x_i''(t) (section 5.1), response to {label}; unit U_i omega_i", e))
+    if o.get("response_functions"):
+        if modal is not None:
+            v, e = modal.evaluate(lambda s: s.response_function(t))
+        else:
+            r = inv.response_functions(t)
+            v, e = r.values, r.error_estimate
+            info["Q"] = inv.fluid_modes
+        for n in range(res.N):
+            cols.append(Column(f"H{n + 1}_dimensionless", v[:, n], f"response function H_{n + 1}(t) of Eq. (42) (response of x_{n + 1} to x_i'' = delta(t))", e[:, n]))
+    if o.get("kernels"):
+        _kernel_columns(res, fluid, t, cols, info)
+    if inv is not None:
+        info["Q"] = inv.fluid_modes if info["Q"] is None else info["Q"]
+        info["settings"]["inversion"] = {"method": res.method, "max_frequency": float(inv.omega_max),
+                                         "samples_drawn": int(inv.samples_drawn), "t_max": float(inv.t_max)}
+    if len(cols) > 1:
+        files.append(("csv", "_histories.csv", cols))
+    if o.get("field"):
+        files.append(("netcdf", "_field.nc", _field(res, t, exc, modal, inv, rec)))
+    if o.get("maxima"):
+        mcols, minfo = _maxima(res)
+        files.append(("csv", "_maxima.csv", mcols))
+        info["settings"]["maxima"] = minfo
+        info["Q"] = info["Q"] if info["Q"] is not None else minfo.get("Q")
+    return files, info
+
+
+def _kernel_columns(res, fluid, t, cols, info):
+    from .kernels import fluid_kernel
+
+    method = "dehoog" if res.method in ("modal", "auto") else res.method
+    deltas = {}
+    tpos = t > 0
+    for name in res.outputs["kernels"]:
+        pairs = [(None, None)] if name == "c_i" else [(None, n) for n in range(1, res.N + 1)] if name == "C_i" else \
+            [(m, n) for n in range(1, res.N + 1) for m in range(1, n + 1)]
+        for m, n in pairs:
+            tt = t if res.fluid != "viscous" or name != "C" else t[tpos]
+            k = fluid_kernel(fluid, name, tt, m=m, n=n, N=res.N, Q=res.Q, digits=res.digits, method=method)
+            vals, err = np.asarray(k.regular), np.asarray(k.error_estimate, dtype=float)
+            if tt is not t:  # the viscous history term 2/sqrt(pi beta t) is infinite at t = 0
+                full = np.full(t.shape, np.inf, dtype=vals.dtype)
+                full[tpos] = vals
+                ferr = np.zeros(t.shape)
+                ferr[tpos] = err
+                vals, err = full, ferr
+            label = {"c_i": "c_i", "C_i": f"C_i{n}", "C": f"C{m}_{n}"}[name]
+            text = {"c_i": "acoustic kernel c_i(t) = c_i(1, t) (Eq. 61)",
+                    "C_i": f"fluid kernel C_i^{n}(t): modal force on mode {n} from an impulse of x_i'' (Eqs. 47, 54, 62)",
+                    "C": f"fluid kernel C_{m}^{n}(t) (= C_{n}^{m}): modal force on mode {n} from an impulse of x_{m}'' (Eqs. 47, 55-56, 62)"}[name]
+            delta = float(k.delta)
+            if delta:
+                text += f"; regular part only, plus {delta!r} delta(t)"
+            deltas[label] = delta
+            cols.append(Column(f"{label}_dimensionless", vals, text + "; unit rho_f pi R1^2 (Table 1a)", err))
+    info["settings"]["kernels"] = {"method": method, "delta_coefficients": deltas}
+
+
+def _field(res, t, exc, modal, inv, rec):
+    """x(z, t) and its error on the (t, z) grid."""
+    phi = [beam.mode_shape(n, res.z, digits=res.digits) for n in range(1, res.N + 1)]
+    if rec is not None:
+        x, e = rec.field(res.z)
+        return t, res.z, np.asarray(x, dtype=float), e, "float64"
+    if modal is not None:
+        def f(s):
+            with mpmath.workdps(res.digits or 15):
+                return s.modal_response(exc, t, 0).dot(np.array(phi, dtype=object if res.digits else float))
+        x, e = modal.evaluate(f)
+    else:
+        from .laplace import invert_delayed
+
+        pieces = [(p.delay, (lambda s, p=p: inv._H(s) * p.transform(s)[:, None])) for p in exc.pieces]
+        r = invert_delayed(pieces, t, method=res.method, digits=res.digits, **inv._settings())
+        coeff = r.values
+        coeff[np.asarray(t) == 0] = 0.0 if res.digits is None else mpmath.mpf(0)  # from rest
+        err = np.array(r.error_estimate, dtype=float)
+        err[np.asarray(t) == 0] = 0.0
+        P = np.array(phi, dtype=object if res.digits else float)
+        with mpmath.workdps(res.digits or 15):
+            x = coeff.dot(P)
+        e = err @ np.abs(np.array(phi, dtype=float))
+    return t, res.z, np.array([[float(v) for v in row] for row in x]) if res.digits else np.asarray(x, float), \
+        np.asarray(e, float), "float64"
+
+
+def _maxima(res):
+    from .responses import solve_shock
+
+    p = res.outputs["maxima"]["param"]
+    vals = res.sweep_values
+    rows = {k: [] for k in ("xd", "td", "xa", "ta", "ed", "ea")}
+    Q = None
+    for v in vals:
+        params = dict(res.params, **{p: float(v)})
+        fluid = _fluid(res, {p: float(v)}) if p != "W" else _fluid(res)
+        r = solve_shock(fluid, params["W"], params["M"], N=res.N, digits=res.digits, Q=res.Q,
+                        method=None if res.method in ("auto",) else res.method)
+        rows["xd"].append(r.max_tip_displacement)
+        rows["td"].append(r.time_of_max_displacement)
+        rows["xa"].append(r.max_tip_acceleration_ratio)
+        rows["ta"].append(r.time_of_max_acceleration)
+        rows["ed"].append(float(r.error_estimate["max_tip_displacement"]))
+        rows["ea"].append(float(r.error_estimate["max_tip_acceleration_ratio"]))
+        Q = r.fluid_modes
+    arr = lambda k: np.array(rows[k], dtype=object if res.digits else float)
+    cols = [Column(f"{p}_dimensionless", vals, f"swept parameter {p} ({PARAMETER_RANGES[p][2]})"),
+            Column("max_tip_displacement_dimensionless", arr("xd"), "max over the window of |x(1, t)|, sine shock (Eq. 63); unit U_i/omega_i",
+                   np.array(rows["ed"])),
+            Column("time_of_max_tip_displacement_dimensionless", arr("td"), "time of that maximum"),
+            Column("max_tip_acceleration_ratio_dimensionless", arr("xa"), "max over the window of |x_a''(1, t)| / (1/2) (section 5.2)",
+                   np.array(rows["ea"])),
+            Column("time_of_max_tip_acceleration_dimensionless", arr("ta"), "time of that maximum")]
+    return cols, {"param": p, "window": "0 <= t <= 2 pi + 3 (2 pi / omega_1), omega_1 = W lambda_1^2 (fsilib.responses.default_window)",
+                  "Q": Q}
+
+
+# ---------------------------------------------------------------------------------------------
+# writing
+# ---------------------------------------------------------------------------------------------
+def _fmt(v, digits):
+    if digits is None or not isinstance(v, (mpmath.mpf, mpmath.mpc)):
+        return repr(float(v))
+    return mpmath.nstr(v, digits)
+
+
+def _write_csv(path, cols, digits):
+    names = []
+    series = []
+    for c in cols:
+        names.append(c.name)
+        series.append((c.values, digits))
+        if c.error is not None:
+            names.append(c.name.replace("_dimensionless", "_error_estimate_dimensionless"))
+            series.append((c.error, None))
+    n = len(cols[0].values)
+    with open(path, "w", newline="\n") as fh:
+        fh.write(",".join(names) + "\n")
+        for i in range(n):
+            fh.write(",".join(_fmt(vals[i], d) for vals, d in series) + "\n")
+    return names
+
+
+def _write_netcdf(path, payload, res):
+    import xarray as xr
+
+    t, z, x, e, _ = payload
+    attrs = {"title": f"fsilib reference data {res.name}: displacement field x(z, t)",
+             "source": f"fsilib {__version__}, python -m fsilib reference", "Conventions": "CF-1.8",
+             "fluid": res.fluid, "N": res.N, "method": res.method,
+             "precision": "double" if res.digits is None else f"{res.digits} digits (stored as float64)"}
+    ds = xr.Dataset(
+        {"x": (("t", "z"), x, {"long_name": "relative beam displacement x(z, t) (Eq. 41)", "units": "1",
+                               "comment": "dimensionless, unit U_i/omega_i (Table 1a)"}),
+         "x_error_estimate": (("t", "z"), e, {"long_name": "error estimate of x (absolute)", "units": "1"})},
+        coords={"t": ("t", np.asarray(t, float), {"long_name": "dimensionless time omega_i t~", "units": "1"}),
+                "z": ("z", np.asarray(z, float), {"long_name": "dimensionless height along the beam (0 clamped, 1 free)", "units": "1"})},
+        attrs=attrs)
+    ds.to_netcdf(path, engine="scipy", format="NETCDF3_64BIT")
+    return ["x", "x_error_estimate"]
+
+
+def _git_info():
+    root = Path(__file__).resolve().parent.parent
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10)
+        if commit.returncode != 0:
+            return {"commit": "unknown", "dirty": None}
+        status = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
+                                capture_output=True, text=True, timeout=10)
+        return {"commit": commit.stdout.strip(), "dirty": bool(status.stdout.strip()) if status.returncode == 0 else None}
+    except (OSError, subprocess.SubprocessError):
+        return {"commit": "unknown", "dirty": None}
+
+
+def _versions():
+    import scipy
+
+    v = {"python": sys.version.split()[0], "numpy": np.__version__, "scipy": scipy.__version__, "mpmath": mpmath.__version__}
+    try:
+        import xarray
+
+        v["xarray"] = xarray.__version__
+    except ImportError:  # pragma: no cover
+        pass
+    return v
+
+
+def generate(spec, out, command_line=None, source=None):
+    """Compute a spec and write its dataset into the folder ``out``; returns the sidecar dict.
+
+    Parameters
+    ----------
+    spec : dict in the TOML schema (a :data:`CASES` entry or :func:`load_spec`'s result)
+    out : output folder (created)
+    command_line : list of str recorded in the sidecar
+    source : dict recorded in the sidecar (e.g. {"case": name} or {"spec_file": path})
+    """
+    res = resolve(spec)
+    files, info = _compute(res)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    temps = []
+    try:
+        meta_files = {}
+        col_lines = []
+        for kind, suffix, payload in files:
+            fname = res.name + suffix
+            fd, tmp = tempfile.mkstemp(dir=out, prefix=f".{fname}.", suffix=".tmp")
+            os.close(fd)
+            temps.append((tmp, out / fname))
+            if kind == "csv":
+                names = _write_csv(tmp, payload, res.digits)
+                described = {}
+                for c in payload:
+                    entry = {"description": c.description, "unit": "dimensionless"}
+                    if c.error is not None:
+                        finite = np.asarray(c.error, float)
+                        entry["max_error_estimate"] = float(np.max(finite)) if finite.size else 0.0
+                        entry["error_column"] = c.name.replace("_dimensionless", "_error_estimate_dimensionless")
+                    else:
+                        entry["max_error_estimate"] = None
+                    described[c.name] = entry
+                    col_lines.append(f"{fname}: {c.name} [dimensionless] {c.description}")
+                    if c.error is not None:
+                        col_lines.append(f"{fname}: {entry['error_column']} [dimensionless] per-point error estimate (absolute) of {c.name}")
+            else:
+                names = _write_netcdf(tmp, payload, res)
+                e = payload[3]
+                described = {"x": {"description": "relative displacement x(z, t) (Eq. 41), dims (t, z)", "unit": "dimensionless",
+                                   "max_error_estimate": float(np.max(e)), "error_variable": "x_error_estimate"},
+                             "x_error_estimate": {"description": "per-point error estimate of x", "unit": "dimensionless"}}
+                col_lines.append(f"{fname}: x(t, z) [dimensionless] relative displacement (Eq. 41); x_error_estimate(t, z); coordinates t, z")
+            meta_files[fname] = {"format": "CSV" if kind == "csv" else "NetCDF3 (xarray, scipy backend)",
+                                 "columns": described}
+        fname = res.name + ".columns.txt"
+        fd, tmp = tempfile.mkstemp(dir=out, prefix=f".{fname}.", suffix=".tmp")
+        os.close(fd)
+        temps.append((tmp, out / fname))
+        Path(tmp).write_text("\n".join(col_lines) + "\n")
+        meta_files[fname] = {"format": "text", "columns": {}}
+        for tmp, final in temps:
+            meta_files[final.name]["sha256"] = _sha256(tmp)
+            meta_files[final.name]["bytes"] = os.path.getsize(tmp)
+        sidecar = _sidecar(res, info, meta_files, command_line, source)
+        fname = res.name + ".json"
+        fd, tmp = tempfile.mkstemp(dir=out, prefix=f".{fname}.", suffix=".tmp")
+        os.close(fd)
+        temps.append((tmp, out / fname))
+        Path(tmp).write_text(json.dumps(sidecar, indent=2, sort_keys=False, default=str) + "\n")
+        umask = os.umask(0)
+        os.umask(umask)
+        for tmp, final in temps:  # the sidecar last: its presence marks a complete dataset
+            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600 files
+            os.replace(tmp, final)
+        temps = []
+        return sidecar
+    finally:
+        for tmp, _ in temps:
+            if os.path.exists(tmp):
+                os.remove(tmp)
+
+
+def _sidecar(res, info, files, command_line, source):
+    given = res.spec.get("dimensional", res.spec.get("parameters", {}))
+    return {
+        "generated_by": "python -m fsilib reference (fsilib.reference)",
+        "note": "generated file: do not edit; re-run with python -m fsilib reference --from-sidecar THIS_FILE --out DIR",
+        "fsilib_version": __version__,
+        "git": _git_info(),
+        "versions": _versions(),
+        "date_utc": datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0).isoformat(),
+        "command_line": list(command_line) if command_line else None,
+        "source": source or {},
+        "spec": res.spec,
+        "name": res.name,
+        "description": res.spec.get("description", ""),
+        "fluid": res.fluid,
+        "parameters": {
+            "given": given, "given_as": "dimensional (SI)" if "dimensional" in res.spec else "dimensionless",
+            "dimensionless": res.params, "derived": res.derived,
+            "conversions": ("W = sqrt(E I/(rho_s S L^4 omega_i^2)), M = rho_f/rho_s (Eq. 3); alpha = R2/R1, gamma = R1/L, "
+                            "beta = R1^2 omega_i/nu (Eq. 16); Omega = R1 omega_i/c_f (Eq. 17); S = pi R1^2")
+            if "dimensional" in res.spec else None},
+        "excitation": res.excitation or None,
+        "time_grid": None if res.t is None else {"points": int(res.t.size), "t_min": float(res.t.min()), "t_max": float(res.t.max())},
+        "numerics": {"N": res.N, "Q": info["Q"], "Q_requested": res.Q, "method": res.method,
+                     "precision": "double" if res.digits is None else res.digits,
+                     "working_precision": "IEEE double (53 bits)" if res.digits is None
+                     else f"mpmath {res.digits} digits (inversions raise it internally; see settings)",
+                     "settings": info["settings"]},
+        "error_estimates": {
+            "covers": "numerical steps: Laplace inversion, q-series tail of the added mass, rounding, record superposition",
+            "not_covered": "truncation to N beam modes; modelling (paper section 3); for a record, the difference between "
+                           "the interpolant and the true signal between samples",
+            "per_column": {f"{fn}:{c}": d["max_error_estimate"] for fn, m in files.items()
+                           for c, d in m["columns"].items() if d.get("max_error_estimate") is not None}},
+        "files": files,
+    }
+
+
+def regenerate(sidecar_path, out):
+    """Re-run the spec stored in a sidecar into ``out``; returns (new sidecar, {file: matches})."""
+    try:
+        with open(sidecar_path) as fh:
+            old = json.load(fh)
+    except OSError as exc:
+        raise SpecError(f"--from-sidecar {str(sidecar_path)!r}: cannot read the file ({exc.strerror})") from None
+    except json.JSONDecodeError as exc:
+        raise SpecError(f"--from-sidecar {str(sidecar_path)!r}: invalid JSON: {exc.msg} (line {exc.lineno})") from None
+    if not isinstance(old, dict) or "spec" not in old or "files" not in old:
+        raise SpecError(f"--from-sidecar {str(sidecar_path)!r}: not an fsilib reference sidecar (no spec/files)")
+    ex = old["spec"].get("excitation") or {}
+    if ex.get("kind") == "record":
+        want = (old.get("excitation") or {}).get("sha256")
+        if not os.path.exists(ex.get("file", "")):
+            raise SpecError(f"excitation.file {ex.get('file')!r} (from the sidecar) does not exist")
+        if want and _sha256(ex["file"]) != want:
+            raise SpecError(f"excitation.file {ex['file']!r} has changed since the sidecar was written (sha256 differs)")
+    cmd = ["python", "-m", "fsilib", "reference", "--from-sidecar", str(sidecar_path), "--out", str(out)]
+    new = generate(old["spec"], out, command_line=cmd, source={"from_sidecar": str(sidecar_path), "original": old.get("source")})
+    same = {f: new["files"].get(f, {}).get("sha256") == m.get("sha256") for f, m in old["files"].items()}
+    return new, same
+
+
+def main(args):
+    """The ``reference`` subcommand (called by fsilib.__main__): returns the exit status."""
+    if args.list:
+        for name, spec in CASES.items():
+            print(f"{name}: {spec['description']}")
+        return 0
+    if args.from_sidecar:
+        new, same = regenerate(args.from_sidecar, args.out)
+        for f, ok in same.items():
+            print(f"{'identical' if ok else 'DIFFERS'}: {os.path.join(args.out, f)}")
+        return 0 if all(same.values()) else 1
+    if args.case:
+        if args.case not in CASES:
+            raise SpecError(f"--case {args.case!r} is unknown: python -m fsilib reference --list shows the catalogue")
+        spec, source = CASES[args.case], {"case": args.case}
+        cmd = ["python", "-m", "fsilib", "reference", "--case", args.case, "--out", args.out]
+    else:
+        spec = load_spec(args.spec)
+        source = {"spec_file": str(Path(args.spec).resolve()), "spec_sha256": _sha256(args.spec)}
+        cmd = ["python", "-m", "fsilib", "reference", "--spec", args.spec, "--out", args.out]
+    side = generate(spec, args.out, command_line=cmd, source=source)
+    for f in side["files"]:
+        print(os.path.join(args.out, f))
+    print(os.path.join(args.out, side["name"] + ".json"))
+    return 0
