@@ -191,6 +191,14 @@ def _cmd_reproduce(args):
     reproduce(out=args.out, quick=args.quick)
 
 
+def _cmd_reference(args):
+    from .reference import main as reference_main
+
+    status = reference_main(args)
+    if status:
+        raise SystemExit(status)
+
+
 def _emit(out, as_json):
     if as_json:
         print(json.dumps(out))
@@ -241,6 +249,16 @@ def build_parser():
     p.add_argument("--out", default="out", help="output folder (default out/)")
     p.add_argument("--quick", action="store_true", help="coarser grids (CI)")
     p.set_defaults(run=_cmd_reproduce)
+
+    p = sub.add_parser("reference", help="validation data with provenance (CSV/NetCDF + JSON sidecar)")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--case", default=None, help="a catalogued paper case (see --list)")
+    g.add_argument("--spec", default=None, help="a TOML specification (see fsilib.reference)")
+    g.add_argument("--from-sidecar", dest="from_sidecar", default=None,
+                   help="re-run the spec of a sidecar JSON and check the data files are byte-identical")
+    g.add_argument("--list", action="store_true", help="list the catalogue of cases")
+    p.add_argument("--out", default="reference", help="output folder (default reference/)")
+    p.set_defaults(run=_cmd_reference)
     return parser
 
 
