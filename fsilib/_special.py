@@ -8,18 +8,46 @@ name           value                  notes
 ``ive_np``     e^{-z} I_nu(z)         scipy's ``ive`` scales by e^{-|Re z|}; the phase factor
                                       e^{|Re z| - z} turns it into the e^{-z} scaling for complex z
 ``kve_np``     e^{+z} K_nu(z)         scipy's ``kve`` already scales by e^{+z} for complex z
-``ive_mp``     e^{-z} I_nu(z)         mpmath, at the caller's working precision
-``kve_mp``     e^{+z} K_nu(z)         mpmath, at the caller's working precision
+``ive_mp``     e^{-z} I_nu(z)         at mpmath's current working precision (see ``MP_BACKEND``)
+``kve_mp``     e^{+z} K_nu(z)         at mpmath's current working precision (see ``MP_BACKEND``)
 =============  =====================  =========================================================
 
 With these, products such as I_1(kappa r) K_1(kappa alpha) are evaluated as
 e^{-kappa (alpha - r)} * (scaled factors): no overflow for large |kappa| in double precision.
+
+High-precision backends (nu = 0, 1; every backend agrees with ``mpmath.besseli``/``besselk``,
+the reference, to 10^{-D+2} relative on the grid of tests/test_special.py):
+
+``"arb"``
+    python-flint (Arb), :mod:`fsilib._arb`: rigorous balls, radius checked, retried at higher
+    precision when too wide.
+``"series"``
+    this module's own mpmath code: the ascending series (DLMF 10.25.2, 10.31.1) with guard digits
+    for their cancellation for |z| < ``_hankel_radius(D)``, and the Hankel expansion (DLMF 10.40.2,
+    and 10.40.5 written with K_nu(z e^{∓πi}), DLMF 10.34.2) beyond, where its smallest term is
+    below 10^{-D-5}.
+``"mpmath"``
+    ``mpmath.besseli(nu, z) * exp(-z)``, ``mpmath.besselk(nu, z) * exp(z)`` (the reference).
+
+Measured at 30 digits on this machine (benchmarks/high_precision.py; complex z, 1 ≤ |z| ≤ 100,
+median per call): mpmath.besselk 20–100 ms (up to 260 ms), mpmath.besseli 0.3–0.8 ms; the series
+backend 0.3–1.5 ms; Arb 0.02–0.06 ms. ``MP_BACKEND`` is therefore ``"arb"`` when python-flint
+imports, else ``"series"``.
 """
+import math
+
 import mpmath
 import numpy as np
 import scipy.special as _sc
 
-__all__ = ["ive_np", "kve_np", "ive_mp", "kve_mp"]
+from . import _arb
+
+__all__ = ["ive_np", "kve_np", "ive_mp", "kve_mp", "MP_BACKEND", "ive_series", "kve_series",
+           "ive_reference", "kve_reference"]
+
+#: which implementation ive_mp/kve_mp use: Arb is 300-5000x faster than mpmath.besselk and
+#: 10-30x faster than the series backend at 30 digits (measured, see the module docstring)
+MP_BACKEND = "arb" if _arb.AVAILABLE else "series"
 
 
 def ive_np(nu, z):
@@ -36,11 +64,164 @@ def kve_np(nu, z):
     return _sc.kve(nu, np.asarray(z))
 
 
-def ive_mp(nu, z):
-    """e^{-z} I_nu(z) at mpmath's current working precision."""
+# ---------------------------------------------------------------------------------- reference
+def ive_reference(nu, z):
+    """e^{-z} I_nu(z) by mpmath.besseli at the current precision (the reference, slow)."""
     return mpmath.besseli(nu, z) * mpmath.exp(-z)
 
 
-def kve_mp(nu, z):
-    """e^{z} K_nu(z) at mpmath's current working precision."""
+def kve_reference(nu, z):
+    """e^{z} K_nu(z) by mpmath.besselk at the current precision (the reference, slow)."""
     return mpmath.besselk(nu, z) * mpmath.exp(z)
+
+
+# ---------------------------------------------------------------------------------- own series
+_LN10 = math.log(10)
+
+
+def _hankel_radius(D):
+    """|z| beyond which the Hankel series of K_0, K_1 has a term below 10^{-D-5}.
+
+    The terms a_k(nu)/z^k reach their minimum near k ≈ 2|z|, of size ~ e^{-2|z|}; 10 % margin.
+    """
+    return 1.1 * (D + 5) * _LN10 / 2 + 2
+
+
+def _check_order(nu):
+    if nu not in (0, 1):
+        raise ValueError(f"nu = {nu!r} is out of range: the Bessel order must be 0 or 1")
+
+
+def _hankel_sum(nu, w, tol):
+    """Σ_k a_k(nu) w^{-k} (DLMF 10.17.1) up to the first term below tol (or its smallest term)."""
+    mu = 4 * nu * nu
+    term, total, k = mpmath.mpf(1), mpmath.mpf(1), 0
+    inv = 1 / w
+    prev = mpmath.inf
+    while True:
+        k += 1
+        term = term * (mu - (2 * k - 1) ** 2) / (8 * k) * inv
+        a = abs(term)
+        if a < tol or a > prev or term == 0:
+            if a <= prev:
+                total += term
+            return total
+        total += term
+        prev = a
+
+
+def kve_series(nu, z):
+    """e^{z} K_nu(z), nu ∈ {0, 1}, at the current precision by this module's own code.
+
+    |z| < ``_hankel_radius``: DLMF 10.31.1 (K_n from the ascending series with ψ), computed with
+    (|z| + Re z)/ln 10 guard digits (the terms grow like e^{|z|}, the result is ~e^{-Re z});
+    beyond: the Hankel expansion e^{z} K_nu(z) = √(π/2z) Σ a_k(nu) z^{-k} (DLMF 10.40.2).
+    """
+    _check_order(nu)
+    D = mpmath.mp.dps
+    z = mpmath.mpc(z) if isinstance(z, (complex, mpmath.mpc)) else mpmath.mpf(z)
+    if z == 0:
+        return mpmath.inf
+    if abs(z) >= _hankel_radius(D):
+        with mpmath.workdps(D + 5):
+            out = mpmath.sqrt(mpmath.pi / (2 * z)) * _hankel_sum(nu, z, mpmath.mpf(10) ** (-D - 3))
+        return +out
+    extra = int((abs(z) + abs(mpmath.re(z))) / _LN10) + 10
+    with mpmath.workdps(D + extra):
+        h = z * z / 4
+        lg = mpmath.log(z / 2)
+        term = mpmath.mpf(1)                      # (z²/4)^k / (k! (k+nu)!)
+        S = mpmath.mpf(0)                         # Σ (ψ(k+1) + ψ(k+nu+1)) term
+        Isum = mpmath.mpf(0)                      # Σ term
+        psi1 = -mpmath.euler                      # ψ(k+1)
+        psi2 = psi1 + nu                          # ψ(k+nu+1)
+        tol = mpmath.mpf(10) ** (-(D + extra))
+        k = 0
+        while True:
+            S += (psi1 + psi2) * term
+            Isum += term
+            k += 1
+            psi1 += mpmath.mpf(1) / k
+            psi2 += mpmath.mpf(1) / (k + nu)
+            term = term * h / (k * (k + nu))
+            if k > 5 and abs(term) * (abs(psi1) + abs(psi2) + 1) < tol * (abs(S) + abs(Isum)):
+                break
+        if nu == 0:
+            K = -lg * Isum + S / 2                 # DLMF 10.31.2
+        else:
+            K = 1 / z + lg * Isum * z / 2 - z / 4 * S   # DLMF 10.31.1, n = 1
+        out = K * mpmath.exp(z)
+    return +out
+
+
+def ive_series(nu, z):
+    """e^{-z} I_nu(z), nu ∈ {0, 1}, at the current precision by this module's own code.
+
+    |z| < ``_hankel_radius``: the ascending series (DLMF 10.25.2) with (|z| − Re z)/ln 10 guard
+    digits. Beyond: I_nu(z) = ±[K_nu(z e^{∓πi}) − e^{±nu πi} K_nu(z)]/(πi) (DLMF 10.34.2, upper
+    signs for Im z ≥ 0), both K by their Hankel expansion (the form of DLMF 10.40.5; the second
+    term carries e^{-2z} relative to the first).
+    """
+    _check_order(nu)
+    D = mpmath.mp.dps
+    real = not isinstance(z, (complex, mpmath.mpc))
+    z = mpmath.mpf(z) if real else mpmath.mpc(z)
+    if abs(z) >= _hankel_radius(D):
+        with mpmath.workdps(D + 5):
+            tol = mpmath.mpf(10) ** (-D - 3)
+            sigma = 1 if mpmath.im(z) >= 0 else -1
+            w = -z                                               # z e^{∓πi}; √w = ∓i √z
+            sqrt_w = -sigma * 1j * mpmath.sqrt(z)
+            kw = mpmath.sqrt(mpmath.pi / 2) / sqrt_w * _hankel_sum(nu, w, tol)     # e^{w} K_nu(w)
+            if abs(mpmath.exp(-2 * z)) > tol:
+                kz = mpmath.sqrt(mpmath.pi / (2 * z)) * _hankel_sum(nu, z, tol)   # e^{z} K_nu(z)
+                kw = kw - (-1) ** nu * mpmath.exp(-2 * z) * kz
+            out = sigma * kw / (mpmath.pi * 1j)
+            if real:
+                out = mpmath.re(out)
+        return +out
+    extra = int((abs(z) - mpmath.re(z)) / _LN10) + 5
+    with mpmath.workdps(D + extra):
+        h = z * z / 4
+        term = mpmath.mpf(1) if nu == 0 else z / 2
+        total = term
+        tol = mpmath.mpf(10) ** (-(D + extra))
+        k = 0
+        while True:
+            k += 1
+            term = term * h / (k * (k + nu))
+            total += term
+            if abs(term) < tol * abs(total) or term == 0:
+                break
+        out = total * mpmath.exp(-z)
+    return +out
+
+
+# ---------------------------------------------------------------------------------- dispatch
+def _kve_arb(nu, z):
+    _check_order(nu)
+    if z == 0:
+        return mpmath.inf
+    return _arb.kve_arb(nu, z)
+
+
+def _ive_arb(nu, z):
+    _check_order(nu)
+    return _arb.ive_arb(nu, z)
+
+
+_BACKENDS = {
+    "arb": (_ive_arb, _kve_arb),
+    "series": (ive_series, kve_series),
+    "mpmath": (ive_reference, kve_reference),
+}
+
+
+def ive_mp(nu, z):
+    """e^{-z} I_nu(z) at mpmath's current working precision (backend ``MP_BACKEND``)."""
+    return _BACKENDS[MP_BACKEND][0](nu, z)
+
+
+def kve_mp(nu, z):
+    """e^{z} K_nu(z) at mpmath's current working precision (backend ``MP_BACKEND``)."""
+    return _BACKENDS[MP_BACKEND][1](nu, z)

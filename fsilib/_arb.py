@@ -1,0 +1,135 @@
+"""Exponentially scaled I_0, I_1, K_0, K_1 by python-flint (Arb ball arithmetic) for mpmath callers.
+
+Arb evaluates e^{-z} I_nu(z) (``acb.bessel_i(nu, scaled=True)``) and e^{z} K_nu(z)
+(``acb.bessel_k(nu, scaled=True)``) as *balls* [mid ± rad] whose radius is a rigorous bound of
+the error. This module
+
+* converts an ``mpmath.mpf``/``mpc`` to an ``acb`` exactly (mantissa and exponent, no decimal
+  string and no double on the way),
+* evaluates at the caller's mpmath precision p (``mpmath.mp.prec`` bits) plus ``GUARD_BITS``,
+  inside ``flint.ctx.workprec`` (the flint context is never changed globally),
+* looks at the ball before converting it back: when its relative accuracy is below p + 2 bits
+  (the Arb series for K near |z| ~ 10..50 loses bits to cancellation; a ball may even contain 0
+  and carry no information) the evaluation is repeated at a higher precision (``MAX_RETRIES``
+  times, the extra precision doubling each time), and a ``ArithmeticError`` is raised if the ball
+  never becomes informative (never observed on the test grid),
+* returns the midpoint rounded to p bits (``mpmath.mpf((man, exp))`` is exact, the final ``+x``
+  rounds once).
+
+Measured (benchmarks/high_precision.py, 30 digits, complex 1e-3 ≤ |z| ≤ 1e4): 20–60 µs per call
+against 0.1–260 ms for ``mpmath.besseli``/``besselk``; agreement with mpmath ≤ 10^{-D+1}.
+"""
+from __future__ import annotations
+
+import math
+
+import mpmath
+
+try:  # python-flint is optional: fsilib._special falls back to its own mpmath series
+    import flint as _flint
+except ImportError:  # pragma: no cover - exercised only where python-flint is missing
+    _flint = None
+
+__all__ = ["AVAILABLE", "ive_arb", "kve_arb", "to_acb", "to_mpc"]
+
+#: python-flint importable
+AVAILABLE = _flint is not None
+#: bits added to the caller's precision for the first Arb evaluation
+GUARD_BITS = 24
+#: re-evaluations at doubled extra precision when the ball is too wide
+MAX_RETRIES = 6
+
+
+def _arb_of(x):
+    """mpf (or int/float) → arb, exactly."""
+    x = mpmath.mpf(x)
+    sign, man, exp, _ = x._mpf_
+    if not man:
+        if x != 0:  # inf or nan
+            raise ValueError(f"z = {x} is not finite: the Bessel argument must be a finite complex number")
+        return _flint.arb(0)
+    return _flint.arb((-man if sign else man, exp))
+
+
+def to_acb(z):
+    """mpc / mpf / complex → flint.acb, exactly (call inside a flint precision context)."""
+    z = mpmath.mpc(z)
+    return _flint.acb(_arb_of(z.real), _arb_of(z.imag))
+
+
+def _mpf_of(a):
+    """Midpoint of an arb → mpf (exact construction, rounded to mpmath's current precision)."""
+    man, exp = a.mid().man_exp()
+    return mpmath.mpf((int(man), int(exp)))
+
+
+def to_mpc(b):
+    """Midpoint of an acb → mpc at mpmath's current precision (check the radius first)."""
+    return mpmath.mpc(_mpf_of(b.real), _mpf_of(b.imag))
+
+
+def _predicted_loss(method, z, prec):
+    """Bits Arb loses to cancellation below its switch to the asymptotic expansion (|z| ≈ prec/2).
+
+    Measured (python-flint 0.9): below |z| ≈ prec/2 Arb sums the ascending series, whose terms
+    grow like e^{|z|} while e^{z}K(z) ~ 1 and e^{-z}I(z) ~ 1: it loses about (|z| + |Re z|)/ln 2
+    bits for K and (|z| − Re z)/ln 2 for I (e.g. K_1 at |z| = 60, 124 bits: 140 bits lost).
+    Asking for them at once avoids a failed first evaluation.
+    """
+    a = abs(complex(z))
+    if a >= prec / 2:
+        return 0
+    re = float(mpmath.re(z))
+    loss = (a + abs(re)) if method == "bessel_k" else (a - re)
+    return int(loss / math.log(2))
+
+
+def _first_precision(method, z, prec):
+    """Working precision of the first Arb evaluation (target ``prec`` bits).
+
+    Besides the predicted cancellation (:func:`_predicted_loss`): for a *real* argument Arb's K
+    (python-flint 0.9) is 30–300x slower (5–120 ms instead of 0.1–0.4 ms) when x lies between
+    about p/6 and 0.6 p (p the working precision in bits; measured at p = 124, 160, 250, 400),
+    the band where it no longer sums the series. There the series is forced by p ≥ 6.5 x.
+    """
+    p = prec + GUARD_BITS
+    if method == "bessel_k" and mpmath.im(z) == 0:
+        x = abs(float(mpmath.re(z)))
+        if x >= 0.6 * p:
+            return p
+        return max(p + int(2 * x / math.log(2)), int(6.5 * x) + 16)
+    return p + _predicted_loss(method, z, p)
+
+
+def _evaluate(method, nu, z):
+    real = not isinstance(z, (mpmath.mpc, complex))
+    prec = mpmath.mp.prec
+    extra = _first_precision(method, z, prec) - prec
+    for _ in range(MAX_RETRIES + 1):
+        with _flint.ctx.workprec(max(prec + extra, 2)):
+            w = getattr(to_acb(z), method)(nu, scaled=True)
+            # an exact ball (e.g. e^{-0} I_1(0) = 0) is informative however small
+            acc = w.rel_accuracy_bits()
+            if acc >= prec + 2 or w.is_exact():
+                if real and w.imag.is_zero():  # real argument, real result: mpf as mpmath returns
+                    return _mpf_of(w.real)
+                return to_mpc(w)
+        used = prec + extra
+        # the loss is roughly independent of the precision: add the deficit, then double the guard
+        extra = 2 * max(extra, GUARD_BITS) + min(max(prec + 2 - acc, 0), 4 * prec + 1000)
+    raise ArithmeticError(f"Arb {method}({nu}, {z}) did not reach {prec} bits with {used} bits "
+                          f"of working precision (ball: {w})")
+
+
+def ive_arb(nu, z):
+    """e^{-z} I_nu(z) at mpmath's current precision (Arb ball, radius checked); returns mpc."""
+    return _evaluate("bessel_i", nu, z)
+
+
+def kve_arb(nu, z):
+    """e^{z} K_nu(z) at mpmath's current precision (Arb ball, radius checked); returns mpc.
+
+    K_nu has its branch cut on the negative real axis (as mpmath.besselk); z = 0 is a pole
+    (mpmath returns +inf): callers must not pass it (``fsilib._special.kve_mp`` handles it).
+    """
+    return _evaluate("bessel_k", nu, z)

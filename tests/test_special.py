@@ -1,0 +1,130 @@
+"""The fast high-precision scaled Bessel functions of fsilib._special / fsilib._arb against mpmath.
+
+Reference: mpmath.besseli / mpmath.besselk (evaluated at D + 5 digits), the reference grade the
+project's other results are tested against; plus the Wronskian I_0 K_1 + I_1 K_0 = 1/z
+(DLMF 10.28.2), an identity independent of every implementation, at points where mpmath.besselk is
+too slow to serve as a reference.
+"""
+import math
+
+import mpmath
+import numpy as np
+import pytest
+
+from fsilib import _arb, _special
+
+BACKENDS = ["series"] + (["arb"] if _arb.AVAILABLE else [])
+RADII = (1e-3, 0.1, 1.0, 3.0, 10.0, 30.0, 60.0, 100.0, 1e3, 1e4)
+# arg z from -pi/2 - 0.5 to pi/2 + 0.5, the imaginary axis (+-pi/2) and the real axis included
+ARGS = (-math.pi / 2 - 0.5, -math.pi / 2, -1.0, 0.0, 0.7, math.pi / 2, math.pi / 2 + 0.5)
+
+
+def _grid(D):
+    with mpmath.workdps(D):
+        pts = []
+        for r in RADII:
+            for a in ARGS:
+                # real axis as mpf (the potential kernels pass real arguments), else mpc
+                z = mpmath.mpf(r) if a == 0 else mpmath.mpc(r * math.cos(a), r * math.sin(a))
+                pts.append(z)
+        return pts
+
+
+@pytest.fixture(scope="module", params=[20, 30, 50])
+def reference(request):
+    """(D, [(nu, z, e^{-z} I_nu(z), e^{z} K_nu(z))]) by mpmath at D + 5 digits."""
+    D = request.param
+    out = []
+    for z in _grid(D):
+        with mpmath.workdps(D + 5):
+            for nu in (0, 1):
+                out.append((nu, z, mpmath.besseli(nu, z) * mpmath.exp(-z), mpmath.besselk(nu, z) * mpmath.exp(z)))
+    return D, out
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_agrees_with_mpmath(reference, backend):
+    D, table = reference
+    ive, kve = _special._BACKENDS[backend]
+    worst = 0
+    with mpmath.workdps(D):
+        for nu, z, i_ref, k_ref in table:
+            i, k = ive(nu, z), kve(nu, z)
+            with mpmath.workdps(D + 5):
+                ei = abs(i - i_ref) / abs(i_ref)
+                ek = abs(k - k_ref) / abs(k_ref)
+            worst = max(worst, ei, ek)
+            assert ei < mpmath.mpf(10) ** (-D + 2), (backend, "I", nu, z, ei)
+            assert ek < mpmath.mpf(10) ** (-D + 2), (backend, "K", nu, z, ek)
+    assert worst > 0  # the comparison is not vacuous (results are rounded to D digits)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("D", [30, 60])
+def test_wronskian(backend, D):
+    """e^{-z}I_0 · e^{z}K_1 + e^{-z}I_1 · e^{z}K_0 = 1/z exactly (DLMF 10.28.2), incl. the switch radius."""
+    ive, kve = _special._BACKENDS[backend]
+    rng = np.random.default_rng(7)
+    with mpmath.workdps(D):
+        radii = list(np.geomspace(0.05, 3e3, 14)) + [_special._hankel_radius(D) * f for f in (0.98, 1.02)]
+        for r in radii:
+            for a in rng.uniform(-math.pi / 2 - 0.5, math.pi / 2 + 0.5, 3):
+                z = mpmath.mpc(r * math.cos(a), r * math.sin(a))
+                p0, p1 = ive(0, z) * kve(1, z), ive(1, z) * kve(0, z)
+                w = (p0 + p1) * z
+                # condition of the sum: for Re z < 0, e^{-z} I_nu(z) ~ e^{2|Re z|} and the two
+                # products cancel to 1/z; the tolerance is relative to the products' size
+                size = (abs(p0) + abs(p1)) * abs(z)
+                assert abs(w - 1) < mpmath.mpf(10) ** (-D + 2) * size, (backend, r, a, w)
+
+
+def test_real_argument_returns_mpf():
+    """Real z → real result (mpf): the potential added mass stays an object array of mpf."""
+    with mpmath.workdps(30):
+        for backend in BACKENDS:
+            ive, kve = _special._BACKENDS[backend]
+            for x in (mpmath.mpf("0.3"), mpmath.mpf(25), mpmath.mpf(200)):
+                assert isinstance(ive(1, x), mpmath.mpf) and isinstance(kve(0, x), mpmath.mpf), backend
+        assert isinstance(_special.kve_mp(1, mpmath.mpf(7)), mpmath.mpf)
+
+
+def test_zero_and_bad_order():
+    with mpmath.workdps(30):
+        for backend in BACKENDS:
+            ive, kve = _special._BACKENDS[backend]
+            assert ive(0, mpmath.mpf(0)) == 1 and ive(1, mpmath.mpf(0)) == 0
+            assert kve(0, mpmath.mpf(0)) == mpmath.inf   # the pole at z = 0, as mpmath.besselk
+            with pytest.raises(ValueError, match="nu"):
+                ive(2, mpmath.mpf(1))
+            with pytest.raises(ValueError, match="nu"):
+                kve(0.5, mpmath.mpf(1))
+
+
+def test_backend_choice_is_explicit():
+    assert _special.MP_BACKEND in _special._BACKENDS
+    assert _special.MP_BACKEND == ("arb" if _arb.AVAILABLE else "series")
+
+
+@pytest.mark.skipif(not _arb.AVAILABLE, reason="python-flint not installed")
+def test_arb_retries_a_wide_ball(monkeypatch):
+    """A first evaluation at too low a precision gives a wide ball: it must be retried, not returned."""
+    z = mpmath.mpc(40, 30)
+    with mpmath.workdps(30):
+        k_ref = mpmath.besselk(1, z) * mpmath.exp(z)
+        monkeypatch.setattr(_arb, "_first_precision", lambda method, z, prec: prec)  # loses ~100 bits
+        k = _arb.kve_arb(1, z)
+        assert abs(k / k_ref - 1) < mpmath.mpf(10) ** (-28)
+        monkeypatch.setattr(_arb, "MAX_RETRIES", 0)
+        with pytest.raises(ArithmeticError, match="did not reach"):
+            _arb.kve_arb(1, z)
+
+
+@pytest.mark.skipif(not _arb.AVAILABLE, reason="python-flint not installed")
+def test_arb_conversion_is_exact():
+    with mpmath.workdps(50):
+        x = mpmath.mpf(1) / 3
+        z = mpmath.mpc(x, -x * 7)
+        with _arb._flint.ctx.workprec(300):
+            b = _arb.to_acb(z)
+            assert b.is_exact()
+            assert _arb.to_mpc(b) == z
