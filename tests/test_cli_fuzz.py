@@ -206,7 +206,7 @@ def argument_lists(draw):
 FUZZ_EXAMPLES = 200
 
 
-@settings(max_examples=FUZZ_EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=FUZZ_EXAMPLES, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
 @given(argument_lists())
 def test_fuzz_structured_argument_lists(argv):
     # a costly fluid must never run to the end in this test: make sure a bad value is present
@@ -223,7 +223,7 @@ TOKENS = st.one_of(st.sampled_from(["solve", "response", "kernel", "sweep", "--f
                    st.text(alphabet=st.characters(blacklist_categories=("Cs",)), max_size=8))
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=100, deadline=None, database=None)
 @given(st.lists(TOKENS, max_size=10))
 def test_fuzz_random_tokens(argv):
     if argv and argv[0] == "reproduce":  # the one command that would run the whole paper

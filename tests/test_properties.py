@@ -1,0 +1,229 @@
+"""Property-based tests (hypothesis): laws the model must obey for *every* admissible input.
+
+Each property is a consequence of the physics or the mathematics, not of fsilib's output:
+
+* finiteness of the design quantities and their error estimates;
+* the added-mass matrix A of Eq. (46) is symmetric positive definite (it is the Gram matrix of the
+  kinetic energy of the potential flow, ½ ẋᵀAẋ = ½∫|∇φ|² > 0);
+* reciprocity: Ĉ_m^n = Ĉ_n^m (Eq. 36 kernels; Maxwell–Betti for the fluid) and C_m^n(t) = C_n^m(t);
+* linearity and time-shift invariance of the response to the imposed acceleration (Eqs. 37–42 are
+  linear with constant coefficients);
+* conservation of the energy ½ẋᵀ(I + MA)ẋ + ½xᵀdiag(ω²)x after the shock (t > 2π) in vacuo and
+  in potential flow (no dissipation, no forcing);
+* passivity: the fluid impedance Z(s) = sĈ(s) (modal force −M Z v̂ for modal velocities v̂) is
+  positive real: its Hermitian part is positive semi-definite on the imaginary axis for the viscous
+  history term (the Basset term dissipates) and for Re s > 0 for the acoustic kernels (radiation);
+* truncation errors shrink as Q (vertical fluid modes) and N (beam modes) grow.
+
+Examples per property are set with ``settings(max_examples=...)`` (the budget of the whole file is
+~40 s on two cores); the numbers are in the report of issue 6.
+"""
+import math
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, Phase, example, given, settings
+from hypothesis import strategies as st
+
+from fsilib import beam, fluids, kernels, responses
+from fsilib.excitations import Excitation, Piece, SineShock
+from fsilib.modal import ModalSolution, instantaneous_kernels
+
+FAST = settings(deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow],
+                phases=[Phase.explicit, Phase.reuse, Phase.generate, Phase.shrink])
+
+alphas = st.floats(1.05, 5.0)
+gammas = st.floats(0.05, 2.0)
+Ws = st.floats(0.3, 5.0)
+Ms = st.floats(0.0, 2.0)
+small_N = st.integers(1, 4)
+
+
+def _quiet(fn, *args, **kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return fn(*args, **kwargs)
+
+
+# ---------------------------------------------------------------------------------------------- finiteness
+@settings(FAST, max_examples=25)
+@given(fluid=st.sampled_from(["vacuo", "potential"]), alpha=alphas, gamma=gammas, W=Ws, M=Ms, N=small_N)
+def test_design_quantities_finite(fluid, alpha, gamma, W, M, N):
+    model = fluids.InVacuo() if fluid == "vacuo" else fluids.Potential(alpha, gamma)
+    res = responses.solve_shock(model, W, M, N=N)
+    values = [res.max_tip_displacement, res.max_tip_acceleration_ratio, res.time_of_max_displacement,
+              res.time_of_max_acceleration, *res.error_estimate.values()]
+    assert all(math.isfinite(float(v)) for v in values)
+    assert 0 <= float(res.time_of_max_displacement) <= float(res.t_max)
+    # absolute acceleration ratio: at least the imposed acceleration's contribution can't vanish
+    assert float(res.max_tip_acceleration_ratio) > 0
+
+
+@settings(FAST, max_examples=3)
+@given(beta=st.floats(200.0, 1e5), W=st.floats(0.5, 2.0))
+def test_viscous_design_quantities_finite(beta, W):
+    res = responses.solve_shock(fluids.Viscous(2.0, 0.2, beta), W, 0.125, N=2)
+    assert all(math.isfinite(float(v)) for v in (res.max_tip_displacement, res.max_tip_acceleration_ratio,
+                                                 *res.error_estimate.values()))
+
+
+# ---------------------------------------------------------------------------------------------- added mass
+@settings(FAST, max_examples=30)
+@given(alpha=alphas, gamma=gammas, N=st.integers(1, 8), Q=st.one_of(st.none(), st.integers(1, 60)))
+def test_added_mass_symmetric_positive_definite(alpha, gamma, N, Q):
+    A = fluids.Potential(alpha, gamma).added_mass(N, Q=Q)
+    assert A.shape == (N, N) and np.all(np.isfinite(A))
+    assert np.allclose(A, A.T, rtol=0, atol=1e-14 * np.abs(A).max())
+    eig = np.linalg.eigvalsh(A)
+    assert eig.min() > 0, eig
+
+
+# ---------------------------------------------------------------------------------------------- reciprocity
+s_right = st.builds(complex, st.floats(0.01, 5.0), st.floats(-20.0, 20.0))
+
+
+@settings(FAST, max_examples=20)
+@given(fluid=st.sampled_from(["viscous", "acoustic"]), alpha=alphas, gamma=st.floats(0.1, 1.0),
+       param=st.floats(0.2, 3.0), s=st.lists(s_right, min_size=1, max_size=4), N=st.integers(2, 5))
+def test_laplace_kernels_symmetric_in_m_n(fluid, alpha, gamma, param, s, N):
+    model = (_quiet(fluids.Viscous, alpha, gamma, 1000 * param) if fluid == "viscous"
+             else fluids.Acoustic(alpha, gamma, param))
+    C = model.kernels(np.array(s), N).C
+    assert np.all(np.isfinite(C))
+    assert np.allclose(C, np.swapaxes(C, 1, 2), rtol=0, atol=1e-13 * np.abs(C).max())
+
+
+@settings(FAST, max_examples=20)
+@given(fluid=st.sampled_from(["potential", "viscous"]), m=st.integers(1, 5), n=st.integers(1, 5),
+       t=st.lists(st.floats(0.01, 50.0), min_size=1, max_size=5))
+def test_time_kernels_symmetric_in_m_n(fluid, m, n, t):
+    model = fluids.Potential(2.0, 0.2) if fluid == "potential" else fluids.Viscous(2.0, 0.2, 1000.0)
+    a = kernels.fluid_kernel(model, "C", t, m=m, n=n, N=5)
+    b = kernels.fluid_kernel(model, "C", t, m=n, n=m, N=5)
+    assert a.delta == pytest.approx(b.delta, rel=1e-13, abs=1e-15)
+    assert np.allclose(a.regular, b.regular, rtol=1e-13, atol=0)
+
+
+# ---------------------------------------------------------------------------------------------- linearity, time shift
+@st.composite
+def modal_systems(draw):
+    fluid = draw(st.sampled_from(["vacuo", "potential"]))
+    model = fluids.InVacuo() if fluid == "vacuo" else fluids.Potential(draw(alphas), draw(gammas))
+    return ModalSolution(model, draw(small_N), draw(Ws), draw(Ms))
+
+
+times = st.lists(st.floats(0.0, 40.0), min_size=1, max_size=8)
+
+
+@settings(FAST, max_examples=25)
+@given(sol=modal_systems(), kind=st.sampled_from(["sine", "delta"]), a1=st.floats(-3, 3), a2=st.floats(-3, 3),
+       tau1=st.floats(0, 10), tau2=st.floats(0, 10), t=times, derivative=st.integers(0, 2))
+def test_linearity_in_the_excitation(sol, kind, a1, a2, tau1, tau2, t, derivative):
+    unit1 = sol.modal_response(Excitation((Piece(tau1, kind, 1.0),)), t, derivative)
+    unit2 = sol.modal_response(Excitation((Piece(tau2, kind, 1.0),)), t, derivative)
+    both = sol.modal_response(Excitation((Piece(tau1, kind, a1), Piece(tau2, kind, a2))), t, derivative)
+    expected = a1 * unit1 + a2 * unit2
+    scale = max(np.abs(unit1).max(), np.abs(unit2).max(), 1e-300) * (abs(a1) + abs(a2) + 1e-300)
+    assert np.allclose(both, expected, rtol=0, atol=1e-12 * scale)
+
+
+@settings(FAST, max_examples=25)
+@given(sol=modal_systems(), kind=st.sampled_from(["sine", "delta"]), tau=st.floats(0.0, 10.0), t=times,
+       derivative=st.integers(0, 2))
+def test_time_shift_invariance(sol, kind, tau, t, derivative):
+    t = np.asarray(t)
+    delayed = sol.modal_response(Excitation((Piece(tau, kind, 1.0),)), t + tau, derivative)
+    undelayed = sol.modal_response(Excitation((Piece(0.0, kind, 1.0),)), t, derivative)
+    scale = max(np.abs(undelayed).max(), 1e-300)
+    # t + tau - tau differs from t by rounding: the response moves by at most |d/dt| * eps * (t + tau)
+    slope = np.abs(sol.modal_response(Excitation((Piece(0.0, kind, 1.0),)), t, derivative + 1)).max()
+    assert np.allclose(delayed, undelayed, rtol=0, atol=1e-12 * scale + 4e-16 * (t.max() + tau) * slope)
+    before = sol.modal_response(Excitation((Piece(tau + 1.0, kind, 1.0),)), np.minimum(t, tau + 0.999), derivative)
+    assert np.all(before == 0)                             # causality: nothing before the excitation starts
+
+
+# ---------------------------------------------------------------------------------------------- energy
+@settings(FAST, max_examples=20)
+@given(fluid=st.sampled_from(["vacuo", "potential"]), alpha=alphas, gamma=gammas, W=Ws, M=Ms, N=small_N,
+       t=st.lists(st.floats(2 * math.pi, 60.0), min_size=2, max_size=8))
+def test_energy_constant_after_the_shock(fluid, alpha, gamma, W, M, N, t):
+    model = fluids.InVacuo() if fluid == "vacuo" else fluids.Potential(alpha, gamma)
+    kern = instantaneous_kernels(model, N)
+    sol = ModalSolution(model, N, W, M, kernels=kern)
+    exc = SineShock()
+    x, v = sol.modal_response(exc, t, 0), sol.modal_response(exc, t, 1)
+    mass = np.eye(N) + M * np.real(kern.C[0])
+    stiff = beam.frequencies(N, W) ** 2
+    E = 0.5 * np.einsum("ti,ij,tj->t", v, mass, v) + 0.5 * np.einsum("ti,i,ti->t", x, stiff, x)
+    assert np.all(E > 0)
+    assert np.ptp(E) <= 1e-11 * E.max()
+
+
+# ---------------------------------------------------------------------------------------------- passivity
+@settings(FAST, max_examples=30)
+@given(alpha=alphas, gamma=gammas, beta=st.floats(100.0, 1e6), omega=st.floats(1e-3, 1e3), N=st.integers(1, 6),
+       sign=st.sampled_from([1, -1]))
+def test_viscous_history_term_passive(alpha, gamma, beta, omega, N, sign):
+    model = _quiet(fluids.Viscous, alpha, gamma, beta)
+    s = 1j * sign * omega
+    C = model.kernels(np.array([s]), N).C[0]
+    Z = s * C
+    H = (Z + Z.conj().T) / 2
+    eig = np.linalg.eigvalsh(H)
+    assert eig.min() >= -1e-12 * np.abs(Z).max()
+    # and it is the history term alone that dissipates: Re part = Re(2 sqrt(s/beta)) (I + A) (Eq. 55-56)
+    A = model.added_mass(N)
+    expected = np.real(2 * np.sqrt(s / beta)) * (np.eye(N) + A)
+    assert np.allclose(H, expected, rtol=1e-10, atol=1e-14)
+
+
+@settings(FAST, max_examples=20)
+@given(alpha=alphas, gamma=st.floats(0.1, 1.0), Omega=st.floats(0.1, 3.0), sigma=st.floats(0.01, 2.0),
+       omega=st.floats(-15.0, 15.0), N=st.integers(1, 4))
+def test_acoustic_impedance_positive_real(alpha, gamma, Omega, sigma, omega, N):
+    s = complex(sigma, omega)
+    C = fluids.Acoustic(alpha, gamma, Omega).kernels(np.array([s]), N).C[0]
+    Z = s * C
+    eig = np.linalg.eigvalsh((Z + Z.conj().T) / 2)
+    assert eig.min() >= -1e-12 * np.abs(Z).max()
+
+
+# ---------------------------------------------------------------------------------------------- truncation
+@settings(FAST, max_examples=15)
+@given(alpha=st.floats(1.2, 4.0), gamma=st.floats(0.1, 1.0), N=st.integers(1, 4))
+def test_q_truncation_error_shrinks(alpha, gamma, N):
+    P = fluids.Potential(alpha, gamma)
+    A = P.added_mass(N)                               # direct sum + closed-form tail (to double precision)
+    Qs = (10, 20, 40, 80)
+    errors = [np.abs(P.added_mass(N, Q=Q) - A).max() for Q in Qs]
+    assert all(e2 < e1 for e1, e2 in zip(errors, errors[1:])), errors
+    # once the exponentially small reflections e^{-2 q pi gamma (alpha-1)} are gone, the tail
+    # falls like Q^-4 (phi_m^q ~ q^-2, c_q ~ q^-1): halving it from Q = 40 to 80 divides it by ~16
+    if 2 * 40 * math.pi * gamma * (alpha - 1) > 40 and errors[-1] > 1e-13:
+        assert 8 < errors[-2] / errors[-1] < 32, errors
+
+
+@settings(FAST, max_examples=8)
+@given(fluid=st.sampled_from(["vacuo", "potential"]), W=st.floats(0.3, 3.0), M=st.floats(0.0, 2.0))
+@example(fluid="potential", W=1.0, M=1.0)   # found by hypothesis: the forcing (M - 1) phi^0 vanishes
+def test_n_truncation_error_shrinks(fluid, W, M):
+    model = fluids.InVacuo() if fluid == "vacuo" else fluids.Potential(2.0, 0.2)
+    exc = SineShock()
+    t = np.linspace(0.0, 3 * math.pi, 301)
+    # reference: the static-correction series with 30 modes (see test_convergence.py)
+    Nr = 30
+    ref_sol = ModalSolution(model, Nr, W, M)
+    factor = -1.0 if fluid == "vacuo" else M - 1.0
+    b = factor * beam.phi0(Nr)
+    tip = np.array([beam.mode_shape(n, 1.0) for n in range(1, Nr + 1)])
+    acc = exc.acceleration(t)
+    ref = factor * acc / (8 * W**2) + (ref_sol.modal_response(exc, t, 0) - np.outer(acc, b / beam.frequencies(Nr, W) ** 2)) @ tip
+    errors = []
+    for N in (2, 4, 8, 16):
+        sol = ModalSolution(model, N, W, M)
+        errors.append(np.abs(sol.tip(sol.modal_response(exc, t, 0)) - ref).max())
+    if fluid == "potential" and M == 1.0:  # buoyancy cancels inertia: b = (M - 1) phi^0 = 0, no motion at all
+        assert max(errors) == 0 and np.all(ref == 0)
+        return
+    assert all(e2 < e1 for e1, e2 in zip(errors, errors[1:])), errors
