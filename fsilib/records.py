@@ -55,9 +55,12 @@ __all__ = ["Record", "read_record", "make_record", "RecordResponse", "record_res
 #: the largest number of distinct delays t_j − t_k inverted at once for a fluid with memory
 #: (measured: 2e5 delays × 24 components take ~30 s in the de Hoog evaluation)
 MAX_DELAYS = 200_000
-#: distinct delays are merged on a grid of this relative size (× max(1, t_max)); the shift it
-#: makes in the response is ≤ this × max|H| × Σ|S_k| (below 1e-12 for the paper's cases)
-DELAY_QUANTUM = 1e-12
+#: distinct delays are merged on a grid of DELAY_QUANTUM_ULPS units in the last place of the largest
+#: delay (aligned grids give t_j − t_k that differ by a few ulp only). The shift, ≤ half the quantum,
+#: is added to the error estimate as (q/2) max|f'| (bounded from the next basis function).
+#: (A coarser quantum, 1e-12 relative, was measured to move ẍ by 1e-10: fsilib.laplace evaluates a
+#: grid that is uniform to 1e-9 at the ideal uniform times, so snapped delays must stay ulp-close.)
+DELAY_QUANTUM_ULPS = 64
 #: superposition block size (pairs of output times and knots evaluated at once)
 _BLOCK = 1_000_000
 _EPS = 2.220446049250313e-16
@@ -238,18 +241,17 @@ def _modal_basis(sol, tau, need_step):
 
 def _modal_errors(fluid, N, W, M, Q, sol, tau, need_step):
     """Per-point error of the modal basis: added-mass tail (second solution) + rounding."""
-    from .modal import ModalSolution, instantaneous_kernels
-
     base = _modal_basis(sol, tau, need_step)
-    kern = sol.kernels if sol.kernels is not None else instantaneous_kernels(fluid, N, Q=Q)
-    err = {k: 100 * _EPS * (np.abs(v) + np.max(np.abs(v), axis=0, initial=0.0)) for k, v in base.items()}
-    if kern.tail_estimate:
-        shifted = type(kern)(C_i=kern.C_i, C=kern.C + kern.tail_estimate, Q=kern.Q)
-        other = _modal_basis(ModalSolution(fluid, N, W, M, Q=Q, kernels=shifted), tau, need_step)
-        for k in err:
-            err[k] = err[k] + np.abs(other[k] - base[k])
-    return base, err, {"basis": "closed form (coupled modes, fsilib.modal)",
-                       "added_mass_error_bound": float(kern.tail_estimate), "Q": int(kern.Q)}
+    # rounding: the coupled frequencies moved by 8 ulp (the error of Ω_k τ grows with τ) + 8 eps of the sums
+    moved = object.__new__(type(sol))
+    for name in ("fluid", "N", "W", "M", "Q", "kernels", "digits"):
+        object.__setattr__(moved, name, getattr(sol, name))
+    object.__setattr__(moved, "_data", dict(sol._data, Omega=sol._data["Omega"] * (1 + 8 * _EPS)))
+    other = _modal_basis(moved, tau, need_step)
+    err = {k: 8 * _EPS * (np.abs(v) + np.max(np.abs(v), axis=0, initial=0.0)) + np.abs(other[k] - v)
+           for k, v in base.items()}
+    return base, err, {"basis": "closed form (coupled modes, fsilib.modal; decomposition at 25 digits)",
+                       "Q": int(sol.fluid_modes)}
 
 
 def _inverted_basis(inv, tau, need_step):
@@ -262,8 +264,8 @@ def _inverted_basis(inv, tau, need_step):
         H = inv._H(s)
         s1 = s[:, None]
         parts = [H / s1**2, H]
-        if need_step:
-            parts += [H / s1, s1 * H]
+        if need_step:  # H' = L^-1[s H(s)] jumps to G_inf at 0+: invert s H - G_inf/s (continuous), add G_inf back
+            parts += [H / s1, s1 * H - inv.G_inf[None, :] / s1]
         return np.concatenate(parts, axis=1)
 
     settings = inv._settings()
@@ -279,9 +281,10 @@ def _inverted_basis(inv, tau, need_step):
         if k in base:
             base[k][at0], err[k][at0] = 0.0, 0.0
     if need_step:
+        base["Hd"] = base["Hd"] + inv.G_inf[None, :]
         base["Hd"][at0] = inv.G_inf
         err["Hd"][at0] = 0.0
-    return base, err, {"basis": f"Laplace inversion of [H/s^2, H, H/s, sH] ({inv.method})",
+    return base, err, {"basis": f"Laplace inversion of [H/s^2, H, H/s, sH - G_inf/s] ({inv.method})",
                        "inversion": _plain(res.settings), "Q": inv.fluid_modes}
 
 
@@ -333,10 +336,10 @@ def record_response(fluid, N, W, M, record, t, Q=None, method=None):
     tip = np.array([beam.mode_shape(n, 1.0) for n in range(1, N + 1)])
     pairs_t, pairs_k = np.nonzero(t[:, None] >= knots[None, :])  # all (output time, knot) with t ≥ t_k
     tau = t[pairs_t] - knots[pairs_k]
-    q = DELAY_QUANTUM * max(1.0, float(t.max()))
+    q = DELAY_QUANTUM_ULPS * float(np.spacing(max(float(tau.max()), 1.0)))
     uniq, idx = np.unique(np.round(tau / q) * q, return_inverse=True)
-    if method == "modal":
-        sol = ModalSolution(fluid, N, W, M, Q=Q)
+    if method == "modal":  # decomposed at 25 digits (double eigh leaves ~1e-14 in H_n), evaluated in double
+        sol = ModalSolution(fluid, N, W, M, Q=Q, digits=25).double()
         base, err, info = _modal_errors(fluid, N, W, M, Q, sol, uniq, need_step)
     else:
         if uniq.size > MAX_DELAYS:
@@ -344,6 +347,16 @@ def record_response(fluid, N, W, M, record, t, Q=None, method=None):
                              f"(more than {MAX_DELAYS}): sample the output on the record's own step")
         inv = InvertedSolution(fluid, N, W, M, max(float(uniq.max()), 1e-3), Q=Q, method=method)
         base, err, info = _inverted_basis(inv, uniq, need_step)
+    omega_max = float(np.max(sol.coupled_frequencies)) if method == "modal" else float(inv.omega_max)
+    # the merge of the delays moved each by at most q/2: add (q/2) max|f'| (R' = U, U' = H, H' = Hd,
+    # |Hd'| <= omega_max max|Hd| for a sum of sinusoids; |U| <= tau max|H| when U was not computed)
+    peak = {k: np.max(np.abs(v), axis=0, initial=0.0) for k, v in base.items()}
+    slope = {"R": peak["U"] if "U" in peak else float(uniq.max()) * peak["H"],
+             "H": peak["Hd"] if "Hd" in peak else omega_max * peak["H"]}
+    if need_step:
+        slope.update(U=peak["H"], Hd=omega_max * peak["Hd"])
+    for k in err:
+        err[k] = err[k] + (q / 2) * slope[k]
     info.update(delay_quantum=q, n_delays=int(uniq.size))
     x = np.zeros((t.size, N))
     acc = np.zeros((t.size, N))

@@ -524,31 +524,56 @@ def _diff_float(a, b, digits):
         return _abs_float(np.asarray(a) - np.asarray(b))
 
 
+#: guard precision of the modal decomposition behind double-precision output: scipy's generalised
+#: eigh leaves ~1e-14 absolute in H_n (up to 4e4 ulp of max|H_2|, measured against 30 digits for
+#: W = 0.3, 1); decomposed at 25 digits and evaluated in double, the error is ~1e-15
+MODAL_GUARD_DIGITS = 25
+
+
 class _Modal:
-    """Exact modal solution plus a second one with the added mass moved by its tail bound (error)."""
+    """Exact modal solution, with per-point error estimates (paper Eqs. 42, 46; fsilib.modal).
+
+    Double precision: the decomposition (added mass, generalised eigenproblem) is done at
+    MODAL_GUARD_DIGITS and the time functions evaluated in double; the estimate is the change when
+    the coupled frequencies move by 4 ulp (the rounding of Ω_k t, which grows with t) plus
+    8 eps (|f| + max_t |f|) for the sums. High precision: the second solution has the added mass
+    moved by its q-series tail bound, plus 100·10^-D (|f| + max_t |f|).
+    """
 
     def __init__(self, res, fluid):
         from .modal import ModalSolution, instantaneous_kernels
 
         self.digits = res.digits
-        kern = instantaneous_kernels(fluid, res.N, Q=res.Q, digits=res.digits)
-        self.sol = ModalSolution(fluid, res.N, res.params["W"], res.params["M"], Q=res.Q, digits=res.digits, kernels=kern)
+        D = res.digits or MODAL_GUARD_DIGITS
+        kern = instantaneous_kernels(fluid, res.N, Q=res.Q, digits=D)
+        W, M = res.params["W"], res.params["M"]
+        sol = ModalSolution(fluid, res.N, W, M, Q=res.Q, digits=D, kernels=kern)
         self.other = None
-        if kern.tail_estimate:
-            if res.digits is None:
-                moved = kern.C + kern.tail_estimate
-            else:
-                with mpmath.workdps(res.digits):  # object-array arithmetic rounds to the current precision
+        if res.digits is None:
+            self.sol = sol.double()
+            other = object.__new__(ModalSolution)
+            for name in ("fluid", "N", "W", "M", "Q", "kernels", "digits"):
+                object.__setattr__(other, name, getattr(self.sol, name))
+            d = self.sol._data
+            object.__setattr__(other, "_data", dict(d, Omega=d["Omega"] * (1 + 8 * _eps(None))))
+            self.other = other
+        else:
+            self.sol = sol
+            if kern.tail_estimate:
+                with mpmath.workdps(D):  # object-array arithmetic rounds to the current precision
                     moved = kern.C + mpmath.mpf(kern.tail_estimate)
-            self.other = ModalSolution(fluid, res.N, res.params["W"], res.params["M"], Q=res.Q, digits=res.digits,
-                                       kernels=type(kern)(C_i=kern.C_i, C=moved, Q=kern.Q))
+                self.other = ModalSolution(fluid, res.N, W, M, Q=res.Q, digits=D,
+                                           kernels=type(kern)(C_i=kern.C_i, C=moved, Q=kern.Q))
         self.info = {"Q": int(kern.Q), "added_mass_error_bound": float(kern.tail_estimate),
+                     "decomposition_digits": D,
                      "coupled_frequencies": [float(w) for w in self.sol.coupled_frequencies]}
 
     def evaluate(self, f):
-        """(values, per-point error): f(solution) and |f(moved) − f| + 100 eps |f|."""
+        """(values, per-point error estimate) of f(solution), see the class docstring."""
         v = f(self.sol)
-        err = 100 * _eps(self.digits) * _abs_float(v)
+        mag = _abs_float(v)
+        floor = 8 * _eps(None) if self.digits is None else 100 * _eps(self.digits)
+        err = floor * (mag + np.max(mag, axis=0, initial=0.0))
         if self.other is not None:
             err = err + _diff_float(f(self.other), v, self.digits)
         return v, err
