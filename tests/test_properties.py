@@ -71,12 +71,17 @@ def test_viscous_design_quantities_finite(beta, W):
 # ---------------------------------------------------------------------------------------------- added mass
 @settings(FAST, max_examples=30)
 @given(alpha=alphas, gamma=gammas, N=st.integers(1, 8), Q=st.one_of(st.none(), st.integers(1, 60)))
+@example(alpha=1.5, gamma=1.0, N=2, Q=1)
 def test_added_mass_symmetric_positive_definite(alpha, gamma, N, Q):
     A = fluids.Potential(alpha, gamma).added_mass(N, Q=Q)
     assert A.shape == (N, N) and np.all(np.isfinite(A))
     assert np.allclose(A, A.T, rtol=0, atol=1e-14 * np.abs(A).max())
     eig = np.linalg.eigvalsh(A)
-    assert eig.min() > 0, eig
+    # a truncated sum of Q rank-one terms c_q phi^q phi^qT (c_q > 0) is only semi-definite when Q < N
+    # (found by hypothesis: Q = 1, N = 2 is singular); with Q >= N or the full series it is definite
+    assert eig.min() >= -1e-14 * eig.max(), eig
+    if Q is None or Q >= N:
+        assert eig.min() > 0, eig
 
 
 # ---------------------------------------------------------------------------------------------- reciprocity
@@ -147,6 +152,7 @@ def test_time_shift_invariance(sol, kind, tau, t, derivative):
 @settings(FAST, max_examples=20)
 @given(fluid=st.sampled_from(["vacuo", "potential"]), alpha=alphas, gamma=gammas, W=Ws, M=Ms, N=small_N,
        t=st.lists(st.floats(2 * math.pi, 60.0), min_size=2, max_size=8))
+@example(fluid="potential", alpha=2.0, gamma=1.0, W=1.0, M=1.0, N=1, t=[7.0, 8.0])
 def test_energy_constant_after_the_shock(fluid, alpha, gamma, W, M, N, t):
     model = fluids.InVacuo() if fluid == "vacuo" else fluids.Potential(alpha, gamma)
     kern = instantaneous_kernels(model, N)
@@ -156,6 +162,9 @@ def test_energy_constant_after_the_shock(fluid, alpha, gamma, W, M, N, t):
     mass = np.eye(N) + M * np.real(kern.C[0])
     stiff = beam.frequencies(N, W) ** 2
     E = 0.5 * np.einsum("ti,ij,tj->t", v, mass, v) + 0.5 * np.einsum("ti,i,ti->t", x, stiff, x)
+    if fluid == "potential" and M == 1.0:  # b = (M - 1) phi^0 = 0: the shock does not move the beam
+        assert np.all(E == 0)
+        return
     assert np.all(E > 0)
     assert np.ptp(E) <= 1e-11 * E.max()
 
