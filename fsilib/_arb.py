@@ -24,13 +24,14 @@ from __future__ import annotations
 import math
 
 import mpmath
+import numpy as np
 
 try:  # python-flint is optional: fsilib._special falls back to its own mpmath series
     import flint as _flint
 except ImportError:  # pragma: no cover - exercised only where python-flint is missing
     _flint = None
 
-__all__ = ["AVAILABLE", "ive_arb", "kve_arb", "to_acb", "to_mpc"]
+__all__ = ["AVAILABLE", "arb_rows", "gram", "hankel_products", "hurwitz_zeta", "ive_arb", "kve_arb", "to_acb", "to_mpc"]
 
 #: python-flint importable
 AVAILABLE = _flint is not None
@@ -133,3 +134,92 @@ def kve_arb(nu, z):
     (mpmath returns +inf): callers must not pass it (``fsilib._special.kve_mp`` handles it).
     """
     return _evaluate("bessel_k", nu, z)
+
+
+def hurwitz_zeta(p, num, den=1):
+    """ζ(p, num/den) (Hurwitz) for an integer p ≥ 2 and a rational num/den > 0, at mpmath's current
+    precision; the Arb ball is checked and the evaluation retried at a higher precision when too wide.
+
+    Measured: ~0.1 ms per value at 40 digits against ~2 ms for ``mpmath.zeta(p, a)``.
+    """
+    prec = mpmath.mp.prec
+    extra = GUARD_BITS
+    a = _flint.fmpq(int(num), int(den))
+    for _ in range(MAX_RETRIES + 1):
+        with _flint.ctx.workprec(prec + extra):
+            w = _flint.arb(int(p)).zeta(_flint.arb(a))
+            acc = w.rel_accuracy_bits()
+            if acc >= prec + 2:
+                return _mpf_of(w)
+        used = prec + extra
+        extra = 2 * extra + min(max(prec + 2 - acc, 0), 4 * prec + 1000)
+    raise ArithmeticError(f"Arb zeta({p}, {num}/{den}) did not reach {prec} bits with {used} bits (ball: {w})")
+
+
+# ------------------------------------------------------------------------------ linear algebra
+def arb_rows(table):
+    """2-d array of mpf/mpc (or numbers) → list of rows of exact arb/acb balls (cache the result)."""
+    out = []
+    for row in table:
+        out.append([to_acb(v) if isinstance(v, (mpmath.mpc, complex)) else _arb_of(v) for v in row])
+    return out
+
+
+def _to_objects(M, rows, cols, prec):
+    """acb_mat → object array of mpc at the current precision, after checking the radii.
+
+    Every entry's radius must be below 2^{-prec} times the largest entry (the rounding an mpmath
+    dot product of the same terms would commit); a wider ball raises ArithmeticError.
+    """
+    vals = [[M[i, j] for j in range(cols)] for i in range(rows)]
+    big = max((abs(complex(v.mid())) for r in vals for v in r), default=0.0)
+    worst = max((float(v.rad()) for r in vals for v in r), default=0.0)
+    if big > 0 and worst > big * 2.0 ** (-prec):
+        raise ArithmeticError(f"Arb matrix product lost its precision: radius {worst:.3g} against "
+                              f"entries of size {big:.3g} at {prec} bits")
+    out = np.empty((rows, cols), dtype=object)
+    for i in range(rows):
+        for j in range(cols):
+            out[i, j] = to_mpc(vals[i][j])
+    return out
+
+
+def gram(P_rows, c):
+    """Σ_q P[m, q] P[n, q] c_q for q < len(c) (a symmetric (N, N) object array of mpc; mpf if c is real).
+
+    ``P_rows``: rows of exact arb balls (:func:`arb_rows`), at least len(c) long; ``c``: mpc values.
+    Computed in Arb at mpmath's precision + ``GUARD_BITS`` and rounded once (radius checked): the
+    object-array ``(P * c).dot(P.T)`` costs ~2 N²Q mpmath operations (0.8 s for N = 9, Q = 320).
+    """
+    prec = mpmath.mp.prec
+    Q = len(c)
+    real = not any(isinstance(v, (mpmath.mpc, complex)) for v in c)
+    mat = _flint.arb_mat if real else _flint.acb_mat
+    with _flint.ctx.workprec(prec + GUARD_BITS):
+        cc = [_arb_of(v) if real else to_acb(v) for v in c]
+        Pc = mat([[row[q] * cc[q] for q in range(Q)] for row in P_rows])
+        Pt = mat([[row[q] for row in P_rows] for q in range(Q)])
+        out = _to_objects(Pc * Pt, len(P_rows), len(P_rows), prec)
+    if real:  # real c (the potential added mass): mpf results
+        out = np.vectorize(mpmath.re, otypes=[object])(out)
+    return out
+
+
+def hankel_products(G, table, rows):
+    """Z_i = Σ_p G_p table[i + p] for i < rows (a list of mpc at the current precision).
+
+    ``table``: exact arb balls (:func:`arb_rows` of one row), at least rows + len(G) − 1 long.
+    """
+    prec = mpmath.mp.prec
+    PG = len(G)
+    real = not any(isinstance(v, (mpmath.mpc, complex)) for v in G) and \
+        not any(isinstance(v, _flint.acb) for v in table)
+    with _flint.ctx.workprec(prec + GUARD_BITS):
+        if real:  # real G (the potential tail): real balls, mpf results
+            H = _flint.arb_mat([[table[i + p] for p in range(PG)] for i in range(rows)])
+            g = _flint.arb_mat([[_arb_of(v)] for v in G])
+        else:
+            H = _flint.acb_mat([[table[i + p] for p in range(PG)] for i in range(rows)])
+            g = _flint.acb_mat([[to_acb(v)] for v in G])
+        out = _to_objects(H * g, rows, 1, prec)[:, 0]
+    return [mpmath.re(v) for v in out] if real else list(out)

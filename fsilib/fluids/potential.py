@@ -21,7 +21,7 @@ import math
 import mpmath
 import numpy as np
 
-from .. import beam
+from .. import _arb, beam
 from .._generated import potential as _g
 from ..validation import check_array, check_digits, check_int, check_real
 from .base import FluidKernels, FluidModel
@@ -45,10 +45,19 @@ def _kappa_hankel(D):
     return kap
 
 
+def _hurwitz(p, num, den=1):
+    """ζ(p, num/den) at the working precision: Arb (:func:`fsilib._arb.hurwitz_zeta`, ball checked,
+    ~0.1 ms) when python-flint imports, else ``mpmath.zeta`` (~2 ms); both are correctly rounded to
+    the working precision up to an ulp, and the tables are computed 10 digits above the target."""
+    if _arb.AVAILABLE:
+        return _arb.hurwitz_zeta(p, num, den)
+    return mpmath.zeta(p, mpmath.mpf(num) / den)
+
+
 def _alt_hurwitz(p, Q):
     """Σ_{q≥Q} (−1)^q q^{−p} = (−1)^Q 2^{−p} [ζ(p, Q/2) − ζ(p, (Q+1)/2)] (working precision)."""
     sign = 1 if Q % 2 == 0 else -1
-    return sign * mpmath.mpf(2) ** (-p) * (mpmath.zeta(p, mpmath.mpf(Q) / 2) - mpmath.zeta(p, mpmath.mpf(Q + 1) / 2))
+    return sign * mpmath.mpf(2) ** (-p) * (_hurwitz(p, Q, 2) - _hurwitz(p, Q + 1, 2))
 
 
 @functools.lru_cache(maxsize=32)
@@ -58,9 +67,16 @@ def hurwitz_tables(Q0, P, dps):
     Entries p ≤ 1 (divergent sums) are 0 and never used (the tail terms start at k^{−5}).
     """
     with mpmath.workdps(dps):
-        zt = tuple(mpmath.zeta(p, Q0) / mpmath.pi**p if p > 1 else mpmath.mpf(0) for p in range(P))
+        zt = tuple(_hurwitz(p, Q0) / mpmath.pi**p if p > 1 else mpmath.mpf(0) for p in range(P))
         at = tuple(_alt_hurwitz(p, Q0) / mpmath.pi**p if p > 1 else mpmath.mpf(0) for p in range(P))
     return zt, at
+
+
+@functools.lru_cache(maxsize=32)
+def _arb_hurwitz_tables(Q0, P, dps):
+    """:func:`hurwitz_tables` as exact Arb balls (for :func:`fsilib._arb.hankel_products`)."""
+    zt, at = hurwitz_tables(Q0, P, dps)
+    return tuple(_arb.arb_rows([zt])[0]), tuple(_arb.arb_rows([at])[0])
 
 
 def closed_form_tail(G, Q0, a, b):
@@ -74,9 +90,14 @@ def closed_form_tail(G, Q0, a, b):
     """
     J = a.shape[1]
     PG = len(G)
-    zt, at = hurwitz_tables(Q0, 8 * J + 8 + PG, mpmath.mp.dps)
-    Z = [mpmath.fsum(G[p] * zt[i + p] for p in range(PG)) for i in range(8 * J + 8)]
-    W = [mpmath.fsum(G[p] * at[i + p] for p in range(PG)) for i in range(8 * J + 8)]
+    if _arb.AVAILABLE:  # the two Hankel matrix-vector products in Arb (radius checked): 10-50x faster
+        zb, ab = _arb_hurwitz_tables(Q0, 8 * J + 8 + PG, mpmath.mp.dps)
+        Z = _arb.hankel_products(G, zb, 8 * J + 8)
+        W = _arb.hankel_products(G, ab, 8 * J + 8)
+    else:
+        zt, at = hurwitz_tables(Q0, 8 * J + 8 + PG, mpmath.mp.dps)
+        Z = [mpmath.fsum(G[p] * zt[i + p] for p in range(PG)) for i in range(8 * J + 8)]
+        W = [mpmath.fsum(G[p] * at[i + p] for p in range(PG)) for i in range(8 * J + 8)]
     H = lambda X, off: mpmath.matrix([[X[4 * j + 4 * l + off] for l in range(J)] for j in range(J)])  # noqa: E731
     Am, Bm = mpmath.matrix(a.tolist()), mpmath.matrix(b.tolist())
     T = Am * H(Z, 4) * Am.T + Bm * H(Z, 8) * Bm.T + Am * H(W, 6) * Bm.T + Bm * H(W, 6) * Am.T
@@ -211,6 +232,8 @@ class Potential(FluidModel):
         if digits is None:
             return (P * c[None, :]) @ P.T
         with mpmath.workdps(digits):
+            if _arb.AVAILABLE:  # in Arb, radius checked: ~2N²Q mpmath operations avoided
+                return _arb.gram(_arb.arb_rows(P), list(c))
             return (P * c[None, :]).dot(P.T)
 
     def _tail_leading(self, N, Q):

@@ -1,0 +1,129 @@
+"""The fast reference-grade (mpmath-precision) paths against the plain mpmath paths they replace.
+
+Second method for every check: the same kernels with ``_special.MP_BACKEND = "mpmath"``
+(mpmath.besseli/besselk) and ``_arb.AVAILABLE = False`` (object-array dot products and fsum,
+mpmath.zeta) — the code as it was before the Arb paths; plus the double-precision potential added
+mass against its 30-digit value (independent arithmetic: numpy/scipy).
+"""
+import mpmath
+import numpy as np
+import pytest
+
+from fsilib import _arb, _special
+from fsilib.fluids import Acoustic, Potential
+from fsilib.fluids import potential as _pot
+
+pytestmark = pytest.mark.skipif(not _arb.AVAILABLE, reason="python-flint not installed: nothing fast to test")
+
+
+@pytest.fixture
+def reference_paths(monkeypatch):
+    """Switch to the plain mpmath implementation (and forget cached Hurwitz tables)."""
+    def switch():
+        monkeypatch.setattr(_special, "MP_BACKEND", "mpmath")
+        monkeypatch.setattr(_arb, "AVAILABLE", False)
+        _pot.hurwitz_tables.cache_clear()
+    yield switch
+    _pot.hurwitz_tables.cache_clear()
+
+
+def _rel(a, b):
+    with mpmath.workdps(60):
+        return max(abs(x - y) for x, y in zip(np.ravel(a), np.ravel(b))) / max(abs(y) for y in np.ravel(b))
+
+
+# s: right half-plane (de Hoog), left half-plane (Talbot contour), near the imaginary axis
+S_VALUES = [mpmath.mpc("0.5", "3"), mpmath.mpc("-1.5", "2.5"), mpmath.mpc("1e-3", "7.1")]
+
+
+def test_acoustic_kernels_fast_equal_plain_mpmath(reference_paths):
+    """Ĉ_i, Ĉ (direct sum + closed-form tail) at 20 digits: Arb paths = mpmath paths to the rounding."""
+    D = 20
+    fluid = Acoustic(2.0, 1.0, 1.0)       # γ = 1: few direct terms, so that the mpmath path stays fast
+    with mpmath.workdps(D):
+        s = np.array(S_VALUES, dtype=object)
+    fast = fluid.kernels(s, 3, digits=D)
+    reference_paths()
+    ref = Acoustic(2.0, 1.0, 1.0).kernels(s, 3, digits=D)
+    assert fast.Q == ref.Q
+    # the rounding of the direct sum is what tail_estimate reports (√Q 10^{-D} max|C|)
+    assert _rel(fast.C, ref.C) < 10 * 10.0 ** (-D) * np.sqrt(fast.Q)
+    assert _rel(fast.C_i, ref.C_i) < 10.0 ** (-D + 1)
+    assert isinstance(fast.C[0, 0, 0], mpmath.mpc)
+
+
+def test_acoustic_truncated_sum_fast_equal_plain_mpmath(reference_paths):
+    """Integer Q (no tail): the Arb Gram product against the object-array dot at 30 digits."""
+    D = 30
+    fluid = Acoustic(2.0, 0.2, 1.0)
+    with mpmath.workdps(D):
+        s = np.array([mpmath.mpc("0.25", "4")], dtype=object)
+    fast = fluid.kernels(s, 4, Q=12, digits=D)
+    reference_paths()
+    ref = Acoustic(2.0, 0.2, 1.0).kernels(s, 4, Q=12, digits=D)
+    assert _rel(fast.C, ref.C) < 10.0 ** (-D + 1)
+
+
+def test_potential_double_agrees_with_30_digits():
+    """The double added mass (Arb Hurwitz tail at 26 digits) equals the 30-digit one to 1e-15 (paper case)."""
+    fluid = Potential(2.0, 0.2)
+    A = fluid.added_mass(9)
+    A30 = fluid.added_mass(9, digits=30)
+    assert isinstance(A30[0, 0], mpmath.mpf) and A.dtype == float
+    assert float(_rel(A, A30)) < 1e-15
+    # and within its own error estimate for a narrow gap (long direct sum)
+    narrow = Potential(1.2, 0.1)
+    Ad, _, est = narrow._added_mass(6, None, None)
+    A30 = narrow.added_mass(6, digits=30)
+    with mpmath.workdps(30):
+        err = max(abs(x - y) for x, y in zip(Ad.ravel(), A30.ravel()))
+    assert float(err) < est
+
+
+def test_potential_30_digits_fast_equal_plain_mpmath(reference_paths):
+    D = 20
+    fast = Potential(2.0, 1.0).added_mass(4, digits=D)
+    reference_paths()
+    ref = Potential(2.0, 1.0).added_mass(4, digits=D)
+    assert isinstance(fast[0, 0], mpmath.mpf)
+    assert _rel(fast, ref) < 10.0 ** (-D + 1)
+
+
+def _zeta_reference(p, num, den):
+    """ζ(p, a), a = Q or Q + 1/2, from the Riemann zeta: ζ(p, 1) = ζ(p), ζ(p, 1/2) = (2^p − 1) ζ(p),
+    minus the finite sum of the first terms, at enough digits for the cancellation.
+
+    (Not mpmath.zeta(p, a): measured, mpmath 1.3 is wrong by up to 6e-13 relative at 40 digits for
+    integer p ≥ 10 and a ≳ 20, e.g. ζ(30, 65); its Riemann zeta is fine.)
+    """
+    a = mpmath.mpf(num) / den
+    with mpmath.workdps(60 + int(p * mpmath.log10(2 * a + 2))):
+        a = mpmath.mpf(num) / den
+        start = mpmath.mpf(1) if den == 1 else mpmath.mpf(1) / 2
+        whole = mpmath.zeta(p) * (1 if den == 1 else 2**p - 1)
+        return +(whole - mpmath.fsum((start + k) ** (-p) for k in range(int(a - start))))
+
+
+def test_hurwitz_zeta_against_closed_forms():
+    for p, num, den in [(2, 7, 1), (5, 20, 1), (30, 65, 1), (37, 41, 2), (120, 13, 2)]:
+        ref = _zeta_reference(p, num, den)
+        with mpmath.workdps(40):
+            assert abs(_arb.hurwitz_zeta(p, num, den) / ref - 1) < mpmath.mpf(10) ** (-39), (p, num, den)
+
+
+def test_gram_and_hankel_products_against_mpmath_sums():
+    rng = np.random.default_rng(3)
+    with mpmath.workdps(30):
+        P = np.array([[mpmath.mpf(float(x)) / 7 for x in row] for row in rng.normal(size=(3, 40))], dtype=object)
+        c = [mpmath.mpc(float(x), float(y)) / 3 for x, y in rng.normal(size=(40, 2))]
+        ref = (P * np.array(c, dtype=object)[None, :]).dot(P.T)
+        got = _arb.gram(_arb.arb_rows(P), c)
+        assert _rel(got, ref) < mpmath.mpf(10) ** (-29)
+        creal = [mpmath.re(v) for v in c]
+        got_r = _arb.gram(_arb.arb_rows(P), creal)
+        assert isinstance(got_r[0, 0], mpmath.mpf)
+        table = [mpmath.mpf(1) / (k + 3) ** 2 for k in range(60)]
+        G = c[:20]
+        ref = [mpmath.fsum(G[p] * table[i + p] for p in range(20)) for i in range(30)]
+        got = _arb.hankel_products(G, _arb.arb_rows([table])[0], 30)
+        assert _rel(got, ref) < mpmath.mpf(10) ** (-29)
