@@ -20,7 +20,7 @@ import math
 import mpmath
 import numpy as np
 
-from .. import beam
+from .. import _arb, beam
 from .._generated import acoustic as _g
 from .._generated import potential as _gp
 from ..validation import check_array, check_digits, check_int, check_real
@@ -347,12 +347,16 @@ class Acoustic(FluidModel):
             Qused = max(Qused, Q0)
             qs = np.arange(Q0)
             self._check_poles([sv], qs, D)
-            P = beam.projections(N, Q0 - 1, D)
+            P, P_rows = self._projections_mp(N, Q0, D)
             if sv == 0:
                 c = self._potential._cq1(Q0, D)
+                A = (P * c[None, :]).dot(P.T)
             else:
-                c = np.array([_g.cq1_mp(sv, int(q), a, gm, Om) for q in qs], dtype=object)
-            A = (P * c[None, :]).dot(P.T)
+                c = [_g.cq1_mp(sv, int(q), a, gm, Om) for q in qs]
+                if P_rows is not None:   # Σ_q φ_m^q φ_n^q c_q in Arb (radius checked), ~70x faster
+                    A = _arb.gram(P_rows, c)
+                else:
+                    A = (P * np.array(c, dtype=object)[None, :]).dot(P.T)
             if Q is None:
                 with mpmath.workdps(D + 10):
                     T = self._tail_mp(sv, N, Q0, D)
@@ -363,6 +367,19 @@ class Acoustic(FluidModel):
             est = self._potential._tail_leading(N, Q)
         return FluidKernels(C_i=C_i, C=C, Q=Qused, tail_estimate=est,
                             settings={**self.parameters(), "tail": Q is None})
+
+    def _projections_mp(self, N, Q0, D):
+        """φ_m^q (q < Q₀) at D digits, sliced from a cached table (each column is computed on its own,
+        so a slice equals ``beam.projections(N, Q₀ − 1, D)``), and its rows as exact Arb balls."""
+        cache = self.__dict__.setdefault("_proj_mp", {})
+        have = cache.get((N, D))
+        if have is None or have[0] < Q0:
+            cap = max(Q0, 2 * have[0] if have else 64)
+            table = beam.projections(N, cap - 1, D)
+            have = (cap, table, _arb.arb_rows(table) if _arb.AVAILABLE else None)
+            cache[(N, D)] = have
+        rows = None if have[2] is None else [r[:Q0] for r in have[2]]
+        return have[1][:, :Q0], rows
 
     def _tail_mp(self, sv, N, Q0, D):
         """Closed-form tail Σ_{q≥Q₀} at one s, current precision; returns object array (N, N)."""
