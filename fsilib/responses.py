@@ -172,7 +172,7 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
             (xd2, _), (xa2, _) = _modal_tip_maxima(sol2, excitation, t_max, digits)
             err["max_tip_displacement"] += abs(xd2 - xd)
             err["max_tip_acceleration_ratio"] += abs(xa2 - xa) / excitation.peak
-        return ShockResult(xd, td, xa / excitation.peak, ta, t_max, N, sol.fluid_modes, "modal", err, digits,
+        return ShockResult(xd, td, _ratio(xa, excitation.peak, digits), ta, t_max, N, sol.fluid_modes, "modal", err, digits,
                            settings={"coupled_frequencies": [float(w) for w in sol.coupled_frequencies],
                                      "added_mass_error_bound": float(kernels.tail_estimate)})
     sol = InvertedSolution(fluid, N, W, M, t_max, Q=Q, digits=digits, method=method,
@@ -180,7 +180,7 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
     (xd, td), (xa, ta) = _inverted_tip_maxima(sol, t_max, digits)
     err = {"max_tip_displacement": float(np.max(sol.tip_displacement([td]).error_estimate)),
            "max_tip_acceleration_ratio": float(np.max(sol.tip_acceleration([ta]).error_estimate)) / float(excitation.peak)}
-    return ShockResult(xd, td, xa / excitation.peak, ta, t_max, N, sol.fluid_modes, method, err, digits,
+    return ShockResult(xd, td, _ratio(xa, excitation.peak, digits), ta, t_max, N, sol.fluid_modes, method, err, digits,
                        settings={"max_frequency": float(sol.omega_max), "samples": sol.samples_drawn,
                                  "inversion_window": sol.t_max})
 
@@ -217,6 +217,15 @@ def _inverted_tip_maxima(sol, t_max, digits):
             out.append(max_abs(lambda t, q=q: q(t, estimate=False).values, t_max, n, digits=digits, grid=grid,
                                coarse=coarse, derivative=lambda t, q=q: q(t, 1, estimate=False).values))
     return out
+
+
+def _ratio(x, peak, digits):
+    """x / peak at the result's precision (an mpf quotient is rounded to the *current* precision:
+    outside workdps a 30-digit maximum came back rounded to 53 bits)."""
+    if digits is None:
+        return x / peak
+    with mpmath.workdps(digits):
+        return x / peak
 
 
 def response_functions(fluid, W, M, t, N=6, digits=None, Q=None, method=None):
