@@ -359,7 +359,7 @@ def resolve(spec):
     elif "time" in spec:
         _time_grid(spec["time"])
     # excitation
-    if any(outputs.get(k) for k in ("tip_displacement", "tip_acceleration", "field")):
+    if "excitation" in spec or any(outputs.get(k) for k in ("tip_displacement", "tip_acceleration", "field")):
         ex = _table("excitation", spec.get("excitation", {"kind": "sine-shock"}), ("kind", "file", "units", "U_i"))
         kind = ex.get("kind", "sine-shock")
         if kind not in ("sine-shock", "record"):

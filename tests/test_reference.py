@@ -333,3 +333,57 @@ def test_failure_while_writing_leaves_no_files(tmp_path, monkeypatch):
     with pytest.raises(RuntimeError):
         reference.generate(spec, tmp_path / "out")
     assert os.listdir(tmp_path / "out") == []  # neither the CSV written before nor any temporary
+
+
+# ---------------------------------------------------------------------------------------------
+# further outputs: acoustic kernels (catalogue), maxima over a sweep
+# ---------------------------------------------------------------------------------------------
+def test_acoustic_case_fig5a_causality(tmp_path):
+    """Fig. 5(a): c_i(0+) = −1/Ω (radiation); before the rarefaction wave from the outer cylinder
+    reaches the beam, at t = (α − 1)Ω (paper §4.4), c_i does not depend on α; then it jumps."""
+    data = {}
+    for a in ("2", "1.5"):
+        spec = dict(reference.CASES[f"fig5a-alpha{a}"], time={"t_max": 2.0, "points": 41})
+        reference.generate(spec, tmp_path)
+        data[a] = np.genfromtxt(tmp_path / f"fig5a-alpha{a}_histories.csv", delimiter=",", names=True)
+    t = data["2"]["t_dimensionless"]
+    Omega = reference.CASES["fig5a-alpha2"]["parameters"]["Omega"]
+    assert data["2"]["c_i_dimensionless"][0] == pytest.approx(-1 / Omega, abs=1e-12)
+    diff = np.abs(data["2"]["c_i_dimensionless"] - data["1.5"]["c_i_dimensionless"])
+    est = data["2"]["c_i_error_estimate_dimensionless"] + data["1.5"]["c_i_error_estimate_dimensionless"]
+    before = t < (1.5 - 1) * Omega - 1e-9
+    assert before.sum() == 10 and np.all(diff[before] <= est[before] + 1e-15)
+    assert np.all(diff[~before] > 0.1)
+
+
+def test_maxima_stiff_limit(tmp_path):
+    """Large W (stiff beam, paper §5.2): the absolute tip acceleration follows the imposed one
+    (ratio → 1) and the relative displacement is quasi-static, ∝ 1/W² (W = 50 → 100: a factor 1/4)."""
+    spec = {"name": "stiff", "fluid": "vacuo", "parameters": {"M": 0.125},
+            "outputs": {"maxima": {"param": "W", "values": [50.0, 100.0]}}, "numerics": {"N": 4}}
+    side = reference.generate(spec, tmp_path)
+    d = np.genfromtxt(tmp_path / "stiff_maxima.csv", delimiter=",", names=True)
+    assert np.all(np.abs(d["max_tip_acceleration_ratio_dimensionless"] - 1) < 1e-2)
+    ratio = d["max_tip_displacement_dimensionless"][1] / d["max_tip_displacement_dimensionless"][0]
+    assert ratio == pytest.approx(0.25, rel=1e-2)
+    assert side["numerics"]["settings"]["maxima"]["param"] == "W"
+    assert side["files"]["stiff_maxima.csv"]["columns"]["max_tip_displacement_dimensionless"]["max_error_estimate"] < 1e-12
+
+
+def test_record_spec_from_sidecar_and_changed_record(tmp_path):
+    rows = "".join(f"{0.1 * k!r},{math.sin(0.1 * k) * math.exp(-0.1 * k)!r}\n" for k in range(41))
+    _write(tmp_path / "shock.csv", "t,acc\n" + rows)
+    spec_text = SMALL_VISCOUS.replace('fluid = "viscous"', 'fluid = "potential"').replace("beta = 1000.0\n", "") \
+        .replace("[time]", '[excitation]\nkind = "record"\nfile = "shock.csv"\n[time]').replace("points = 201", "step = 0.05")
+    spec = reference.load_spec(_write(tmp_path / "rec.toml", spec_text))
+    side = reference.generate(spec, tmp_path / "one")
+    assert side["excitation"]["sha256"] == _sha(tmp_path / "shock.csv") and side["excitation"]["samples"] == 41
+    # at t = 0 the beam is at rest and x_i''(0) = 0: x(1, 0) = 0 and x_a''(1, 0) = (1 + φ(1)ᵀG∞) x_i''(0) = 0
+    d = np.genfromtxt(tmp_path / "one" / "small_histories.csv", delimiter=",", names=True)
+    assert d["tip_absolute_acceleration_dimensionless"][0] == 0 and d["tip_displacement_dimensionless"][0] == 0
+    new, same = reference.regenerate(tmp_path / "one" / "small.json", tmp_path / "two")
+    assert all(same.values())
+    _write(tmp_path / "shock.csv", "t,acc\n" + rows.replace("0.0,0.0", "0.0,0.001"))
+    with pytest.raises(ValueError, match="has changed since the sidecar"):
+        reference.regenerate(tmp_path / "one" / "small.json", tmp_path / "three")
+    assert not (tmp_path / "three").exists()
