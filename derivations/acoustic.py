@@ -19,6 +19,22 @@ Steps (each asserted in :func:`checks`):
    ĉ_q(1, s) → Δ_q K₁/(κK₀ + K₁) ~ +Δ_q/κ ~ +Δ_q/(Ωs),   ĉ_i(1, s) → −K₁/(κK₀ + K₁) ~ −1/(Ωs):
    plane-wave radiation (the force opposes the wall velocity, impedance ρc); c_i(t) starts at −1/Ω.
 5. Scaled form (only e^{−κP}, P ≥ 0 on 1 ≤ r ≤ α), printed for mpmath and numpy.
+6. Reflections (:func:`reflection_blocks`, :func:`reflection_series`). With X, Y, A, B the
+   exponential-free parts of the scaled numerator and denominator and E = e^{−2κ(α−1)},
+   ĉ_q(1, s) = Δ_q (g + bE)/(1 − ρE) and ĉ_i(1, s) = (x e^{−κ(α−1)} − g − bE)/(1 − ρE) with
+   g = A/X = K₁/(κK₀ + K₁), ρ = Y/X, b = B/X, x = 1/X (Wronskian Ĩ₀K̃₁ + Ĩ₁K̃₀ = 1/κ used for
+   the numerator of ĉ_i). Expanding 1/(1 − ρE) = Σ_k (ρE)^k gives the waves in order of arrival:
+   ĉ_q(1) = Δ_q [g + Σ_{k≥1} E^k ρ^{k−1}(gρ + b)] (front k at t = 2k(α−1)Ω) and
+   ĉ_i(1) = Σ_j e^{−jκ(α−1)} P_j with P_0 = −g, P_{2k+1} = xρ^k, P_{2k} = −ρ^{k−1}(gρ + b)
+   (fronts every (α−1)Ω: odd j start from the outer wall). Each piece is causal (bounded for
+   Re κ → ∞), but ρ, b, x contain Ĩ₁(κα) in a denominator: the poles of a *full disk* of radius α
+   and fronts of waves through the axis r < 1 ("hidden" fronts), which cancel only in the sum. The
+   pieces are therefore not inverted one by one (measured: 0.4–1.0 error away from the jumps);
+   their large-κ expansions (Hankel series, hidden exponentials dropped) give the *singular part*
+   of the kernel at each front, P_j ~ Σ_p f_{j,p} κ^{−p}, which the runtime subtracts from the
+   transform before inverting (:mod:`fsilib.kernels`). Leading terms: f_{j,1} = −1, 2√α, −2, 2√α, −2 …
+   for ĉ_i (geometric acoustics: cylindrical spreading √α from the outer wall, pressure doubling
+   at the rigid inner wall) and Δ_q·(1, 2, 2, …) for ĉ_q.
 """
 from __future__ import annotations
 
@@ -76,6 +92,86 @@ def _drop_reflections(expr):
     return expr.replace(lambda e: isinstance(e, sp.exp), lambda e: sp.Integer(0))
 
 
+#: order P of the printed large-κ expansions of the reflection blocks (u = 1/κ, coefficients u^0..u^P)
+N_REFLECTION = 8
+
+
+def reflection_blocks(k=kappa):
+    """(g, ρ, b, x) of step 6 in scaled form (no exponential), functions of κ and α."""
+    It = lambda nu, z: ScaledBesselI(nu, z)  # noqa: E731
+    Kt = lambda nu, z: ScaledBesselK(nu, z)  # noqa: E731
+    x5 = k * alpha * It(0, k * alpha) - It(1, k * alpha)          # e^{-κα} κα I₁'(κα)
+    x6 = (k * alpha * Kt(0, k * alpha) + Kt(1, k * alpha)) / alpha  # −e^{κα} κ K₁'(κα)
+    X = x5 * (k * Kt(0, k) + Kt(1, k)) / alpha
+    Y = x6 * (k * It(0, k) - It(1, k))
+    A = x5 * Kt(1, k) / alpha
+    B = x6 * It(1, k)
+    return A / X, Y / X, B / X, 1 / X
+
+
+def _series_mul(a, b, P):
+    return [sp.expand(sum(a[i] * b[n - i] for i in range(n + 1))) for n in range(P + 1)]
+
+
+def _series_div(a, b, P):
+    """Power series a/b (b[0] ≠ 0) to order P, coefficients simplified as rational functions."""
+    out = []
+    for n in range(P + 1):
+        out.append(sp.factor(sp.together((a[n] - sum(out[i] * b[n - i] for i in range(n))) / b[0])))
+    return out
+
+
+def reflection_series(P=N_REFLECTION):
+    """Large-κ expansions of the blocks, u = 1/κ, hidden exponentials e^{−2κ}, e^{−2κα} dropped.
+
+    Hankel series (DLMF 10.40.1–2): K̃_ν(z) = √(π/2z) Σ a_k(ν) z^{−k}, Ĩ_ν(z) ~ Σ (−1)^k a_k(ν) z^{−k}/√(2πz).
+    Returns {"g": [...], "rho": [...], "b": [...], "x": [...]}: coefficients of u^0..u^P (functions of α).
+    """
+    a0, a1 = pot.hankel_coefficients(0, P + 1), pot.hankel_coefficients(1, P + 1)
+    SK = lambda a, w: [a[n] * w**n for n in range(P + 1)]  # noqa: E731
+    SI = lambda a, w: [(-1) ** n * a[n] * w**n for n in range(P + 1)]  # noqa: E731
+    shift = lambda c: [sp.Integer(0)] + c[:P]  # noqa: E731   (multiplication by u)
+    add = lambda c, d, f=1: [sp.expand(x + f * y) for x, y in zip(c, d)]  # noqa: E731
+    DI = add([alpha * v for v in SI(a0, 1 / alpha)], shift(SI(a1, 1 / alpha)), -1)   # α S_I0(u/α) − u S_I1(u/α)
+    DK = add(SK(a0, 1), shift(SK(a1, 1)))                                          # S_K0(u) + u S_K1(u)
+    NK = add([alpha * v for v in SK(a0, 1 / alpha)], shift(SK(a1, 1 / alpha)))       # α S_K0(u/α) + u S_K1(u/α)
+    NI = add(SI(a0, 1), shift(SI(a1, 1)), -1)                                      # S_I0(u) − u S_I1(u)
+    D = _series_mul(DI, DK, P)
+    return {"g": _series_div(shift(SK(a1, 1)), DK, P),
+            "rho": _series_div(_series_mul(NK, NI, P), D, P),
+            "b": _series_div(shift(_series_mul(NK, SI(a1, 1), P)), D, P),
+            "x": _series_div(shift([2 * alpha ** sp.Rational(3, 2)] + [sp.Integer(0)] * P), D, P)}
+
+
+def _reflection_checks():
+    """Blocks reproduce the scaled kernels; the series match the blocks at large κ (40 digits)."""
+    g, rho, b, x = reflection_blocks()
+    ci1s, _ = pot.scaled(*pot.unit_IK(kappa, 1, 1), at_r=1)
+    cqs1, _ = pot.scaled(*pot.unit_IK(kappa, -Delta, 0), at_r=1)
+    E = sp.exp(-2 * kappa * (alpha - 1))
+    f = sp.lambdify((kappa, alpha, Delta), [to_unscaled(e) for e in (g, rho, b, x, E, ci1s, cqs1)], "mpmath")
+    ser = reflection_series()
+    fs = sp.lambdify((alpha,), [sp.Tuple(*ser[k]) for k in ("g", "rho", "b", "x")], "mpmath")
+    with mpmath.workdps(40):
+        for kv, av in ((mpmath.mpc("0.8", "0.6"), mpmath.mpf("1.7")), (mpmath.mpc(3, 5), mpmath.mpf(2)),
+                       (mpmath.mpf("0.4"), mpmath.mpf("1.5"))):
+            gv, rv, bv, xv, Ev, ci, cq = f(kv, av, 2)
+            assert abs((xv * mpmath.sqrt(Ev) - gv - bv * Ev) / (1 - rv * Ev) - ci) < 1e-30 * abs(ci)
+            assert abs(2 * (gv + bv * Ev) / (1 - rv * Ev) - cq) < 1e-30 * abs(cq)
+        P = N_REFLECTION
+        for av in (mpmath.mpf("1.5"), mpmath.mpf(2), mpmath.mpf(5)):
+            # the remainder after u^P must fall like κ^{-P-1}: halving u divides it by ~2^{P+1}
+            errs = []
+            for kv in (mpmath.mpf(200), mpmath.mpf(400)):
+                vals = f(kv, av, 2)[:4]
+                errs.append([abs(sum(cj * kv ** (-j) for j, cj in enumerate(c)) - v) for v, c in zip(vals, fs(av))])
+            for e1, e2 in zip(*errs):
+                assert e2 < 1e3 * mpmath.mpf(400) ** (-P - 1) and e2 < e1 * 2 ** (-P - 0.5), "reflection series is wrong"
+    assert ser["g"][:3] == [0, 1, -sp.Rational(1, 2)]
+    assert sp.simplify(ser["rho"][0] - 1) == 0 and sp.simplify(ser["b"][1] - 1) == 0
+    assert sp.simplify(ser["x"][1] - 2 * sp.sqrt(alpha)) == 0
+
+
 def checks():
     ode, c = wave_separated()
     target = sp.expand(sp.diff(c(r), r, 2) + sp.diff(c(r), r) / r - c(r) / r**2
@@ -113,6 +209,7 @@ def checks():
                 assert abs(other - ref) < mpmath.mpf(10) ** -30 * abs(ref)
         # κ → 0: ĉ_i → r (the potential limit of the imposed-motion field)
         assert abs(f_sc(mpmath.mpf("1e-15"), mpmath.mpf(2), mpmath.mpf("1.5")) - mpmath.mpf("1.5")) < 1e-12
+    _reflection_checks()
     return True
 
 
@@ -129,6 +226,7 @@ def generate():
     f = sp.exp(-kappa * (alpha - 1))
     den, _ = pot._collect_exponentials(pot._to_scaled(pot.unit_IK(kappa, 1, 1)[1]) * f)
     den_terms = sp.Tuple(*sp.Add.make_args(den))
+    ser = reflection_series()
     kernels = [
         Kernel("ci", (r, s, alpha, Omega), cis.subs(kappa, k0),
                "c_i(r, s) of Eq. (58): c'(1) = c'(alpha) = 1, kappa = sqrt((Omega s)**2) (principal root;\n"
@@ -144,5 +242,13 @@ def generate():
                "The two terms of the scaled denominator e^{-kappa(alpha-1)} [I_1'(kappa) K_1'(kappa alpha) -\n"
                "I_1'(kappa alpha) K_1'(kappa)] shared by every kernel: their sum vanishes at the poles (all on the\n"
                "imaginary s-axis); compare it with the sum of their moduli to detect a pole."),
+        Kernel("reflection_blocks", (kappa, alpha), sp.Tuple(*reflection_blocks()),
+               "(g, rho, b, x) of the reflection expansion (derivations.acoustic step 6), scaled form:\n"
+               "c_q(1) = Delta_q (g + b E)/(1 - rho E), c_i(1) = (x e^{-kappa(alpha-1)} - g - b E)/(1 - rho E),\n"
+               "E = e^{-2 kappa (alpha - 1)}."),
+        Kernel("reflection_series", (alpha,),
+               sp.Tuple(*[sp.Tuple(*ser[k]) for k in ("g", "rho", "b", "x")]),
+               "Large-kappa expansions of (g, rho, b, x): four tuples of the coefficients of kappa**(-p),\n"
+               f"p = 0..{N_REFLECTION} (hidden exponentials dropped): the singular parts of the kernels at the fronts."),
     ]
     return ("Acoustic kernels c_i(r, s), c_q(r, s) (paper Eqs. 57-62), derived in derivations/acoustic.py.", kernels)

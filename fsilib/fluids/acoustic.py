@@ -388,6 +388,82 @@ class Acoustic(FluidModel):
         aco, bco = beam.projection_parts(N, digits=mpmath.mp.dps).coefficients(J)
         return closed_form_tail(G, Q0, aco, bco)
 
+    # ------------------------------------------------------------------ reflections (time domain)
+    # The reflection expansion of derivations.acoustic (step 6): used by fsilib.kernels for the
+    # singular part of c_i(t) and C_m^n(t) at the wave fronts. Kept apart from the kernels above.
+    def _front_blocks(self, digits):
+        """Series coefficients (u = 1/κ, u^0..u^P) of g, ρ, b, x as lists (float or mpf)."""
+        if digits is None:
+            return [list(map(float, c)) for c in _g.reflection_series_np(float(self.alpha))]
+        with mpmath.workdps(digits):
+            return [[mpmath.mpf(v) for v in c] for c in _g.reflection_series_mp(mpmath.mpf(self.alpha))]
+
+    @staticmethod
+    def _piece_from_blocks(j, kind, g, rho, b, x, mul, one):
+        """P_j from (g, ρ, b, x) with the product ``mul``: the combination of derivations.acoustic step 6."""
+        if j == 0:
+            return g if kind == "c_q" else [-v for v in g]
+        k = j if kind == "c_q" else j // 2
+        odd = kind == "c_i" and j % 2 == 1
+        rk = one
+        for _ in range(k if odd else k - 1):
+            rk = mul(rk, rho)
+        if odd:                                     # x ρ^k: the wave sent by the outer wall
+            return mul(x, rk)
+        tail = [u + v for u, v in zip(mul(g, rho), b)]
+        out = mul(rk, tail)                         # ρ^{k−1}(gρ + b)
+        return out if kind == "c_q" else [-v for v in out]
+
+    def front_series(self, kind, J, digits=None):
+        """Large-κ coefficients of the reflection pieces P_0..P_J (derivations.acoustic, step 6).
+
+        ``kind="c_i"``: ĉ_i(1, s) = Σ_j e^{−jκ(α−1)} P_j(κ), κ = Ωs, fronts at t_j = j(α−1)Ω;
+        ``kind="c_q"``: ĉ_q(1, s) = Δ_q Σ_k e^{−2kκ_q(α−1)} P_k(κ_q), fronts at t_k = 2k(α−1)Ω.
+        Returns an array (J+1, P+1): row j holds f_{j,p}, P_j(κ) = Σ_p f_{j,p} κ^{−p} + O(κ^{−P−1})
+        (the exponentially small "hidden" fronts of the I₁ functions dropped). f_{j,0} = 0, and
+        f_{j,1} is the size of the jump at t_j times Ω (Eq. 61: c_i(0⁺) = −1/Ω).
+        """
+        if kind not in ("c_i", "c_q"):
+            raise ValueError(f"kind = {kind!r} is not valid: kind must be 'c_i' or 'c_q'")
+        J = check_int("J", J, lo=0, what="number of reflections")
+        digits = None if digits is None else check_digits(digits)
+        with mpmath.workdps(digits or 15):
+            g, rho, b, x = self._front_blocks(digits)
+            P = len(g) - 1
+            zero = 0.0 if digits is None else mpmath.mpf(0)
+            one = [zero + 1] + [zero] * P
+
+            def mul(u, v):
+                return [sum((u[i] * v[n - i] for i in range(n + 1)), zero) for n in range(P + 1)]
+
+            rows = [self._piece_from_blocks(j, kind, g, rho, b, x, mul, one) for j in range(J + 1)]
+            return np.array(rows, dtype=float if digits is None else object)
+
+    def reflection_pieces(self, s, kind, J, q=0):
+        """The pieces of the reflection expansion at s (double precision), exponential factors included.
+
+        Returns an array (len(s), J+1) whose row sums tend to ĉ_i(1, s) (``kind="c_i"``) or ĉ_q(1, s)
+        (``kind="c_q"``, vertical mode q) as J → ∞ where |ρ e^{−2κ(α−1)}| < 1 (Re s large enough);
+        used to check the decomposition in the Laplace domain.
+        """
+        if kind not in ("c_i", "c_q"):
+            raise ValueError(f"kind = {kind!r} is not valid: kind must be 'c_i' or 'c_q'")
+        J = check_int("J", J, lo=0, what="number of reflections")
+        q = check_int("q", q, lo=0, what="vertical fluid mode")
+        if kind == "c_i" and q != 0:
+            raise ValueError(f"q = {q} is not valid for kind 'c_i': the imposed motion has q = 0 only")
+        s = _check_s(s, None)
+        kap = np.sqrt((float(self.Omega) * s) ** 2 + (q * math.pi * float(self.gamma)) ** 2)
+        g, rho, b, x = _g.reflection_blocks_np(kap, float(self.alpha))
+        one = np.ones_like(kap)
+        out = np.empty((s.size, J + 1), dtype=complex)
+        step = np.exp(-kap * (float(self.alpha) - 1) * (1 if kind == "c_i" else 2))
+        mul = lambda u, v: u * v  # noqa: E731
+        delta = 1.0 if q == 0 else 2.0
+        for j in range(J + 1):
+            out[:, j] = self._piece_from_blocks(j, kind, g, rho, b, x, mul, one) * step ** j
+        return out if kind == "c_i" else delta * out
+
     # ------------------------------------------------------------------ pressure kernels (Eq. 60)
     def pressure_kernel(self, r, theta, z, s, m, Q=200):
         """K̂_m(r, θ, z, s) = Σ_{q<Q} φ_m^q ĉ_q(r, s) cos(qπz) cos θ (Eq. 60, Laplace domain); m = 0 gives
