@@ -79,7 +79,8 @@ class ModalSystem:
                 f"they must match s ({s.size} samples) and N = {self.N}"
             )
         phi0 = beam.phi0(self.N, digits=self.digits)
-        omega2 = self.omega ** 2
+        with mpmath.workdps(self.digits or 15):  # object-array ** rounds to the *current* precision
+            omega2 = self.omega ** 2
         if self.digits is None:
             s2 = (s * s)[:, None, None]
             system = s2 * (np.eye(self.N) + self.M * kernels.C) + np.diag(omega2)[None]

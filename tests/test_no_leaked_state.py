@@ -174,3 +174,44 @@ def test_solve_history_csv_byte_identical(tmp_path):
     assert lines[0] == "t_dimensionless,tip_displacement_dimensionless,tip_absolute_acceleration_dimensionless"
     assert len(lines) == 2002
     assert not list(tmp_path.glob("*.tmp"))   # written atomically: no temporary file left behind
+
+
+def _flatten(obj):
+    """Every number of a result as a string with D digits (mpf, mpc, floats; arrays, tuples, dataclasses)."""
+    import dataclasses
+
+    if isinstance(obj, (mpmath.mpf, mpmath.mpc)):
+        return [mpmath.nstr(obj, D)]
+    if isinstance(obj, (float, int, complex, np.number)):
+        return [repr(complex(obj))]
+    if isinstance(obj, np.ndarray):
+        return [s for v in obj.ravel().tolist() for s in _flatten(v)]
+    if isinstance(obj, (list, tuple)):
+        return [s for v in obj for s in _flatten(v)]
+    if dataclasses.is_dataclass(obj):
+        # an inversion's error estimate (a float, ~1e-32 here) is the difference of two approximations
+        # whose contour parameter a = -ln(tol)/2T moves with the rounding of the default tol = 10^-(D+2)
+        # (computed at the caller's precision in laplace._fourier_config: harmless, not compared)
+        skip = ("settings", "error_estimate") if isinstance(obj, laplace.Inversion) else ("settings",)
+        return [s for f in dataclasses.fields(obj) if f.name not in skip for s in _flatten(getattr(obj, f.name))]
+    if isinstance(obj, dict):
+        return [s for k in sorted(obj) for s in _flatten(obj[k])]
+    return []
+
+
+CHEAP = sorted(set(CALLS) - {"responses.solve_shock", "responses.response_functions", "kernels.fluid_kernel",
+                             # Excitation.transform has no digits argument: it evaluates at the
+                             # caller's current precision by design (the inversions call it inside
+                             # their workdps)
+                             "excitations.SineShock"})
+
+
+@pytest.mark.parametrize("name", CHEAP)
+def test_results_at_digits_do_not_depend_on_the_callers_precision(name):
+    mpmath.mp.dps = 15
+    low = _flatten(CALLS[name]())
+    mpmath.mp.dps = 50
+    high = _flatten(CALLS[name]())
+    mpmath.mp.dps = 15
+    assert low, "nothing to compare"
+    assert low == high
