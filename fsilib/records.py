@@ -254,16 +254,33 @@ def _modal_errors(fluid, N, W, M, Q, sol, tau, need_step):
                        "Q": int(sol.fluid_modes)}
 
 
+def _static_gain(inv):
+    """Ĥ(0) = diag(ω_n⁻²)(M Ĉ_i(0) − φ⁰): the static response (s² M Ĉ(s) → 0 as s → 0 for every model).
+
+    Ĉ_i = φ⁰ for potential and viscous flow (Eqs. 47, 54), 0 in vacuo; for the acoustic model
+    Ĉ_i(0) is not written in closed form here and Ĥ(0) is taken as 0 (no subtraction).
+    """
+    name = getattr(inv.fluid, "name", "")
+    if name not in ("vacuo", "potential", "viscous"):
+        return np.zeros(inv.N)
+    phi0 = beam.phi0(inv.N)
+    omega2 = beam.frequencies(inv.N, inv.system.W) ** 2
+    Ci0 = np.zeros(inv.N) if name == "vacuo" else phi0
+    return (inv.system.M * Ci0 - phi0) / omega2
+
+
 def _inverted_basis(inv, tau, need_step):
     """R, U, H, H' on the delays tau by one inversion of [Ĥ/s², Ĥ/s, Ĥ, sĤ] (one sample set)."""
     from .laplace import invert
 
     N = inv.N
+    H0 = _static_gain(inv)
 
     def F(s):
         H = inv._H(s)
         s1 = s[:, None]
-        parts = [H / s1**2, H]
+        # the ramp response grows like Ĥ(0) τ: invert (Ĥ − Ĥ(0))/s², bounded, and add Ĥ(0) τ exactly
+        parts = [(H - H0[None, :]) / s1**2, H]
         if need_step:  # H' = L^-1[s H(s)] jumps to G_inf at 0+: invert s H - G_inf/s (continuous), add G_inf back
             parts += [H / s1, s1 * H - inv.G_inf[None, :] / s1]
         return np.concatenate(parts, axis=1)
@@ -275,6 +292,7 @@ def _inverted_basis(inv, tau, need_step):
     v, e = res.values, res.error_estimate
     names = ["R", "H"] + (["U", "Hd"] if need_step else [])
     base = {k: v[:, i * N:(i + 1) * N] for i, k in enumerate(names)}
+    base["R"] = base["R"] + tau[:, None] * H0[None, :]
     err = {k: e[:, i * N:(i + 1) * N] for i, k in enumerate(names)}
     at0 = tau == 0  # the system starts from rest: R, U, H vanish at 0; H'(0+) is the instantaneous gain
     for k in ("R", "U", "H"):
@@ -284,7 +302,8 @@ def _inverted_basis(inv, tau, need_step):
         base["Hd"] = base["Hd"] + inv.G_inf[None, :]
         base["Hd"][at0] = inv.G_inf
         err["Hd"][at0] = 0.0
-    return base, err, {"basis": f"Laplace inversion of [H/s^2, H, H/s, sH - G_inf/s] ({inv.method})",
+    return base, err, {"basis": f"Laplace inversion of [(H - H(0))/s^2, H, H/s, sH - G_inf/s] ({inv.method}), "
+                                "+ H(0) tau and G_inf added back",
                        "inversion": _plain(res.settings), "Q": inv.fluid_modes}
 
 

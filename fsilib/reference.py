@@ -597,7 +597,7 @@ def _compute(res):
                                   method=res.method)
             info["settings"]["record"] = rec.settings
             info["Q"] = rec.settings.get("Q")
-        if res.method == "modal":
+        if res.method == "modal" and (rec is None or o.get("response_functions")):
             modal = _Modal(res, fluid)
             info["Q"] = modal.info["Q"]
             info["settings"]["modal"] = modal.info
@@ -921,7 +921,8 @@ def _sidecar(res, info, files, command_line, source):
         "time_grid": None if res.t is None else {"points": int(res.t.size), "t_min": float(res.t.min()), "t_max": float(res.t.max())},
         "numerics": {"N": res.N, "Q": info["Q"], "Q_requested": res.Q, "method": res.method,
                      "precision": "double" if res.digits is None else res.digits,
-                     "working_precision": "IEEE double (53 bits)" if res.digits is None
+                     "working_precision": ("IEEE double (53 bits)" + (f"; modal decomposition at {MODAL_GUARD_DIGITS} digits"
+                                                                       if res.method == "modal" else "")) if res.digits is None
                      else f"mpmath {res.digits} digits (inversions raise it internally; see settings)",
                      "settings": info["settings"]},
         "error_estimates": {

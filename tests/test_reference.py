@@ -243,7 +243,7 @@ def test_record_viscous_matches_inverted_sine_shock_to_h2():
     ref = InvertedSolution(fluid, 6, p["W"], p["M"], float(t.max())).tip_displacement(t)
     # same interpolation asymptotics as for potential flow (the constant −x/12 does not depend on the fluid)
     assert np.max(np.abs((x - ref.values) / h**2 + ref.values / 12)) < 0.01 * np.max(np.abs(ref.values)) / 12
-    assert np.max(xe) < 1e-9
+    assert np.max(xe) < 1e-11  # measured 2.4e-13 with the static ramp subtracted
 
 
 def test_record_closed_form_vs_inversion_with_jumps():
