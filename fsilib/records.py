@@ -36,6 +36,16 @@ the difference between the interpolant and the true signal between samples: for 
 it is ≤ h² max|ẍ_i''|/8 (h the sampling step), so the response converges like h² (measured in
 tests/test_reference.py and notebooks/07_reference_data.ipynb with the sine shock of Eq. 63).
 
+Measured (Fig. 2 parameters W = 1, M = 1/8, α = 2, γ = 0.2, N = 6; ½ sin t sampled with step h on
+[0, 2π], responses on 0 ≤ t ≤ 20): potential flow, max|x_h(1,t) − x(1,t)| = 1.0e-3, 2.5e-4, 6.4e-5,
+1.6e-5, 4.0e-6, 9.9e-7 for h = 2π/16 ... 2π/512 (order 2.00), and (x_h − x)/h² → −x/12 (relative
+deviation 4e-3 at h = 0.098, 1.4e-4 at h = 0.025) while the estimate of the numerical step stays
+≤ 1.3e-13; closed form against inversion on the same record 1.5e-14 (a record with jumps: 3e-14);
+viscous β = 1000 against the inverted sine-shock response: the same −x/12 law to 1e-2, estimate
+2.4e-13. The ramp response is inverted as (Ĥ(s) − Ĥ(0))/s² (bounded) with Ĥ(0)τ added exactly:
+inverting Ĥ/s² directly left 7e-11 (its error grows with τ). Timings (2 cores): 513 knots × 1630
+output times, potential, 0.6 s; 129 knots × 300 times, viscous, 1 s.
+
 Limits: double precision only (a measured record carries far fewer digits); for fluids with memory
 the cost grows with the number of distinct delays t_j − t_k (sample the output on the record's own
 step to keep it small, see :data:`MAX_DELAYS`).
