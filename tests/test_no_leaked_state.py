@@ -61,20 +61,21 @@ CALLS = {
 }
 
 
-@pytest.fixture(params=[15, 23], ids=["caller dps 15", "caller dps 23"])
-def caller_dps(request):
-    mpmath.mp.dps = request.param
-    yield request.param
-    mpmath.mp.dps = 15
+COSTLY = ("responses.solve_shock", "responses.response_functions", "kernels.fluid_kernel")
+# the costly calls are checked from caller precisions 15 and 50 (restored, and the same digits) in
+# test_high_precision_results_do_not_depend_on_the_callers_precision below
+PRECISION_CASES = [(name, dps) for name in sorted(CALLS) for dps in (15, 23) if name not in COSTLY]
 
 
-@pytest.mark.parametrize("name", sorted(CALLS))
+@pytest.mark.parametrize("name, caller_dps", PRECISION_CASES, ids=[f"{n}@dps{d}" for n, d in PRECISION_CASES])
 def test_precision_restored_after_each_public_function(name, caller_dps):
-    if caller_dps != 15 and name in ("responses.solve_shock", "responses.response_functions", "kernels.fluid_kernel"):
-        pytest.skip("the costly calls run once (caller dps 15) here and are checked at dps 23 below")
+    mpmath.mp.dps = caller_dps
     prec = mpmath.mp.prec
-    CALLS[name]()
-    assert (mpmath.mp.prec, mpmath.mp.dps) == (prec, caller_dps)
+    try:
+        CALLS[name]()
+        assert (mpmath.mp.prec, mpmath.mp.dps) == (prec, caller_dps)
+    finally:
+        mpmath.mp.dps = 15
 
 
 @pytest.mark.parametrize("call", [
@@ -98,16 +99,19 @@ def _digits_of(res):
 
 
 def test_high_precision_results_do_not_depend_on_the_callers_precision():
+    results = {}
+    for dps in (15, 50):
+        mpmath.mp.dps = dps
+        prec = mpmath.mp.prec
+        shock = _digits_of(CALLS["responses.solve_shock"]())
+        assert (mpmath.mp.prec, mpmath.mp.dps) == (prec, dps)
+        H = _flatten(CALLS["responses.response_functions"]())
+        assert (mpmath.mp.prec, mpmath.mp.dps) == (prec, dps)
+        c_i = _flatten(CALLS["kernels.fluid_kernel"]().regular)
+        assert (mpmath.mp.prec, mpmath.mp.dps) == (prec, dps)
+        results[dps] = (shock, H, c_i)
     mpmath.mp.dps = 15
-    low = _digits_of(responses.solve_shock(P, 1.0, 0.125, N=2, digits=D))
-    H_low = [mpmath.nstr(v, D) for v in responses.response_functions(V, 1.0, 0.125, [1.0], N=1, digits=D).ravel()]
-    mpmath.mp.dps = 50
-    high = _digits_of(responses.solve_shock(P, 1.0, 0.125, N=2, digits=D))
-    H_high = [mpmath.nstr(v, D) for v in responses.response_functions(V, 1.0, 0.125, [1.0], N=1, digits=D).ravel()]
-    assert mpmath.mp.dps == 50
-    mpmath.mp.dps = 15
-    assert low == high
-    assert H_low == H_high
+    assert results[15] == results[50]
 
 
 def test_double_precision_results_do_not_depend_on_the_callers_precision():
@@ -199,7 +203,7 @@ def _flatten(obj):
     return []
 
 
-CHEAP = sorted(set(CALLS) - {"responses.solve_shock", "responses.response_functions", "kernels.fluid_kernel",
+CHEAP = sorted(set(CALLS) - {*COSTLY,
                              # Excitation.transform has no digits argument: it evaluates at the
                              # caller's current precision by design (the inversions call it inside
                              # their workdps)
