@@ -102,9 +102,54 @@ def _first_precision(method, z, prec):
     return p + _predicted_loss(method, z, p)
 
 
+#: bits the forced asymptotic series of U(nu + 1/2, 2nu + 1, 2z) can deliver: its smallest term is
+#: ~e^{-2|z|}, i.e. 2|z|/ln 2 bits (measured: 86 bits at |z| = 30, 130 at 45, full 162 at 60)
+ASYMPTOTIC_BITS_PER_UNIT = 2 / math.log(2)
+
+
+def _asymptotic(method, nu, z, prec):
+    """The scaled I or K from Arb's *forced* asymptotic series of Tricomi's U, or None.
+
+    e^{z} K_nu(z) = √π (2z)^nu U(nu + 1/2, 2nu + 1, 2z) (DLMF 10.39.6 with 13.6.10), and for Im z ≠ 0
+    e^{-z} I_nu(z) = ±(√π/πi) (−2z)^nu [U(nu+1/2, 2nu+1, −2z) − e^{−2z} U(nu+1/2, 2nu+1, 2z)]
+    (DLMF 10.34.2: I_nu(z) = ±[K_nu(z e^{∓πi}) − e^{±nu πi} K_nu(z)]/(πi), upper signs for Im z > 0;
+    principal branches of U since ph(−2z) ∈ (−π, π)). Arb switches to this series by itself
+    only beyond |z| ≈ 0.69 p (p bits) and sums the ascending series below, losing up to
+    (|z| + |Re z|)/ln 2 bits that have to be paid for in working precision: measured 20–70x
+    slower in 0.36 p ≲ |z| ≲ 0.69 p (python-flint 0.9, p = 167: 0.03–0.07 ms against 1.5–5 ms).
+    The result is used only if the ball is accurate to p + 2 bits.
+    """
+    p = prec + GUARD_BITS
+    if ASYMPTOTIC_BITS_PER_UNIT * abs(complex(z)) < p + 8:
+        return None
+    real_z = mpmath.im(z) == 0
+    if method == "bessel_i" and real_z:
+        return None   # Arb's own I is fast on the real axis (measured), and −2z sits on the cut of U
+    with _flint.ctx.workprec(p):
+        x = to_acb(z)
+        a, b = _flint.arb(nu) + _flint.arb(1) / 2, 2 * nu + 1
+        root_pi = _flint.arb.pi().sqrt()
+        if method == "bessel_k":
+            w = root_pi * (2 * x) ** nu * (2 * x).hypgeom_u(a, b, asymp=True)
+        else:
+            sigma = 1 if mpmath.im(z) > 0 else -1
+            u = (-2 * x).hypgeom_u(a, b, asymp=True)
+            if float(mpmath.re(z)) * 2 / math.log(2) < p + 8:   # e^{-2z} not negligible
+                u = u - (-2 * x).exp() * (2 * x).hypgeom_u(a, b, asymp=True)
+            w = sigma * root_pi * (-2 * x) ** nu * u * _flint.acb(0, -1) / _flint.arb.pi()
+        if w.rel_accuracy_bits() >= prec + 2:
+            return w
+    return None
+
+
 def _evaluate(method, nu, z):
     real = not isinstance(z, (mpmath.mpc, complex))
     prec = mpmath.mp.prec
+    w = _asymptotic(method, nu, z, prec)
+    if w is not None:
+        if real and w.imag.is_zero():
+            return _mpf_of(w.real)
+        return to_mpc(w)
     extra = _first_precision(method, z, prec) - prec
     for _ in range(MAX_RETRIES + 1):
         with _flint.ctx.workprec(max(prec + extra, 2)):

@@ -111,12 +111,26 @@ def test_arb_retries_a_wide_ball(monkeypatch):
     z = mpmath.mpc(40, 30)
     with mpmath.workdps(30):
         k_ref = mpmath.besselk(1, z) * mpmath.exp(z)
+        monkeypatch.setattr(_arb, "_asymptotic", lambda method, nu, z, prec: None)   # the series path
         monkeypatch.setattr(_arb, "_first_precision", lambda method, z, prec: prec)  # loses ~100 bits
         k = _arb.kve_arb(1, z)
         assert abs(k / k_ref - 1) < mpmath.mpf(10) ** (-28)
         monkeypatch.setattr(_arb, "MAX_RETRIES", 0)
         with pytest.raises(ArithmeticError, match="did not reach"):
             _arb.kve_arb(1, z)
+
+
+@pytest.mark.skipif(not _arb.AVAILABLE, reason="python-flint not installed")
+def test_arb_forced_asymptotic_branch():
+    """The forced U-asymptotic path (0.36 p < |z| < 0.69 p) is taken and agrees with mpmath, both half-planes."""
+    with mpmath.workdps(30):
+        for z in (mpmath.mpc(40, 30), mpmath.mpc(3, -55), mpmath.mpc("1e-3", 60), mpmath.mpc(-20, 50)):
+            for method, ref in (("bessel_k", mpmath.besselk(1, z) * mpmath.exp(z)),
+                                ("bessel_i", mpmath.besseli(1, z) * mpmath.exp(-z))):
+                w = _arb._asymptotic(method, 1, z, mpmath.mp.prec)
+                assert w is not None, (method, z)
+                assert abs(_arb.to_mpc(w) / ref - 1) < mpmath.mpf(10) ** (-29), (method, z)
+        assert _arb._asymptotic("bessel_k", 0, mpmath.mpc(5, 5), mpmath.mp.prec) is None  # too small |z|
 
 
 @pytest.mark.skipif(not _arb.AVAILABLE, reason="python-flint not installed")
