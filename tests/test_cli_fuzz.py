@@ -16,6 +16,7 @@ import io
 import shlex
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -26,6 +27,9 @@ import fsilib.sweeps
 from fsilib.__main__ import main
 
 ROOT = Path(__file__).resolve().parents[1]
+#: a file that is neither TOML nor JSON
+GARBAGE = Path(tempfile.mkdtemp(prefix="fsilib-cli-")) / "garbage.txt"
+GARBAGE.write_text("not toml, not json {\n")
 
 
 class _SerialPool:
@@ -118,6 +122,10 @@ BAD = [  # (argument line, a word the one stderr line must contain)
     (SWEEP + " --digits 30", "--digits"), (SWEEP + " --fluid-modes 10", "--fluid-modes"),
     (SWEEP + " --out /nonexistent-dir/x.nc", "cannot write"), (SWEEP + " --quantity energy", "--quantity"),
     ("reproduce --bogus", "unrecognized"), ("reproduce extra", "unrecognized"),
+    ("reference", "is required"), ("reference --case nope", "--case 'nope' is unknown"),
+    ("reference --spec /nonexistent-dir/x.toml", "cannot read"), (f"reference --spec {GARBAGE}", "invalid TOML"),
+    ("reference --from-sidecar /nonexistent-dir/x.json", "cannot read"),
+    (f"reference --from-sidecar {GARBAGE}", "invalid JSON"), ("reference --list --case x", "not allowed"),
     ("nonsense", "invalid choice"), ("", "required"), ("--version", "required: command"),
 ]
 
