@@ -53,7 +53,7 @@ import mpmath
 import numpy as np
 
 from . import beam
-from .validation import check_digits, check_fluid, check_int, check_real, check_times
+from .validation import MAX_MODES, check_digits, check_fluid, check_int, check_modes, check_real, check_times
 
 __all__ = ["KernelValues", "fluid_kernel", "KERNEL_NAMES", "acoustic_fronts", "mode_slope_products"]
 
@@ -84,12 +84,12 @@ class KernelValues:
 
 def _indices(name, m, n, N):
     if name == "C":
-        m = check_int("m", m, lo=1, what="beam mode of the impulsive motion")
-        n = check_int("n", n, lo=1, what="beam mode feeling the force")
-        return m, n, max(m, n) if N is None else check_int("N", N, lo=max(m, n))
+        m = check_modes(m, "m", what="beam mode of the impulsive motion")
+        n = check_modes(n, "n", what="beam mode feeling the force")
+        return m, n, max(m, n) if N is None else check_int("N", N, lo=max(m, n), hi=MAX_MODES)
     if name == "C_i":
-        n = check_int("n", n, lo=1, what="beam mode feeling the force")
-        return None, n, n if N is None else check_int("N", N, lo=n)
+        n = check_modes(n, "n", what="beam mode feeling the force")
+        return None, n, n if N is None else check_int("N", N, lo=n, hi=MAX_MODES)
     return None, None, 1
 
 
