@@ -357,7 +357,8 @@ def projections(N, Q, digits=None):
         Row m−1, column q (float, or object array of mpf).
     """
     N = _check_N(N)
-    Q = validation.check_int("Q", Q, lo=0, what="largest vertical fluid mode")
+    Q = validation.check_int("Q", Q, lo=0, hi=10 * validation.MAX_DIRECT_FLUID_MODES["double"],
+                             what="largest vertical fluid mode (the table has N (Q+1) entries)")
     digits = _check_digits(digits)
     return projection_parts(N, digits).value(np.arange(Q + 1))
 

@@ -65,6 +65,7 @@ INT_PARAMS = [
     ("n", ">= 1", lambda v: beam.eigenvalue(v), [0, -1, 1.0, "1", None]),
     ("Q", ">= 1", lambda v: responses.solve_shock(P, 1.0, 0.125, Q=v), [0, -1, 2.5, 10**7]),
     ("m", ">= 1", lambda v: kernels.fluid_kernel(P, "C", [1.0], m=v, n=1), [0, 1.5, 201]),
+    ("Q", ">= 0", lambda v: beam.projections(2, v), [-1, 2.5, 10**9]),   # 1e9 columns: was an 8 GB allocation
     ("n", ">= 1", lambda v: kernels.fluid_kernel(P, "C_i", [1.0], n=v), [0, -2]),
     ("digits", ">= 15", lambda v: responses.solve_shock(P, 1.0, 0.125, digits=v), [14, 5, 0, -1, 15.0, "30", 10**6]),
     ("digits", ">= 15", lambda v: beam.eigenvalue(1, digits=v), [10]),
