@@ -7,7 +7,10 @@ the error. This module
 * converts an ``mpmath.mpf``/``mpc`` to an ``acb`` exactly (mantissa and exponent, no decimal
   string and no double on the way),
 * evaluates at the caller's mpmath precision p (``mpmath.mp.prec`` bits) plus ``GUARD_BITS``,
-  inside ``flint.ctx.workprec`` (the flint context is never changed globally),
+  inside ``flint.ctx.workprec`` (the flint context is never changed globally), by the forced
+  asymptotic series of Tricomi's U where it can reach p bits (:func:`_asymptotic`), else by
+  ``bessel_i``/``bessel_k`` with the bits its ascending series will lose added up front
+  (:func:`_first_precision`),
 * looks at the ball before converting it back: when its relative accuracy is below p + 2 bits
   (the Arb series for K near |z| ~ 10..50 loses bits to cancellation; a ball may even contain 0
   and carry no information) the evaluation is repeated at a higher precision (``MAX_RETRIES``
@@ -16,8 +19,15 @@ the error. This module
 * returns the midpoint rounded to p bits (``mpmath.mpf((man, exp))`` is exact, the final ``+x``
   rounds once).
 
-Measured (benchmarks/high_precision.py, 30 digits, complex 1e-3 ≤ |z| ≤ 1e4): 20–60 µs per call
-against 0.1–260 ms for ``mpmath.besseli``/``besselk``; agreement with mpmath ≤ 10^{-D+1}.
+Measured (benchmarks/high_precision.py, 30 digits, complex 1e-3 ≤ |z| ≤ 1e4, machine load ~9):
+0.02–0.2 ms per call against 0.1–110 ms for ``mpmath.besseli``/``besselk``; agreement with
+mpmath ≤ 2·10^{-D-1} relative at D = 20, 30, 50 (tests/test_special.py).
+
+Not thread-safe (neither is mpmath's precision): ``flint.ctx`` is process-global.
+
+Also here: Hurwitz ζ(p, a) (:func:`hurwitz_zeta`) and the two linear-algebra kernels of the
+q-series, the Gram sum Σ_q φ_m^q φ_n^q c_q (:func:`gram`) and the Hankel products of the closed-form
+tail (:func:`hankel_products`), in Arb matrices with the radii checked.
 """
 from __future__ import annotations
 

@@ -29,10 +29,25 @@ the reference, to 10^{-D+2} relative on the grid of tests/test_special.py):
 ``"mpmath"``
     ``mpmath.besseli(nu, z) * exp(-z)``, ``mpmath.besselk(nu, z) * exp(z)`` (the reference).
 
-Measured at 30 digits on this machine (benchmarks/high_precision.py; complex z, 1 ≤ |z| ≤ 100,
-median per call): mpmath.besselk 20–100 ms (up to 260 ms), mpmath.besseli 0.3–0.8 ms; the series
-backend 0.3–1.5 ms; Arb 0.02–0.06 ms. ``MP_BACKEND`` is therefore ``"arb"`` when python-flint
-imports, else ``"series"``.
+Measured at 30 digits (benchmarks/high_precision.py, median per call over nu = 0, 1 and
+arg z ∈ {0, 0.7, π/2, π/2 + 0.5}; shared 2-core machine at load ~8.8, so absolute times are
+inflated ~4x, ratios are not):
+
+=========  ===============  ===============  ==============  ==============  =============
+|z|        mpmath I / K     series I / K     Arb I / K       scipy (double)  agreement
+=========  ===============  ===============  ==============  ==============  =============
+1e-3       0.14 / 4.1 ms    0.15 / 0.21 ms   0.021 / 0.040   ~1 µs           ≤ 2e-31
+1 .. 10    0.12 / 12-20 ms  0.35-0.8 / 0.7-2 0.024-0.034 /   ~1 µs           ≤ 2e-31
+                                             0.06-0.13
+30         0.39 / 112 ms    1.7 / 9.7 ms     0.05 / 0.20     ~1 µs           ≤ 2e-31
+60 .. 1e4  0.4 / 0.2 ms     0.4-1 / 0.2-0.6  0.035-0.07 /    ~1 µs           ≤ 2e-31
+                                             0.03-0.04
+=========  ===============  ===============  ==============  ==============  =============
+
+Arb is 100–550x faster than mpmath.besselk where mpmath is slow (1 ≲ |z| ≲ 40), 5–10x faster
+than mpmath.besseli, and 10–50x faster than the series backend. ``MP_BACKEND`` is therefore
+``"arb"`` when python-flint imports, else ``"series"`` (faster than mpmath.besselk by 6–20x for
+|z| ≲ 40, comparable beyond).
 """
 import math
 
@@ -45,8 +60,9 @@ from . import _arb
 __all__ = ["ive_np", "kve_np", "ive_mp", "kve_mp", "MP_BACKEND", "ive_series", "kve_series",
            "ive_reference", "kve_reference"]
 
-#: which implementation ive_mp/kve_mp use: Arb is 300-5000x faster than mpmath.besselk and
-#: 10-30x faster than the series backend at 30 digits (measured, see the module docstring)
+#: which implementation ive_mp/kve_mp use: Arb is 100-550x faster than mpmath.besselk for
+#: 1 <~ |z| <~ 40 and 10-50x faster than the series backend at 30 digits (measured, see the
+#: module docstring); the plain mpmath functions stay available as ``"mpmath"`` (the reference)
 MP_BACKEND = "arb" if _arb.AVAILABLE else "series"
 
 
