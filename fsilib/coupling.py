@@ -23,7 +23,7 @@ import mpmath
 import numpy as np
 
 from . import beam
-from .validation import check_modes, check_digits, check_int, check_real
+from .validation import check_digits, check_int, check_kernels, check_modes, check_real
 
 __all__ = ["ModalSystem"]
 
@@ -63,7 +63,7 @@ class ModalSystem:
 
     def kernels(self, s):
         """The fluid kernels on the s-grid (compute once, reuse for every W and M)."""
-        return self.fluid.kernels(s, self.N, Q=self.Q, digits=self.digits)
+        return check_kernels(self.fluid, self.fluid.kernels(s, self.N, Q=self.Q, digits=self.digits))
 
     def response_functions(self, s, kernels=None):
         """Ĥ(s), array (len(s), N): the transforms of H_n(t) of Eq. (42).

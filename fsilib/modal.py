@@ -24,7 +24,7 @@ import numpy as np
 import scipy.linalg
 
 from . import beam
-from .validation import check_array, check_digits, check_int, check_modes, check_real
+from .validation import check_array, check_digits, check_int, check_kernels, check_modes, check_real
 
 __all__ = ["ModalSolution", "instantaneous_kernels"]
 
@@ -112,6 +112,7 @@ class ModalSolution:
     def _decompose(self):
         N, digits = self.N, self.digits
         kern = self.kernels if self.kernels is not None else instantaneous_kernels(self.fluid, N, self.Q, digits)
+        check_kernels(self.fluid, kern)
         phi0 = beam.phi0(N, digits=digits)
         omega = beam.frequencies(N, self.W, digits=digits)
         tip = np.array([beam.mode_shape(n, 1.0, digits=digits) for n in range(1, N + 1)],

@@ -42,7 +42,11 @@ __all__ = ["ShockResult", "SharedKernels", "InvertedSolution", "default_window",
 def default_window(W, digits=None):
     """t_max = 2π + 3·(2π/ω₁), ω₁ = W λ₁²: the shock plus three periods of the first in vacuo mode."""
     if digits is None:
-        return 2 * math.pi + 3 * 2 * math.pi / (W * beam.eigenvalue(1) ** 2)
+        t_max = 2 * math.pi + 3 * 2 * math.pi / (W * beam.eigenvalue(1) ** 2)
+        if not math.isfinite(t_max):
+            raise ValueError(f"W = {W!r} is out of range: the default window 2 pi + 6 pi/(W lambda_1^2) overflows; "
+                             "W must be > 0 and large enough for a finite window (or give t_max)")
+        return t_max
     with mpmath.workdps(digits):
         return 2 * mpmath.pi + 3 * 2 * mpmath.pi / (mpmath.mpf(W) * beam.eigenvalue(1, digits=digits) ** 2)
 

@@ -14,7 +14,7 @@ import mpmath
 import numpy as np
 
 __all__ = ["check_real", "check_int", "check_digits", "check_array", "check_times", "check_choice",
-           "check_fluid", "check_modes", "MIN_DIGITS", "MAX_DIGITS", "MAX_MODES", "MAX_ALPHA",
+           "check_fluid", "check_kernels", "check_modes", "MIN_DIGITS", "MAX_DIGITS", "MAX_MODES", "MAX_ALPHA",
            "MAX_DIRECT_FLUID_MODES"]
 
 #: smallest working precision accepted for high-precision evaluation (double precision is 15-16)
@@ -162,3 +162,24 @@ def check_fluid(fluid, N=None, digits=None):
                 f"(limit {limit} at digits = {digits}): alpha - 1 = {pot.alpha - 1:.3g} and gamma too small "
                 "(Q0 ~ (D+1) ln10 / (2 pi gamma (alpha - 1)))")
     return fluid
+
+
+def check_kernels(fluid, kernels):
+    """The fluid kernels a model returned are finite (a NaN or inf would propagate silently).
+
+    Raises ValueError naming the model's parameters: the model cannot evaluate its kernels there
+    (e.g. the potential q-series in double precision for q pi gamma (alpha - 1) beyond ~700:
+    measured NaN for alpha gamma >~ 1e7). Returns ``kernels``.
+    """
+    def finite(a):
+        a = np.asarray(a)
+        if a.dtype == object:
+            return all(mpmath.isfinite(v) for v in a.flat)
+        return bool(np.all(np.isfinite(a)))
+
+    if not (finite(kernels.C) and finite(kernels.C_i)):
+        params = ", ".join(f"{k} = {v!r}" for k, v in fluid.parameters().items())
+        raise ValueError(f"{params}: the fluid kernels of {type(fluid).__name__} are not finite (NaN or inf) for these "
+                         "parameters; the model cannot be evaluated there (double precision: reduce alpha * gamma "
+                         "below ~1e7, or use digits)")
+    return kernels

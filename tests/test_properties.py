@@ -236,3 +236,31 @@ def test_n_truncation_error_shrinks(fluid, W, M):
         assert max(errors) == 0 and np.all(ref == 0)
         return
     assert all(e2 < e1 for e1, e2 in zip(errors, errors[1:])), errors
+
+
+# ---------------------------------------------------------------------------------------------- API fuzz
+def _mixed(lo, hi):
+    """Finite values across [lo, hi] (log-uniform-ish) and the values that break naive code."""
+    return st.one_of(st.floats(lo, hi), st.sampled_from([0.0, -1.0, -0.0, float("nan"), float("inf"), -float("inf"),
+                                                         1e300, 5e-324, 1.0, 2.0]),
+                     st.floats(math.log(lo), math.log(hi)).map(math.exp))
+
+
+@settings(FAST, max_examples=40)
+@given(fluid=st.sampled_from(["vacuo", "potential"]), alpha=_mixed(1.0001, 1e7), gamma=_mixed(1e-6, 1e6),
+       W=_mixed(1e-3, 10.0), M=_mixed(1e-3, 1e3), N=st.integers(-2, 4))
+@example(fluid="vacuo", alpha=2.0, gamma=1.0, W=5e-324, M=1.0, N=1)           # found: the default window overflowed
+@example(fluid="potential", alpha=6911.0, gamma=7065.0, W=1.0, M=1.0, N=1)   # found: NaN added mass (alpha gamma ~ 5e7)
+def test_api_fuzz_finite_result_or_value_error(fluid, alpha, gamma, W, M, N):
+    """No silent wrong answer: every call ends in finite design quantities or a ValueError that names
+    one of the parameters — never NaN, never another exception (MemoryError, OverflowError ...)."""
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RuntimeWarning)   # an overflow on the way is a failure too
+            model = fluids.InVacuo() if fluid == "vacuo" else fluids.Potential(alpha, gamma)
+            res = responses.solve_shock(model, W, M, N=N)
+    except ValueError as exc:
+        assert str(exc).split(" ")[0].split(",")[0] in ("alpha", "gamma", "W", "M", "N"), str(exc)
+        return
+    values = [res.max_tip_displacement, res.max_tip_acceleration_ratio, *res.error_estimate.values()]
+    assert all(math.isfinite(float(v)) for v in values), (values, res)

@@ -205,3 +205,18 @@ def test_viscous_construction_warns_below_threshold():
 
     with pytest.warns(ValidityWarning, match=r"β\^\{1/2\}\(α−1\) = 3.16"):
         fluids.Viscous(2.0, 0.2, 10.0)
+
+
+def test_non_finite_kernels_are_refused_naming_the_parameters():
+    # found by the API fuzz of test_properties: Potential(6911, 7065).added_mass is NaN in double
+    # precision (q pi gamma (alpha - 1) ~ 1e8): the solvers refuse instead of propagating it
+    model = fluids.Potential(6911.0, 7065.0)
+    with pytest.raises(ValueError, match=r"^alpha = 6911.0, gamma = 7065.0: the fluid kernels of Potential are not finite"):
+        responses.solve_shock(model, 1.0, 0.125, N=1)
+    with pytest.raises(ValueError, match=r"^alpha = 6911.0, gamma = 7065.0"):
+        coupling.ModalSystem(model, 1, 1.0, 0.125).kernels(np.array([1j]))
+
+
+def test_default_window_overflow_names_W():
+    with pytest.raises(ValueError, match=r"^W = 5e-324 is out of range: the default window"):
+        responses.solve_shock(P, 5e-324, 0.125)
