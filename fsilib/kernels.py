@@ -221,6 +221,25 @@ def acoustic_fronts(fluid, name, t_max, m=None, n=None, order=None, digits=None)
         return out
 
 
+_MEMO = {}
+#: kernel sample sets kept (C_1^2, C_2^2, C_3^2 on one grid share one set: Ĉ is computed as a matrix)
+_MEMO_SIZE = 4
+
+
+def _memo_kernels(fluid, s, N, Q, dps):
+    """Ĉ(s) (len(s), N, N) of an acoustic model, memoised on (parameters, N, Q, precision, s)."""
+    if s.dtype != object:
+        skey = s.tobytes()
+    else:
+        skey = tuple((x.real, x.imag) for x in s)
+    key = (tuple(sorted(fluid.parameters().items())), N, Q, dps, skey)
+    if key not in _MEMO:
+        if len(_MEMO) >= _MEMO_SIZE:
+            _MEMO.pop(next(iter(_MEMO)))
+        _MEMO[key] = fluid.kernels(s, N, Q=Q, digits=dps).C
+    return _MEMO[key]
+
+
 def _decaying_basis(d, sigma):
     """e_p with Σ_p e_p (s+σ)^{−p} = Σ_p d_p s^{−p} + O(s^{−P−1}) (triangular solve, current precision)."""
     P = len(d)
@@ -274,7 +293,7 @@ def _acoustic_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, 
     if name == "C":
         def F(s):
             dps = None if s.dtype != object else mpmath.mp.dps   # samples at the inversion's precision
-            C = fluid.kernels(s, N, Q=Q, digits=dps).C[:, n - 1, m - 1]
+            C = _memo_kernels(fluid, s, N, Q, dps)[:, n - 1, m - 1]
             if dps is None:
                 return C - singular(s)
             with mpmath.workdps(dps):

@@ -7,6 +7,9 @@ carry "dimensionless" or units) ready for CSV.
 from ._common import design_curve, new_figure
 from .fig2 import fig2a, fig2b
 from .fig3 import fig3
+from .fig4 import fig4
+from .fig5 import fig5
+from .fig6 import fig6
 from .fig7 import fig7a
 
-__all__ = ["design_curve", "new_figure", "fig2a", "fig2b", "fig3", "fig7a"]
+__all__ = ["design_curve", "new_figure", "fig2a", "fig2b", "fig3", "fig4", "fig5", "fig6", "fig7a"]
