@@ -278,3 +278,53 @@ def hankel_products(G, table, rows):
             g = _flint.acb_mat([[to_acb(v)] for v in G])
         out = _to_objects(H * g, rows, 1, prec)[:, 0]
     return [mpmath.re(v) for v in out] if real else list(out)
+
+
+def closed_form_tail(G, zeta_table, alt_table, a, b):
+    """The bilinear form a Z₄ aᵀ + b Z₈ bᵀ + a W₆ bᵀ + b W₆ aᵀ of
+    :func:`fsilib.fluids.potential.closed_form_tail`, entirely in Arb (one radius check at the end).
+
+    ``zeta_table``, ``alt_table``: exact arb balls of the Hurwitz tables ζ̃_p, η̃_p; ``a``, ``b``:
+    (N, J) object arrays of mpf; ``G``: the coefficients G_p (mpf: real result, mpc: complex).
+    Returns an (N, N) object array (mpf for real G).
+    """
+    prec = mpmath.mp.prec
+    N, J = a.shape
+    PG = len(G)
+    R = 8 * J + 8
+    real = not any(isinstance(v, (mpmath.mpc, complex)) for v in G)
+    mat = _flint.arb_mat if real else _flint.acb_mat
+    conv = _arb_of if real else to_acb
+    with _flint.ctx.workprec(prec + GUARD_BITS):
+        g = mat([[conv(v)] for v in G])
+        Z = mat([[zeta_table[i + p] for p in range(PG)] for i in range(R)]) * g
+        W = mat([[alt_table[i + p] for p in range(PG)] for i in range(R)]) * g
+        Zl = [Z[i, 0] for i in range(R)]
+        Wl = [W[i, 0] for i in range(R)]
+
+        def H(X, off):
+            return mat([[X[4 * j + 4 * l + off] for l in range(J)] for j in range(J)])
+
+        A = mat([[conv(v) for v in row] for row in a])
+        B = mat([[conv(v) for v in row] for row in b])
+        At, Bt = A.transpose(), B.transpose()
+        T = A * H(Zl, 4) * At + B * H(Zl, 8) * Bt + A * H(Wl, 6) * Bt + B * H(Wl, 6) * At
+        out = _to_objects(T, N, N, prec)
+    if real:
+        out = np.vectorize(mpmath.re, otypes=[object])(out)
+    return out
+
+
+def polynomial_rows(rows, w, degree):
+    """[Σ_i rows[p][i] w^i for each p] (a list of mpc at the current precision), in Arb.
+
+    ``rows``: exact arb balls (:func:`arb_rows`), each ``degree + 1`` long; ``w``: mpc.
+    """
+    prec = mpmath.mp.prec
+    with _flint.ctx.workprec(prec + GUARD_BITS):
+        x = to_acb(w)
+        powers = [_flint.acb(1)]
+        for _ in range(degree):
+            powers.append(powers[-1] * x)
+        M = _flint.acb_mat(rows) * _flint.acb_mat([[v] for v in powers])
+        return list(_to_objects(M, len(rows), 1, prec)[:, 0])

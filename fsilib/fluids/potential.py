@@ -72,11 +72,47 @@ def hurwitz_tables(Q0, P, dps):
     return zt, at
 
 
-@functools.lru_cache(maxsize=32)
+#: recent Arb Hurwitz tables per precision: [(Q0, P, ζ̃ balls, η̃ balls)], newest last
+_ARB_TABLES = {}
+#: a table for Q₀ is derived from a cached one at Q' ≤ Q₀ when Q₀ − Q' ≤ this many terms
+_ARB_TABLE_STEP = 64
+
+
 def _arb_hurwitz_tables(Q0, P, dps):
-    """:func:`hurwitz_tables` as exact Arb balls (for :func:`fsilib._arb.hankel_products`)."""
-    zt, at = hurwitz_tables(Q0, P, dps)
-    return tuple(_arb.arb_rows([zt])[0]), tuple(_arb.arb_rows([at])[0])
+    """:func:`hurwitz_tables` as Arb balls, for :func:`fsilib._arb.closed_form_tail`.
+
+    The acoustic tail starts at a different Q₀ for nearly every s, and a fresh table costs 3P Hurwitz
+    zeta values (~0.3 s at P ≈ 200). A table at Q₀ is therefore derived from a cached one at
+    Q' ≤ Q₀ (Q₀ − Q' ≤ ``_ARB_TABLE_STEP``) by the exact recurrences ζ̃_p(Q+1) = ζ̃_p(Q) − (Qπ)^{−p},
+    η̃_p(Q+1) = η̃_p(Q) − (−1)^Q (Qπ)^{−p}, in ball arithmetic at the working precision + 24 bits.
+    The absolute error of each entry stays below the rounding of the table at Q' (the balls carry
+    it; :func:`fsilib._arb.closed_form_tail` checks the radius of the result).
+    """
+    tables = _ARB_TABLES.setdefault(dps, [])
+    for Qc, Pc, zb, ab in reversed(tables):
+        if Pc >= P and Qc <= Q0 <= Qc + _ARB_TABLE_STEP:
+            if Qc == Q0:
+                return zb, ab
+            fl = _arb._flint
+            with fl.ctx.workprec(int(dps * 3.33) + 24 + 8):
+                zb, ab = list(zb[:P]), list(ab[:P])
+                pi_inv = 1 / fl.arb.pi()
+                for q in range(Qc, Q0):
+                    x = pi_inv / q
+                    sign = 1 if q % 2 == 0 else -1
+                    xp = x * x
+                    for p in range(2, P):
+                        zb[p] -= xp
+                        ab[p] -= sign * xp
+                        xp *= x
+            break
+    else:
+        zt, at = hurwitz_tables(Q0, P, dps)
+        zb, ab = _arb.arb_rows([zt])[0], _arb.arb_rows([at])[0]
+    zb, ab = tuple(zb), tuple(ab)
+    tables.append((Q0, P, zb, ab))
+    del tables[:-16]
+    return zb, ab
 
 
 def closed_form_tail(G, Q0, a, b):
@@ -90,14 +126,12 @@ def closed_form_tail(G, Q0, a, b):
     """
     J = a.shape[1]
     PG = len(G)
-    if _arb.AVAILABLE:  # the two Hankel matrix-vector products in Arb (radius checked): 10-50x faster
+    if _arb.AVAILABLE:  # the Hankel products and the bilinear form in Arb matrices (radius checked)
         zb, ab = _arb_hurwitz_tables(Q0, 8 * J + 8 + PG, mpmath.mp.dps)
-        Z = _arb.hankel_products(G, zb, 8 * J + 8)
-        W = _arb.hankel_products(G, ab, 8 * J + 8)
-    else:
-        zt, at = hurwitz_tables(Q0, 8 * J + 8 + PG, mpmath.mp.dps)
-        Z = [mpmath.fsum(G[p] * zt[i + p] for p in range(PG)) for i in range(8 * J + 8)]
-        W = [mpmath.fsum(G[p] * at[i + p] for p in range(PG)) for i in range(8 * J + 8)]
+        return _arb.closed_form_tail(G, zb, ab, a, b)
+    zt, at = hurwitz_tables(Q0, 8 * J + 8 + PG, mpmath.mp.dps)
+    Z = [mpmath.fsum(G[p] * zt[i + p] for p in range(PG)) for i in range(8 * J + 8)]
+    W = [mpmath.fsum(G[p] * at[i + p] for p in range(PG)) for i in range(8 * J + 8)]
     H = lambda X, off: mpmath.matrix([[X[4 * j + 4 * l + off] for l in range(J)] for j in range(J)])  # noqa: E731
     Am, Bm = mpmath.matrix(a.tolist()), mpmath.matrix(b.tolist())
     T = Am * H(Z, 4) * Am.T + Bm * H(Z, 8) * Bm.T + Am * H(W, 6) * Bm.T + Bm * H(W, 6) * Am.T
