@@ -220,6 +220,8 @@ class Acoustic(FluidModel):
                         G[:, p] += base * _binom_half(j, i) * wp
                     wp = wp * w
             return G
+        if _arb.AVAILABLE:   # G_p = Σ_i C[p, i] w^i with the real table C cached: one Arb product
+            return _arb.polynomial_rows(self._G_table(g, Jg, I, P), w, I)
         G = [mpmath.mpc(0)] * P
         gam = mpmath.mpf(self.gamma)
         for j in range(1, Jg + 1):
@@ -367,6 +369,24 @@ class Acoustic(FluidModel):
             est = self._potential._tail_leading(N, Q)
         return FluidKernels(C_i=C_i, C=C, Q=Qused, tail_estimate=est,
                             settings={**self.parameters(), "tail": Q is None})
+
+    def _G_table(self, g, Jg, I, P):
+        """C[p, i] = 2 g_j γ^{−j} binom(−j/2, i), j = p − 2i (1 ≤ j ≤ Jg), as exact Arb balls (cached
+        per precision): the coefficients of G_p = Σ_i C[p, i] w^i of :meth:`_G`."""
+        cache = self.__dict__.setdefault("_G_tables", {})
+        key = (Jg, I, P, mpmath.mp.prec)
+        if key not in cache:
+            gam = mpmath.mpf(self.gamma)
+            C = [[mpmath.mpf(0)] * (I + 1) for _ in range(P)]
+            for j in range(1, Jg + 1):
+                base = 2 * g[j - 1] * gam ** (-j)
+                bino = mpmath.mpf(1)
+                for i in range(I + 1):
+                    if j + 2 * i < P:
+                        C[j + 2 * i][i] = base * bino
+                    bino *= (-mpmath.mpf(j) / 2 - i) / (i + 1)
+            cache[key] = _arb.arb_rows(C)
+        return cache[key]
 
     def _projections_mp(self, N, Q0, D):
         """φ_m^q (q < Q₀) at D digits, sliced from a cached table (each column is computed on its own,
