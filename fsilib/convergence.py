@@ -158,7 +158,7 @@ def converged_shock(fluid, W, M, tol=1e-8, N_max=N_MAX_DEFAULT, digits=None, *, 
     raise ConvergenceError(
         f"not converged in N: N_max = {N_max} beam modes reached with last relative change "
         f"{changes[worst]:.2e} of {worst} (tol = {tol:g}, {below} of {confirm} consecutive changes below tol; "
-        f"relative error estimate {max(errors.values()):.2e}); raise N_max or loosen tol "
-        "(the tip acceleration converges slowly in N)",
+        f"relative error estimate {max(errors.values()):.2e}); raise N_max or loosen tol"
+        + (" (the tip acceleration converges slowly in N)" if worst == "max_tip_acceleration_ratio" else ""),
         reached=dict(N=N_max, last_change=changes, error_estimate=errors, tol=tol, history=history),
         result=result)
