@@ -56,6 +56,10 @@ def _binom_half(j, i):
     return out
 
 
+#: largest number of directly summed vertical modes in double precision; beyond it (|Ωs| ≳ 200 for
+#: γ = 0.2) the closed-form tail is replaced by a bound (see Acoustic._kernels_np)
+DIRECT_CAP = 4096
+
 class Acoustic(FluidModel):
     """Compressible (acoustic) flow in the annulus (paper §3.3, §4.4).
 
@@ -297,13 +301,26 @@ class Acoustic(FluidModel):
             return FluidKernels(C_i=C_i, C=(C + np.swapaxes(C, 1, 2)) / 2, Q=Q, tail_estimate=tail,
                                 settings={**self.parameters(), "tail": False})
         Q0s, base = self.tail_start(s, N)
-        # buckets of Q₀ = base·2^b so that every s in a bucket shares its zeta tables
-        b = np.maximum(0, np.ceil(np.log2(Q0s / base))).astype(int)
         C = np.empty((s.size, N, N), dtype=complex)
         est = 0.0
+        # Large |s|: the binomial tail needs q > 2|Ωs|/(πγ), i.e. Q₀ ∝ |s| (1e5..1e7 terms for the
+        # samples of small time bands). Beyond DIRECT_CAP the plain sum over q < DIRECT_CAP is used
+        # with the leading-order bound of the omitted tail, |φ_m^q φ_n^q ĉ_q| ≲ 4λ²τ²/(π⁴q⁴)·2/|κ_q|,
+        # |κ_q| ≥ |Ωs| sin(arg) ... bounded here by the potential-flow tail times |Ωs|/(Q πγ) + 1.
+        big = Q0s > DIRECT_CAP
+        if np.any(big):
+            sb = s[big]
+            C[big] = self._direct_np(sb, N, DIRECT_CAP)
+            lead = self._potential._tail_leading(N, DIRECT_CAP)
+            ratio = float(np.max(np.abs(Om * sb))) / (DIRECT_CAP * math.pi * float(self.gamma)) + 1
+            est = max(est, lead * ratio, math.sqrt(DIRECT_CAP) * 1.1e-16 * float(np.max(np.abs(C[big]))))
+        Q0s = np.where(big, base, Q0s)
+        # buckets of Q₀ = base·2^b so that every s in a bucket shares its zeta tables
+        b = np.maximum(0, np.ceil(np.log2(Q0s / base))).astype(int)
+        b[big] = -1
         parts = beam.projection_parts(N)
         g = _g_coefficients(26)
-        for bb in np.unique(b):
+        for bb in np.unique(b[b >= 0]):
             idx = np.nonzero(b == bb)[0]
             Q0 = int(base * 2 ** bb)
             sb = s[idx]
@@ -328,8 +345,9 @@ class Acoustic(FluidModel):
             # rounding of the direct sum (random walk over Q₀ terms) dominates the tail truncation
             est = max(est, math.sqrt(Q0) * 1.1e-16 * float(np.max(np.abs(Cb + T))))
         C = (C + np.swapaxes(C, 1, 2)) / 2
-        return FluidKernels(C_i=C_i, C=C, Q=int(np.max(Q0s)), tail_estimate=est,
-                            settings={**self.parameters(), "tail": True})
+        Qmax = max(int(np.max(Q0s)), DIRECT_CAP if np.any(big) else 0)
+        return FluidKernels(C_i=C_i, C=C, Q=Qmax, tail_estimate=est,
+                            settings={**self.parameters(), "tail": True, "direct_cap_used": bool(np.any(big))})
 
     def _kernels_mp(self, s, N, Q, D):
         a, gm, Om = mpmath.mpf(self.alpha), mpmath.mpf(self.gamma), mpmath.mpf(self.Omega)
