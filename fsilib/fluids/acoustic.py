@@ -56,9 +56,9 @@ def _binom_half(j, i):
     return out
 
 
-#: largest number of directly summed vertical modes in double precision; beyond it (|Ωs| ≳ 200 for
+#: largest number of directly summed vertical modes in double precision; beyond it (|Ωs| ≳ 300 for
 #: γ = 0.2) the closed-form tail is replaced by a bound (see Acoustic._kernels_np)
-DIRECT_CAP = 4096
+DIRECT_CAP = 1024
 
 class Acoustic(FluidModel):
     """Compressible (acoustic) flow in the annulus (paper §3.3, §4.4).
