@@ -10,6 +10,9 @@ from .fig3 import fig3
 from .fig4 import fig4
 from .fig5 import fig5
 from .fig6 import fig6
-from .fig7 import fig7a
+from .fig7 import fig7a, fig7b, peaks
+from .fig8 import fig8
+from .fig9 import fig9
+from .fig10 import fig10
 
-__all__ = ["design_curve", "new_figure", "fig2a", "fig2b", "fig3", "fig4", "fig5", "fig6", "fig7a"]
+__all__ = ["design_curve", "new_figure", "fig2a", "fig2b", "fig3", "fig4", "fig5", "fig6", "fig7a", "fig7b", "peaks", "fig8", "fig9", "fig10"]

@@ -24,3 +24,39 @@ def fig7a(points=200, N=6, W_range=(0.02, 10.0), progress=None):
     ax.legend()
     data = {"W_dimensionless": W, "max_acc_ratio_vacuo_dimensionless": vac, "max_acc_ratio_potential_dimensionless": pot}
     return fig, data
+
+
+def fig7b(points=200, N=6, W_range=(0.003, 10.0), beta=1000.0, executor=None, progress=None):
+    """Fig. 7(b): potential flow vs the viscous model with β = 1000 (de Hoog inversion).
+
+    W reaches down to 0.003 so that the first five pseudo-resonance peaks (W_n ≈ 1/λ_n²) show.
+    """
+    from ..sweeps import sweep
+
+    p = cases.FIG7
+    W = np.geomspace(*W_range, points)
+    common = dict(M=p["M"], alpha=p["alpha"], gamma=p["gamma"], N=N, executor=executor, progress=progress)
+    pot = sweep("potential", "W", W, **common).values
+    vis = sweep("viscous", "W", W, beta=beta, **common).values
+    fig, ax = new_figure()
+    ax.semilogx(W, pot, "--", label="potential")
+    ax.semilogx(W, vis, "-", label=rf"viscous, $\beta={beta:g}$")
+    ax.set_xlabel(r"$\mathcal{W}$")
+    ax.set_ylabel(r"$\max_t|\ddot x_a(1,t)|\,/\,(1/2)$")
+    ax.set_title(r"Fig. 7(b): $\alpha=2$, $\gamma=0.2$, $\mathcal{M}=1/8$")
+    ax.legend()
+    data = {"W_dimensionless": W, "max_acc_ratio_potential_dimensionless": pot,
+            f"max_acc_ratio_viscous_beta{beta:g}_dimensionless": vis}
+    return fig, data
+
+
+def peaks(W, values, count=6):
+    """The local maxima of a design curve, ordered from the largest W down: [(W, value), ...].
+
+    Pseudo-resonance of mode n sits near W_n ≈ 1/λ_n² (in vacuo), so the k-th peak from the large-W
+    end is the k-th mode's.
+    """
+    W, v = np.asarray(W), np.asarray(values)
+    idx = [i for i in range(1, len(v) - 1) if v[i] >= v[i - 1] and v[i] > v[i + 1]]
+    idx = sorted(idx, key=lambda i: -W[i])[:count]
+    return [(float(W[i]), float(v[i])) for i in idx]
