@@ -219,3 +219,31 @@ def test_results_at_digits_do_not_depend_on_the_callers_precision(name):
     mpmath.mp.dps = 15
     assert low, "nothing to compare"
     assert low == high
+
+
+_HISTORY_SCRIPT = """
+import sys
+from fsilib import fluids
+if sys.argv[1] == "after":
+    fluids.Potential(2.739984507583272, 0.9789217328808983).added_mass(2)   # seeds the Hurwitz-table cache
+A = fluids.Potential(1.9076825572748506, 0.10864523571042646).added_mass(4)
+print(repr(A.tolist()))
+"""
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="fluids.potential._arb_hurwitz_tables (32d1311) derives a Hurwitz table for Q0 from a "
+                          "cached one at Q' < Q0 by subtraction: the high-p entries lose their relative precision "
+                          "and closed_form_tail raises ArithmeticError — the result depends on the call history")
+def test_added_mass_does_not_depend_on_the_call_history():
+    # found by test_properties (hypothesis builds many Potential models in one process); reduced
+    # to two calls. Each runs in a fresh interpreter so that no other test's cache interferes.
+    import subprocess
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    runs = {k: subprocess.run([sys.executable, "-c", _HISTORY_SCRIPT, k], capture_output=True, text=True, cwd=root,
+                              timeout=300) for k in ("fresh", "after")}
+    assert runs["fresh"].returncode == 0, runs["fresh"].stderr[-500:]
+    assert runs["after"].returncode == 0, runs["after"].stderr.strip().splitlines()[-1]
+    assert runs["fresh"].stdout == runs["after"].stdout
