@@ -1,7 +1,14 @@
 """Design curves (§5.2–5.4): a sine-shock quantity swept over W, β, Ω or the dimensional ω_i.
 
-* The fluid kernels do not depend on W or M: a W sweep computes them once and ships the same
-  arrays to every point.
+* The fluid kernels do not depend on W or M. For fluids without memory a W sweep computes them
+  once and ships the same arrays to every point. For fluids with memory (Laplace inversion) the
+  s-grid depends on the window t_max(W) and the frequency coverage max(ω_N(W), 1): the W values
+  are grouped into chunks sharing one s-grid (:func:`chunk_W`: the chunk's largest window and
+  highest frequency, its sample count within ``ratio`` = 2× of every member's own), and the
+  kernels are computed once per chunk (:class:`fsilib.responses.SharedKernels`), in the worker
+  that solves the chunk's points (one task per chunk; kernels are never pickled).
+* Each worker process keeps one fluid instance per parameter set (the potential added mass, ~1 s
+  per instance, is cached on the instance).
 * Points run on an executor: a :class:`concurrent.futures.ProcessPoolExecutor` by default (one
   worker per core), or anything with ``submit(fn, *args) -> future`` whose futures have
   ``result()`` — any :class:`concurrent.futures.Executor`, or a ``dask.distributed.Client`` — with no
@@ -16,6 +23,7 @@ Fig. 10's dimensional sweep over ω_i keeps W fixed and converts through Eqs. (1
 from __future__ import annotations
 
 import concurrent.futures
+import math
 import os
 import sys
 
@@ -27,7 +35,8 @@ from .validation import check_modes, check_array, check_choice, check_int, check
 FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
 _FLUID_PARAMETERS = {"vacuo": (), "potential": (), "viscous": ("beta",), "acoustic": ("Omega",)}
 
-__all__ = ["sweep", "stokes_number", "compressibility_number", "QUANTITIES"]
+__all__ = ["sweep", "design_curve_W", "chunk_W", "inversion_samples", "stokes_number",
+           "compressibility_number", "QUANTITIES"]
 
 QUANTITIES = ("max_tip_acceleration_ratio", "max_tip_displacement")
 #: largest number of points of one sweep
@@ -53,13 +62,120 @@ def _make_fluid(name, params):
             "acoustic": lambda: fluids.Acoustic(params["alpha"], params["gamma"], params["Omega"])}[name]()
 
 
+#: fluid instances of this process, by (name, parameters): reused by every task a worker runs
+_FLUID_CACHE = {}
+
+
+def _cached_fluid(name, params):
+    key = (name, tuple(sorted((k, v) for k, v in params.items() if v is not None)))
+    if key not in _FLUID_CACHE:
+        _FLUID_CACHE[key] = _make_fluid(name, params)
+    return _FLUID_CACHE[key]
+
+
 def _point(fluid_name, params, W, M, N, quantity, kernels):
     """One design-curve point (module-level so that process pools can pickle it)."""
     from .responses import solve_shock
 
-    fluid = _make_fluid(fluid_name, params)
+    fluid = _cached_fluid(fluid_name, params)
     res = solve_shock(fluid, W, M, N=N, kernels=kernels)
     return float(getattr(res, quantity))
+
+
+def inversion_samples(omega_max, t_max):
+    """Number of transform samples a prepared de Hoog inversion of the window draws (double precision).
+
+    Σ_j 2·(⌈ω_max T_j/π⌉ + head_margin + 2M + 1) over the bands j = 0 .. DEFAULT_BANDS,
+    T_j = scale·t_max/2^j (fsilib.laplace): both series of the midpoint error estimate.
+    """
+    from . import laplace as L
+
+    n = 0
+    for j in range(L.DEFAULT_BANDS + 1):
+        T = L.SCALE * float(t_max) / L.BAND_RATIO ** j
+        n += 2 * (math.ceil(float(omega_max) * T / math.pi) + L.HEAD_MARGIN + 2 * L.M_DOUBLE + 1)
+    return n
+
+
+def _window_and_coverage(W, N):
+    from . import beam
+    from .responses import default_window
+
+    return float(default_window(float(W))), max(float(W) * float(beam.eigenvalue(N)) ** 2, 1.0)
+
+
+def chunk_W(W_values, N, ratio=2.0):
+    """Group W values into chunks that share one inversion s-grid.
+
+    A chunk uses the largest window t_max(W) and the highest coverage max(ω_N(W), 1) of its members;
+    W values are taken in ascending order and a chunk grows while its sample count
+    (:func:`inversion_samples`) stays ≤ ``ratio`` × the smallest own count of its members, i.e.
+    within ``ratio`` of the per-W optimum for every member.
+
+    Returns
+    -------
+    list of (indices into W_values, t_max, max_frequency)
+    """
+    W_values = np.asarray(W_values, dtype=float)
+    ratio = check_real("ratio", ratio, lo=1, what="largest chunk/own sample-count ratio")
+    N = check_modes(N)
+    order = np.argsort(W_values, kind="stable")
+    props = [_window_and_coverage(W_values[i], N) for i in order]
+    own = [inversion_samples(w, t) for t, w in props]
+    chunks = []
+    start = 0
+    while start < len(order):
+        end = start + 1
+        t_c, w_c, best = props[start][0], props[start][1], own[start]
+        while end < len(order):
+            t_n, w_n = max(t_c, props[end][0]), max(w_c, props[end][1])
+            if inversion_samples(w_n, t_n) > ratio * min(best, own[end]):
+                break
+            t_c, w_c, best = t_n, w_n, min(best, own[end])
+            end += 1
+        chunks.append((order[start:end], t_c, w_c))
+        start = end
+    return chunks
+
+
+def _chunk(fluid_name, params, W_list, M, N, quantity, t_max, max_frequency):
+    """The points of one chunk of a W sweep, on one shared s-grid (kernels computed once)."""
+    from .responses import SharedKernels, solve_shock
+
+    fluid = _cached_fluid(fluid_name, params)
+    shared = SharedKernels(fluid, N, t_max, max_frequency)
+    return [float(getattr(solve_shock(fluid, float(W), M, N=N, kernels=shared), quantity)) for W in W_list]
+
+
+def _points(fluid_name, params, W_list, M, N, quantity, kernels):
+    """Several points of a sweep in one task (fluids without memory, or β / Ω sweeps)."""
+    return [_point(fluid_name, p, W, M, N, quantity, kernels) for p, W in zip(params, W_list)]
+
+
+def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio", ratio=2.0, progress=None):
+    """A W design curve for one fluid instance, in this process (chunked s-grids for fluids with memory).
+
+    ``progress`` — anything with ``update(n)`` (a tqdm bar), or None.
+    """
+    from .modal import instantaneous_kernels
+    from .responses import SharedKernels, solve_shock
+
+    W_values = np.asarray(W_values, dtype=float)
+    out = np.empty(W_values.size)
+    if fluid.instantaneous:
+        kernels = instantaneous_kernels(fluid, N)
+        for k, W in enumerate(W_values):
+            out[k] = float(getattr(solve_shock(fluid, float(W), M, N=N, kernels=kernels), quantity))
+            if progress is not None:
+                progress.update(1)
+        return out
+    for idx, t_max, wmax in chunk_W(W_values, N, ratio):
+        shared = SharedKernels(fluid, N, t_max, wmax)
+        for i in idx:
+            out[i] = float(getattr(solve_shock(fluid, float(W_values[i]), M, N=N, kernels=shared), quantity))
+            if progress is not None:
+                progress.update(1)
+    return out
 
 
 class _Serial:
@@ -116,32 +232,42 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     if param != "W":
         W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
     fixed = dict(alpha=alpha, gamma=gamma, beta=beta, Omega=Omega)
-    points = []
-    shared_kernels = None
-    if param == "W":
-        model = _make_fluid(fluid, fixed)
-        if model.instantaneous:  # one added-mass computation for the whole sweep
-            shared_kernels = instantaneous_kernels(model, N)
-    for v in values:
-        params = dict(fixed, **({param: float(v)} if param != "W" else {}))
-        points.append((fluid, params, float(v) if param == "W" else W, M, N, quantity, shared_kernels))
+    tasks = []  # (function, arguments, indices of the values it computes)
+    if param == "W" and not _cached_fluid(fluid, fixed).instantaneous:
+        # fluids with memory: one task per chunk of W sharing an s-grid (kernels once per chunk)
+        for idx, t_max, wmax in chunk_W(values, N):
+            tasks.append((_chunk, (fluid, fixed, [float(values[i]) for i in idx], M, N, quantity, t_max, wmax), idx))
+    else:
+        shared_kernels = None
+        if param == "W":  # one added-mass computation for the whole sweep
+            shared_kernels = instantaneous_kernels(_cached_fluid(fluid, fixed), N)
+        params = [dict(fixed, **({param: float(v)} if param != "W" else {})) for v in values]
+        Ws = [float(v) if param == "W" else W for v in values]
+        # cheap points (exact modal solutions) in blocks, to amortise the per-task overhead
+        block = 16 if param == "W" else 1
+        for b in range(0, len(values), block):
+            idx = np.arange(b, min(len(values), b + block))
+            tasks.append((_points, (fluid, [params[i] for i in idx], [Ws[i] for i in idx], M, N, quantity,
+                                    shared_kernels), idx))
 
     own_pool = executor is None
     if executor == "serial":
         executor = _Serial()
     elif own_pool:
-        executor = concurrent.futures.ProcessPoolExecutor(max_workers=min(len(points), os.cpu_count() or 1))
+        executor = concurrent.futures.ProcessPoolExecutor(max_workers=min(len(tasks), os.cpu_count() or 1))
     from tqdm import tqdm
 
     show = sys.stderr.isatty() if progress is None else bool(progress)
+    results = np.empty(len(values))
     try:
-        futures = [executor.submit(_point, *p) for p in points]
-        results = []
-        for f in tqdm(futures, total=len(futures), desc=f"{fluid} sweep over {param}", disable=not show, leave=False):
-            results.append(f.result())
+        futures = [(executor.submit(fn, *args), idx) for fn, args, idx in tasks]
+        with tqdm(total=len(values), desc=f"{fluid} sweep over {param}", disable=not show, leave=False) as bar:
+            for f, idx in futures:
+                results[idx] = f.result()
+                bar.update(len(idx))
     finally:
         if own_pool:
             executor.shutdown()
     attrs = {k: v for k, v in dict(fixed, W=W, M=M, N=N, fluid=fluid).items() if v is not None and k != param}
     attrs["window"] = "0 <= t <= 2 pi + 3 (2 pi / omega_1), omega_1 = W lambda_1^2"
-    return xr.DataArray(np.array(results), coords={param: values}, dims=(param,), name=quantity, attrs=attrs)
+    return xr.DataArray(results, coords={param: values}, dims=(param,), name=quantity, attrs=attrs)

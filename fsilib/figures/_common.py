@@ -16,15 +16,10 @@ def new_figure(nrows=1, ncols=1, size=(6.4, 4.0)):
 def design_curve(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio", progress=None):
     """max over the default window of a tip quantity, for each W (sine shock, Eqs. 63–64).
 
-    The s-independent kernels of fluids without memory are computed once for the whole curve.
+    The s-independent kernels of fluids without memory are computed once for the whole curve; for
+    fluids with memory the W values are grouped into chunks sharing one s-grid and the kernels are
+    computed once per chunk (:func:`fsilib.sweeps.design_curve_W`).
     """
-    from ..modal import instantaneous_kernels
-    from ..responses import solve_shock
+    from ..sweeps import design_curve_W
 
-    kernels = instantaneous_kernels(fluid, N) if fluid.instantaneous else None
-    out = np.empty(len(W_values))
-    for k, W in enumerate(W_values):
-        out[k] = float(getattr(solve_shock(fluid, float(W), M, N=N, kernels=kernels), quantity))
-        if progress is not None:
-            progress.update(1)
-    return out
+    return design_curve_W(fluid, W_values, M, N=N, quantity=quantity, progress=progress)
