@@ -127,3 +127,31 @@ def test_gram_and_hankel_products_against_mpmath_sums():
         ref = [mpmath.fsum(G[p] * table[i + p] for p in range(20)) for i in range(30)]
         got = _arb.hankel_products(G, _arb.arb_rows([table])[0], 30)
         assert _rel(got, ref) < mpmath.mpf(10) ** (-29)
+
+
+def test_hurwitz_tables_derived_from_a_base_keep_the_precision():
+    """Tables at Q₀ off the base grid (derived by the recurrence) against the closed-form reference."""
+    with mpmath.workdps(40):
+        for Q0, P in [(113, 198), (479, 230), (18505, 64)]:
+            zb, _ = _pot._arb_hurwitz_tables(Q0, P, 40)
+            for p in (5, 37, P - 1):
+                ref = _zeta_reference(p, Q0, 1) / mpmath.pi ** p
+                assert abs(_arb._mpf_of(zb[p]) / ref - 1) < mpmath.mpf(10) ** (-39), (Q0, P, p)
+
+
+def test_results_do_not_depend_on_the_call_history():
+    """A derived Hurwitz table is a function of (Q₀, P, dps) only: same added mass, fresh or after other calls."""
+    def clear():
+        for f in (_pot.hurwitz_tables, _pot._arb_base_table, _pot._arb_hurwitz_tables):
+            f.cache_clear()
+
+    clear()
+    fresh = Potential(1.9076825572748506, 0.10864523571042646).added_mass(4)
+    fresh30 = Potential(1.5, 0.3).added_mass(3, digits=30)
+    clear()
+    Potential(2.739984507583272, 0.9789217328808983).added_mass(2)      # seeds other tables first
+    Potential(1.5, 0.31).added_mass(3, digits=30)
+    after = Potential(1.9076825572748506, 0.10864523571042646).added_mass(4)
+    after30 = Potential(1.5, 0.3).added_mass(3, digits=30)
+    assert fresh.tolist() == after.tolist()
+    assert [repr(v) for v in fresh30.ravel()] == [repr(v) for v in after30.ravel()]

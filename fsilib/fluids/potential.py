@@ -72,47 +72,55 @@ def hurwitz_tables(Q0, P, dps):
     return zt, at
 
 
-#: recent Arb Hurwitz tables per precision: [(Q0, P, ζ̃ balls, η̃ balls)], newest last
-_ARB_TABLES = {}
-#: a table for Q₀ is derived from a cached one at Q' ≤ Q₀ when Q₀ − Q' ≤ this many terms
-_ARB_TABLE_STEP = 64
+#: digits above the target at which the base tables of :func:`_arb_hurwitz_tables` are computed
+_BASE_EXTRA_DIGITS = 20
 
 
+@functools.lru_cache(maxsize=64)
+def _arb_base_table(Qb, Pb, dps):
+    """Fresh Hurwitz tables at Q_b, p < P_b, at dps + ``_BASE_EXTRA_DIGITS`` digits, as Arb balls."""
+    zt, at = hurwitz_tables(Qb, Pb, dps + _BASE_EXTRA_DIGITS)
+    with mpmath.workdps(dps + _BASE_EXTRA_DIGITS):
+        return tuple(_arb.arb_rows([zt])[0]), tuple(_arb.arb_rows([at])[0])
+
+
+@functools.lru_cache(maxsize=32)
 def _arb_hurwitz_tables(Q0, P, dps):
-    """:func:`hurwitz_tables` as Arb balls, for :func:`fsilib._arb.closed_form_tail`.
+    """The Hurwitz tables of :func:`hurwitz_tables` (Q₀, p < P) as Arb balls, for
+    :func:`fsilib._arb.closed_form_tail`; a deterministic function of (Q₀, P, dps).
 
-    The acoustic tail starts at a different Q₀ for nearly every s, and a fresh table costs 3P Hurwitz
-    zeta values (~0.3 s at P ≈ 200). A table at Q₀ is therefore derived from a cached one at
-    Q' ≤ Q₀ (Q₀ − Q' ≤ ``_ARB_TABLE_STEP``) by the exact recurrences ζ̃_p(Q+1) = ζ̃_p(Q) − (Qπ)^{−p},
-    η̃_p(Q+1) = η̃_p(Q) − (−1)^Q (Qπ)^{−p}, in ball arithmetic at the working precision + 24 bits.
-    The absolute error of each entry stays below the rounding of the table at Q' (the balls carry
-    it; :func:`fsilib._arb.closed_form_tail` checks the radius of the result).
+    The acoustic tail starts at a different Q₀ for nearly every s, and a fresh table costs ~3P Hurwitz
+    zeta values (~0.3 s at P ≈ 200). The table at Q₀ is derived from a *base* table at
+    Q_b = Q₀ − (Q₀ mod step) (step a power of two, a function of Q₀ and P only, so the result never
+    depends on the call history) by the exact recurrences ζ̃_p(Q+1) = ζ̃_p(Q) − (Qπ)^{−p},
+    η̃_p(Q+1) = η̃_p(Q) − (−1)^Q (Qπ)^{−p}. The subtraction costs entry p a relative factor
+    (Q₀/Q_b)^p; the base is computed ``_BASE_EXTRA_DIGITS`` digits above the target and
+    (Q₀/Q_b)^P ≤ 10^{EXTRA − 3} is enforced, so every entry keeps the target precision
+    (the balls carry the error; :func:`fsilib._arb.closed_form_tail` checks the result's radius).
     """
-    tables = _ARB_TABLES.setdefault(dps, [])
-    for Qc, Pc, zb, ab in reversed(tables):
-        if Pc >= P and Qc <= Q0 <= Qc + _ARB_TABLE_STEP:
-            if Qc == Q0:
-                return zb, ab
-            fl = _arb._flint
-            with fl.ctx.workprec(int(dps * 3.33) + 24 + 8):
-                zb, ab = list(zb[:P]), list(ab[:P])
-                pi_inv = 1 / fl.arb.pi()
-                for q in range(Qc, Q0):
-                    x = pi_inv / q
-                    sign = 1 if q % 2 == 0 else -1
-                    xp = x * x
-                    for p in range(2, P):
-                        zb[p] -= xp
-                        ab[p] -= sign * xp
-                        xp *= x
-            break
-    else:
-        zt, at = hurwitz_tables(Q0, P, dps)
-        zb, ab = _arb.arb_rows([zt])[0], _arb.arb_rows([at])[0]
-    zb, ab = tuple(zb), tuple(ab)
-    tables.append((Q0, P, zb, ab))
-    del tables[:-16]
-    return zb, ab
+    Pb = 32 * -(-P // 32)
+    ratio = 10.0 ** ((_BASE_EXTRA_DIGITS - 3) / Pb)          # allowed Q₀/Q_b
+    step = 1
+    while 2 * step <= Q0 * (1 - 1 / ratio):
+        step *= 2
+    Qb = Q0 - Q0 % step
+    if Qb < 1 or (Q0 / Qb) ** Pb > 10.0 ** (_BASE_EXTRA_DIGITS - 3):   # pragma: no cover - guard
+        Qb = Q0
+    zb, ab = _arb_base_table(Qb, Pb, dps)
+    zb, ab = list(zb[:P]), list(ab[:P])
+    if Qb < Q0:
+        fl = _arb._flint
+        with fl.ctx.workprec(int((dps + _BASE_EXTRA_DIGITS) * 3.33) + 24):
+            pi_inv = 1 / fl.arb.pi()
+            for q in range(Qb, Q0):
+                x = pi_inv / q
+                sign = 1 if q % 2 == 0 else -1
+                xp = x * x
+                for p in range(2, P):
+                    zb[p] -= xp
+                    ab[p] -= sign * xp
+                    xp *= x
+    return tuple(zb), tuple(ab)
 
 
 def closed_form_tail(G, Q0, a, b):
