@@ -26,10 +26,12 @@ P_j ~ Σ_p f_{j,p} κ^{−p} give the singular part of the kernel at each front 
 
 * c_i: e^{−t_j s} Σ_{p ≤ P} f_{j,p} (Ωs)^{−p}, P = ``order`` (default 6);
 * C_m^n: with κ_q − Ωs = (qπγ)²/(κ_q + Ωs) → e^{−2k(α−1)κ_q} = e^{−t_k s}(1 − k(α−1)(qπγ)²/(Ωs) + …)
-  and the Parseval sums Σ_q Δ_q φ_m^q φ_n^q = δ_mn, Σ_q Δ_q (qπ)² φ_m^q φ_n^q = ∫₀¹ φ_m' φ_n' dz:
-  e^{−t_k s} [f_{k,1} δ_mn /(Ωs) + (f_{k,2} δ_mn − k(α−1)γ² f_{k,1} ∫φ_m'φ_n')/(Ωs)²] — order 2 only
-  (Σ_q Δ_q q⁴ φ_m^q φ_n^q diverges: the next singularity is not a power of t − t_k).
-
+  and the Parseval sums Σ_q Δ_q φ_m^q φ_n^q = δ_mn, Σ_q Δ_q (qπ)² φ_m^q φ_n^q = S_mn = ∫₀¹ φ_m' φ_n' dz:
+  e^{−t_k s} [f_{k,1} δ_mn /(Ωs) + (f_{k,2} δ_mn − k(α−1)γ² f_{k,1} S_mn)/(Ωs)² + …]. The next sum,
+  Σ_q Δ_q q⁴ φ_m^q φ_n^q, diverges: with φ_m^q ≈ (−1)^q φ_m'(1)/(qπ)² (A = φ_m'(1)φ_n'(1)/π⁴) the high
+  vertical modes q ~ √(Ωs) give 2A f_{k,1}(2√π/3)(k(α−1)(πγ)²)^{3/2} (Ωs)^{−5/2} (a (t − t_k)^{3/2}
+  term), and the s^{−3} coefficient carries the ζ-regularised (finite) part of that sum
+  (``order`` = 4, the default: jump, slope, s^{−5/2}, s^{−3}).
 The jumps are f_{j,1}/Ω: c_i: −1, 2√α, −2, 2√α, −2, … (geometric acoustics: cylindrical spreading
 from the outer wall √α, pressure doubling at the rigid inner wall); C_n^n: 1, 2, 2, …; C_m^n, m ≠ n:
 none (only the slope jumps, by the orthogonality of the modes). Each s^{−p} is represented by the
@@ -37,9 +39,11 @@ decaying e^{−t_j s}·(s + σ)^{−p} combination with the same expansion (time
 (t − t_j)^{p−1} e^{−σ(t − t_j)}/(p−1)!, σ = 1), the remainder — continuous, with only
 (t − t_j)^P-type singularities — is inverted by de Hoog's method with ``max_frequency`` directly
 summed terms, and the subtracted part is added back in closed form. Fronts are subtracted up to
-4 t_max (the period of the Fourier series). Measured (α = 2, γ = 0.2, Ω = 1, t ≤ 8): two de Hoog
-settings agree to ~1e-10 (c_i) and ~1e-8 (C_2^2) at every t, jumps included
-(tests/test_time_domain_acoustic.py).
+4 t_max (the period of the Fourier series). Measured (α = 2, γ = 0.2, Ω = 1, t ≤ 8, jumps included):
+c_i: max_frequency 100 vs 150 agree to 8e-13 (0.1 s, 3e3 samples); C_2^2: 60 vs 100 to 8e-7, 100 vs
+150 to 1.1e-6 (C_1^2: 2e-7), 3–5 s per sample set (the q-series of Ĉ costs ~1 ms per s). Error
+estimate: de Hoog's (trapezoid vs midpoint) plus |kernel(order) − kernel(order − 1)| on the same
+samples — the former alone underestimates C's error 15-fold (it cannot see the truncated expansion).
 
 Every function returns a :class:`KernelValues`: the regular part on the grid (right limits at the
 fronts), the coefficient of δ(t), the error estimate of the regular part, and how it was obtained.
@@ -64,6 +68,8 @@ KERNEL_NAMES = ("c_i", "C_i", "C")
 DEFAULT_MAX_FREQUENCY = 100.0
 #: order of the singular part subtracted at each front of c_i (C_m^n: 2, see the module docstring)
 DEFAULT_ORDER_CI = 6
+#: C_m^n: 1 jump, 2 slope, 3 the s^{-5/2} term of the high vertical modes, 4 the s^{-3} term
+DEFAULT_ORDER_C = 4
 #: decay rate of the representation (s + σ)^{-p} of the front terms s^{-p}
 SIGMA = 1.0
 #: the fronts are subtracted up to this multiple of t_max (the Fourier series has period 2T = 4 t_max)
@@ -151,8 +157,8 @@ def fluid_kernel(fluid, name, t, m=None, n=None, N=None, Q=None, digits=None, me
         max_frequency = DEFAULT_MAX_FREQUENCY / float(fluid.Omega)
     max_frequency = float(check_real("max_frequency", max_frequency, lo=0, lo_open=True,
                                      what="highest frequency summed directly"))
-    hi = 3 if name == "C" else 8
-    order = (3 if name == "C" else DEFAULT_ORDER_CI) if order is None else \
+    hi = 4 if name == "C" else 8
+    order = (DEFAULT_ORDER_C if name == "C" else DEFAULT_ORDER_CI) if order is None else \
         check_int("order", order, lo=1, hi=hi, what="order of the singular part subtracted at each front")
     return _acoustic_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, order)
 
@@ -179,6 +185,19 @@ def mode_slope_products(N, digits=None):
         return out
 
 
+def _quartic_finite_part(m, n, A, Q=20000):
+    """Σ_{q≥1} (2 φ_m^q φ_n^q q⁴ − 2A) − A: the ζ-regularised Σ_q Δ_q φ_m^q φ_n^q q⁴ (double precision).
+
+    φ_m^q φ_n^q = A/q⁴ + (−1)^q O(q⁻⁶) + O(q⁻⁸): the summand is alternating at O(q⁻²) and the mean of
+    two consecutive partial sums removes it (remaining error ~Q⁻³).
+    """
+    P = beam.projections(max(m, n), Q)
+    q = np.arange(1, Q + 1, dtype=float)
+    terms = 2 * P[m - 1, 1:] * P[n - 1, 1:] * q ** 4 - 2 * float(A)
+    part = np.cumsum(terms)
+    return float((part[-1] + part[-2]) / 2 - float(A))
+
+
 def acoustic_fronts(fluid, name, t_max, m=None, n=None, order=None, digits=None):
     """The fronts t_j ≤ FRONT_WINDOW·t_max and the singular part of the kernel at each.
 
@@ -188,7 +207,7 @@ def acoustic_fronts(fluid, name, t_max, m=None, n=None, order=None, digits=None)
     """
     a, Om, gam = fluid.alpha, fluid.Omega, fluid.gamma
     if name == "C":
-        order = 3 if order is None else order
+        order = DEFAULT_ORDER_C if order is None else order
         step = 2 * (float(a) - 1) * float(Om)
     else:
         order = DEFAULT_ORDER_CI if order is None else order
@@ -206,6 +225,7 @@ def acoustic_fronts(fluid, name, t_max, m=None, n=None, order=None, digits=None)
             slope = [beam.mode_shape(k, 1.0, derivative=1, digits=digits) for k in (m, n)]
             A = slope[0] * slope[1] / (mpmath.pi if digits else math.pi) ** 4
             I0 = 2 * (mpmath.sqrt(mpmath.pi) if digits else math.sqrt(math.pi)) / 3
+            FP = _quartic_finite_part(m, n, A) if order >= 4 else 0
         for j in range(J + 1):
             tj = j * step if digits is None else j * (2 if name == "C" else 1) * (a - 1) * Om
             if name == "C":
@@ -214,6 +234,10 @@ def acoustic_fronts(fluid, name, t_max, m=None, n=None, order=None, digits=None)
                 pg = (mpmath.pi if digits else math.pi) * gam
                 d.append(2 * A * f[j, 1] * I0 * (j * (a - 1) * pg ** 2) ** 1.5 / Om ** 2.5 if digits is None else
                          2 * A * f[j, 1] * I0 * (j * (a - 1) * pg ** 2) ** mpmath.mpf(1.5) / Om ** mpmath.mpf(2.5))
+                if order >= 4:   # s^{-3}: the finite part (ζ(0) = −1/2) of the divergent Σ_q Δ_q φ_m^q φ_n^q (qπγ)⁴
+                    bj = j * (a - 1)
+                    d.append((f[j, 3] * delta - (f[j, 1] / 2 + bj * f[j, 2]) * gam ** 2 * S
+                              + bj ** 2 * f[j, 1] / 2 * pg ** 4 * FP) / Om ** 3)
                 d = d[:order]
             else:
                 d = [f[j, p] / Om ** p for p in range(1, order + 1)]
@@ -256,15 +280,20 @@ def _decaying_basis(d, sigma):
     return e
 
 
-def _acoustic_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, order):
+def _acoustic_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, order, second=True):
+    """The kernel with the singular parts to ``order`` subtracted; with ``second`` the same again at
+    order − 1 (same samples of the fluid kernels, memoised) and |difference| added to the error
+    estimate: de Hoog's own estimate (trapezoid vs midpoint) does not see the truncation of the
+    singular expansion (measured for C_2^2: estimate 5e-8, actual 8e-7 at max_frequency = 60)."""
     from .laplace import invert
 
     t_max = float(np.max(t)) if np.max(t) > 0 else 1.0
     fronts = acoustic_fronts(fluid, "C" if name == "C" else "c_i", t_max, m=m, n=n, order=order, digits=digits)
     with mpmath.workdps(digits or 15):
         sigma = SIGMA if digits is None else mpmath.mpf(SIGMA)
-        half = name == "C" and order == 3
-        basis = [(tj, _decaying_basis(list(d[:2] if half else d), sigma), d[2] if half else 0) for tj, d in fronts]
+        half = name == "C" and order >= 3
+        basis = [(tj, _decaying_basis(list(d[:2]) + list(d[3:]) if half else list(d), sigma), d[2] if half else 0)
+                 for tj, d in fronts]
         g52 = math.gamma(2.5) if digits is None else mpmath.gamma(mpmath.mpf(2.5))
 
     def singular(s):
@@ -339,5 +368,10 @@ def _acoustic_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, 
             phi = beam.phi0(N, digits=digits)[n - 1]
             values = values * phi
             err = err * abs(float(phi))
+    if second and order > 1:
+        low = _acoustic_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, order - 1, second=False)
+        with mpmath.workdps(digits or 15):
+            err = err + np.array([abs(float(u - v)) for u, v in zip(values, low.regular)])
+        settings["order_difference"] = True
     method_name = f"{method} on the remainder after the singular parts at the fronts (order {order})"
     return KernelValues(t, values, 0.0, err, method_name, settings)

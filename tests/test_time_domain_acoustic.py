@@ -191,9 +191,9 @@ def test_C_two_settings_and_fronts():
     a = fluid_kernel(fl, "C", t, m=2, n=2, max_frequency=60.0)
     b = fluid_kernel(fl, "C", t, m=2, n=2, max_frequency=100.0)
     diff = np.abs(a.regular - b.regular)
-    # measured 1e-5 (60 vs 100): the remainder's next singularity is (t − t_k)^2 (module docstring)
-    assert np.max(diff) < 1e-4
-    assert np.max(diff) <= 3 * np.max(a.error_estimate + b.error_estimate)
+    # measured 8e-7 (60 vs 100): the remainder's next singularity is (t − t_k)^{5/2} (module docstring)
+    assert np.max(diff) < 5e-6
+    assert np.all(diff <= a.error_estimate + b.error_estimate)
     fr = acoustic_fronts(fl, "C", 5.0, m=2, n=2)
     assert [round(f, 12) for f, _ in fr[:4]] == [0.0, 2.0, 4.0, 6.0]
 
