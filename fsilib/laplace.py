@@ -594,7 +594,9 @@ class PreparedInversion:
             t_min = float(check_real("t_min", t_min, lo=0, lo_open=True, hi=self.t_max,
                                      what="smallest t whose band is drawn at once"))
             need = list(range(int(self._band_index(np.array([t_min]))[0]) + 1))
-            ivt = True
+            # the initial-value nodes (real s up to ~1e3·4^5·ω_max) are drawn only when t = 0 is
+            # asked for: some kernels cost in proportion to |s| (acoustic q-series: Q ∝ Ω|s|)
+            ivt = False
         self._draw(need, uni, ivt)
 
     # -- bands --------------------------------------------------------------------------------
@@ -938,7 +940,7 @@ def prepare(F, t_max, method="dehoog", digits=None, grid=None, t_min=None, **set
     t_min : float, optional
         Without ``grid``: bands down to the one containing t_min are drawn at once (default
         t_max / ratio^DEFAULT_BANDS); smaller t draw their band when first asked for (a further
-        call of F).
+        call of F), and so does t = 0 (the initial-value nodes, real s ≫ ω_max).
 
     Returns
     -------

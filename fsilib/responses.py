@@ -439,9 +439,12 @@ class InvertedSolution:
                              "are written for sine pieces")
         t = np.atleast_1d(np.asarray(t))
         tf = np.asarray(t, dtype=float).ravel()
+        # the response starts from rest: up to this derivative the value at t − τ_k = 0 is 0, known
+        # without the initial-value theorem (whose real s ~ 1e3·ω_max·4^j are costly for some fluids)
+        at_rest = 3 if quantity == "displacement" else 2
         masks, shifted = [], []
         for p in pieces:
-            mask = tf >= float(p.delay)
+            mask = tf > float(p.delay) if derivative < at_rest else tf >= float(p.delay)
             masks.append(mask)
             if self.digits is None:
                 shifted.append(tf[mask] - float(p.delay))
