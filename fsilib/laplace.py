@@ -92,6 +92,17 @@ bound 2 a max|a_k| of the missed modes is added. Poles beyond the sampled range 
 every estimate: ``max_frequency`` is the caller's responsibility.
 Talbot: trapezoid (the result) and midpoint rule on the same contour (twice the samples).
 
+Prepared inversions
+-------------------
+``prepare(F, t_max, method, digits=None, **settings)`` draws the samples of every band of the
+window [0, t_max] in one call of F and keeps the t-independent work (halved series, QD
+coefficients, resonance checks); the returned :class:`PreparedInversion` evaluates any t in
+[0, t_max] (``estimate=False`` for a sampling pass, ``order`` for a lower accelerator order,
+``derivative=m`` for L⁻¹[s^m F] from the same samples). ``invert(F, t)`` is
+``prepare(F, max t, grid=t)(t)``; ``prepare_delayed`` / :class:`PreparedDelayed` do the same for
+delayed pieces. Talbot has one contour per t: its prepared form inverts at each call. Bands below
+the pre-drawn ones and the t = 0 initial-value nodes are drawn when first asked for.
+
 Callers' duties
 ---------------
 * Delays e^{-τ s}: pass the pieces to :func:`invert_delayed` (each piece inverted on its own

@@ -1,0 +1,230 @@
+"""Timings of the fast paths, printed as one table (issue 4).
+
+    python benchmarks/run.py [--full] [--skip-reproduce] [--acoustic-sweep]
+
+(a) one sine-shock tip history (1000 time points, N = 9, W = 0.3, M = 1/8, α = 2, γ = 0.2) per fluid
+    model: the naive route (one ``mpmath.invertlaplace`` call per time point and piece, at 15 digits,
+    F evaluated by the library at the working precision) timed on a few points and extrapolated to
+    1000 (marked "extrap."), against ours (modal for vacuo/potential, prepared de Hoog for
+    viscous/acoustic); the agreement of the two at the timed points is printed;
+(b) Bessel kernels per s-sample: mpmath vs scipy (vs python-flint if importable, with the radius of
+    its error ball);
+(c) a 200-point W sweep (W in [0.02, 10], N = 6, viscous β = 1000) against one W;
+(d) ``python -m fsilib reproduce --quick`` (and the full run with ``--full``) wall time;
+(e) the potential model by its exact modal solution against the same by inversion.
+
+Wall times by ``time.perf_counter`` and CPU times by ``time.process_time`` (this machine is shared:
+the load average is printed with every row; CPU time is the fairer figure under load).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import warnings
+
+import mpmath
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+
+from fsilib import beam  # noqa: E402
+from fsilib.coupling import ModalSystem  # noqa: E402
+from fsilib.excitations import SineShock  # noqa: E402
+from fsilib.fluids import InVacuo, Potential, Viscous  # noqa: E402
+from fsilib.modal import ModalSolution  # noqa: E402
+from fsilib.responses import InvertedSolution, default_window, solve_shock  # noqa: E402
+
+try:
+    from fsilib.fluids import Acoustic
+except ImportError:  # pragma: no cover
+    Acoustic = None
+
+ROWS = []
+
+
+def load():
+    return "%.1f" % os.getloadavg()[0]
+
+
+def row(*cells):
+    ROWS.append(cells)
+    print(" | ".join(str(c) for c in cells), flush=True)
+
+
+def timed(fn):
+    w, c = time.perf_counter(), time.process_time()
+    out = fn()
+    return out, time.perf_counter() - w, time.process_time() - c
+
+
+def naive_tip(fluid, N, W, M, t_points, dps=15):
+    """x(1, t) by one mpmath.invertlaplace (Talbot) call per t and per sine-shock piece."""
+    tip = [beam.mode_shape(n, 1.0) for n in range(1, N + 1)]
+    systems = {}
+    out = []
+    for t in t_points:
+        total = mpmath.mpf(0)
+        for piece in SineShock().pieces:
+            tau = float(piece.delay)
+            if t <= tau:
+                continue
+
+            def F(p):
+                d = mpmath.mp.dps
+                if d not in systems:
+                    systems[d] = ModalSystem(fluid, N, W, M, digits=d)
+                H = systems[d].response_functions(np.array([mpmath.mpc(p)], dtype=object))[0]
+                return sum(h * mpmath.mpf(x) for h, x in zip(H, tip)) * piece.amplitude / (p * p + 1)
+
+            with mpmath.workdps(dps):
+                total += mpmath.invertlaplace(F, t - tau, method="talbot")
+        out.append(float(total))
+    return np.array(out)
+
+
+def part_a(N=9, W=0.3, M=0.125, naive_points=2):
+    print("\n(a) one sine-shock tip history, 1000 points, N = 9, W = 0.3", flush=True)
+    t_max = default_window(W)
+    t = np.linspace(0, t_max, 1000)
+    models = [("vacuo", InVacuo()), ("potential", Potential(2.0, 0.2)), ("viscous", Viscous(2.0, 0.2, 1000.0))]
+    if Acoustic is not None:
+        models.append(("acoustic", Acoustic(2.0, 0.2, 1.0)))
+    pick = t[[400, 900]][:naive_points]
+    for name, fluid in models:
+        if fluid.instantaneous:
+            fluid.added_mass(N) if hasattr(fluid, "added_mass") else None  # its one-off cost, not timed below
+
+            def ours():
+                sol = ModalSolution(fluid, N, W, M)
+                return sol.tip(sol.modal_response(SineShock(), t))
+            how = "modal (exact)"
+        else:
+            def ours():
+                sol = InvertedSolution(fluid, N, W, M, t_max)
+                return sol.tip_displacement(t).values
+            how = "prepared de Hoog"
+        x, w_ours, c_ours = timed(ours)
+        ref, w_n, c_n = timed(lambda: naive_tip(fluid, N, W, M, pick))
+        agree = np.max(np.abs(ours_at(fluid, N, W, M, t_max, pick) - ref)) / np.abs(x).max()
+        per = w_n / len(pick)
+        row("a", name, how, f"ours {w_ours:.3f} s wall / {c_ours:.3f} s cpu",
+            f"naive {per * 1000:.1f} s wall (extrap. from {len(pick)} pts: {per:.2f} s/pt)",
+            f"ratio {per * 1000 / w_ours:.0f}x", f"agreement {agree:.1e} of peak", f"load {load()}")
+
+
+def ours_at(fluid, N, W, M, t_max, pts):
+    if fluid.instantaneous:
+        sol = ModalSolution(fluid, N, W, M)
+        return sol.tip(sol.modal_response(SineShock(), np.asarray(pts)))
+    return InvertedSolution(fluid, N, W, M, t_max).tip_displacement(np.asarray(pts)).values
+
+
+def part_b(n=400):
+    print("\n(b) Bessel kernels I1, K1 per s-sample (complex argument)", flush=True)
+    import scipy.special as sp
+
+    z = (0.3 + 1j * np.linspace(0.1, 300.0, n)) * 0.6
+    (iv, kv), w_s, _ = timed(lambda: (sp.ive(1, z), sp.kve(1, z)))
+    with mpmath.workdps(15):
+        (im, km), w_m, _ = timed(lambda: ([mpmath.besseli(1, complex(x)) * mpmath.exp(-abs(complex(x).real)) for x in z],
+                                          [mpmath.besselk(1, complex(x)) * mpmath.exp(complex(x)) for x in z]))
+    im, km = np.array([complex(v) for v in im]), np.array([complex(v) for v in km])
+    agree = max(np.max(np.abs(iv - im) / np.abs(im)), np.max(np.abs(kv - km) / np.abs(km)))
+    row("b", "scipy ive/kve", f"{w_s / n * 1e6:.2f} us/sample", "mpmath besseli/besselk (15 digits)",
+        f"{w_m / n * 1e6:.0f} us/sample", f"ratio {w_m / w_s:.0f}x", f"rel. agreement {agree:.1e}", f"load {load()}")
+    try:
+        import flint
+    except ImportError:
+        row("b", "python-flint", "not importable")
+        return
+    flint.ctx.prec = 53
+
+    def arb():
+        out = []
+        for x in z:
+            a = flint.acb(x.real, x.imag)
+            out.append((a.bessel_i(1), a.bessel_k(1)))
+        return out
+    res, w_f, _ = timed(arb)
+    fi = np.array([complex(p[0]) for p in res]) * np.exp(-np.abs(z.real))
+    fk = np.array([complex(p[1]) for p in res]) * np.exp(z)
+    rad = max(max(float(p[0].rad()) / max(abs(complex(p[0])), 1e-300), float(p[1].rad()) / max(abs(complex(p[1])), 1e-300)) for p in res)
+    agree_f = max(np.max(np.abs(fi - im) / np.abs(im)), np.max(np.abs(fk - km) / np.abs(km)))
+    row("b", "python-flint acb (53 bits)", f"{w_f / n * 1e6:.1f} us/sample", f"max relative ball radius {rad:.1e}",
+        f"rel. agreement with mpmath {agree_f:.1e}", f"load {load()}")
+
+
+def part_c(points=200, N=6, beta=1000.0, acoustic=False):
+    from fsilib.sweeps import chunk_W, inversion_samples, sweep, _window_and_coverage
+
+    print(f"\n(c) {points}-point W sweep in [0.02, 10], N = {N}", flush=True)
+    W = np.geomspace(0.02, 10.0, points)
+    chunks = chunk_W(W, N)
+    total = sum(inversion_samples(w, t) * len(i) for i, t, w in chunks)
+    own = sum(inversion_samples(w, t) for t, w in (_window_and_coverage(x, N) for x in W))
+    row("c", f"{len(chunks)} chunks", f"samples per point: chunked/own = {total / own:.2f}")
+    cases = [("viscous", dict(beta=beta), Viscous(2.0, 0.2, beta))]
+    if acoustic and Acoustic is not None:
+        cases.append(("acoustic", dict(Omega=1.0), Acoustic(2.0, 0.2, 1.0)))
+    for name, kw, fluid in cases:
+        solve_shock(fluid, 0.3, 0.125, N=N)  # the fluid's one-off caches (added mass)
+        _, w1, c1 = timed(lambda: solve_shock(fluid, 0.3, 0.125, N=N))
+        _, w_ser, c_ser = timed(lambda: sweep(name, "W", W, M=0.125, N=N, executor="serial", **kw))
+        _, w_par, _ = timed(lambda: sweep(name, "W", W, M=0.125, N=N, **kw))
+        row("c", name, f"one W (0.3): {w1:.3f} s wall / {c1:.3f} s cpu",
+            f"sweep serial {w_ser:.1f} s wall / {c_ser:.1f} s cpu ({c_ser / c1:.0f}x one W)",
+            f"sweep process pool ({os.cpu_count()} workers) {w_par:.1f} s wall ({w_par / w1:.0f}x)", f"load {load()}")
+
+
+def part_d(full=False):
+    print("\n(d) python -m fsilib reproduce", flush=True)
+    root = os.path.join(os.path.dirname(__file__), "..")
+    for flag in (["--quick"] + ([] if not full else [None])):
+        with tempfile.TemporaryDirectory() as out:
+            cmd = [sys.executable, "-m", "fsilib", "reproduce", "--out", out] + ([flag] if flag else [])
+            w = time.perf_counter()
+            proc = subprocess.run(cmd, cwd=root, capture_output=True, text=True)
+            row("d", " ".join(cmd[1:4] + ([flag] if flag else [])), f"{time.perf_counter() - w:.1f} s wall",
+                f"exit {proc.returncode}", f"load {load()}")
+
+
+def part_e(N=6, W=0.3, M=0.125):
+    print("\n(e) potential flow: exact modal solution vs inversion (solve_shock maxima)", flush=True)
+    fluid = Potential(2.0, 0.2)
+    fluid.added_mass(N)
+    modal, wm, cm = timed(lambda: solve_shock(fluid, W, M, N=N))
+    inv, wi, ci = timed(lambda: solve_shock(fluid, W, M, N=N, method="dehoog"))
+    d = abs(modal.max_tip_displacement - inv.max_tip_displacement)
+    a = abs(modal.max_tip_acceleration_ratio - inv.max_tip_acceleration_ratio)
+    row("e", f"modal {wm:.3f} s wall / {cm:.3f} s cpu", f"inversion {wi:.3f} s wall / {ci:.3f} s cpu",
+        f"max displacement diff {d:.1e}", f"max acc. ratio diff {a:.1e}", f"load {load()}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--full", action="store_true", help="also time the full reproduce run")
+    ap.add_argument("--skip-reproduce", action="store_true")
+    ap.add_argument("--acoustic-sweep", action="store_true", help="also sweep the acoustic model (slow)")
+    args = ap.parse_args()
+    warnings.simplefilter("ignore")
+    print(f"machine: nproc = {os.cpu_count()}, load average {os.getloadavg()}, python {sys.version.split()[0]}")
+    w = time.perf_counter()
+    t0 = time.perf_counter()
+    Potential(2.0, 0.2).added_mass(6)
+    row("-", f"Potential(2, 0.2).added_mass(6), first call on a new instance: {time.perf_counter() - t0:.2f} s",
+        f"load {load()}")
+    part_e()
+    part_b()
+    part_a()
+    part_c(acoustic=args.acoustic_sweep)
+    if not args.skip_reproduce:
+        part_d(args.full)
+    print(f"\ntotal {time.perf_counter() - w:.0f} s")
+
+
+if __name__ == "__main__":
+    main()
