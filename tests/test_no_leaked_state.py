@@ -231,10 +231,6 @@ print(repr(A.tolist()))
 """
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="fluids.potential._arb_hurwitz_tables (32d1311) derives a Hurwitz table for Q0 from a "
-                          "cached one at Q' < Q0 by subtraction: the high-p entries lose their relative precision "
-                          "and closed_form_tail raises ArithmeticError — the result depends on the call history")
 def test_added_mass_does_not_depend_on_the_call_history():
     # found by test_properties (hypothesis builds many Potential models in one process); reduced
     # to two calls. Each runs in a fresh interpreter so that no other test's cache interferes.
