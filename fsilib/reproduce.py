@@ -44,11 +44,19 @@ def _save(out: Path, name: str, fig, data: dict, description: str):
             w = csv.writer(fh)
             w.writerow(cols)
             for row in zip(*(np.asarray(data[c]) for c in cols)):
-                w.writerow([repr(float(v)) for v in row])
+                w.writerow([_cell(v) for v in row])
 
     _atomic_write(out / f"{name}.csv", write_csv)
     _atomic_write(out / f"{name}.columns.txt",
                   lambda p: Path(p).write_text(description.strip() + "\n\ncolumns: " + ", ".join(data) + "\n"))
+
+
+def _cell(v):
+    """A CSV cell: numbers with all their digits (repr of the float), labels as they are."""
+    try:
+        return repr(float(v))
+    except (TypeError, ValueError):
+        return str(v)
 
 
 class _Report:
@@ -69,11 +77,29 @@ def _progress(total, desc):
     return tqdm(total=total, desc=desc, disable=not sys.stderr.isatty(), leave=False)
 
 
-def reproduce(out="out", quick=False):
-    """Regenerate figures and REPORT.md into ``out``. Returns the report's path."""
+def _timed(report, name, fn):
+    """Run one figure's computation; a crash becomes a FAIL line instead of ending the run."""
+    t0 = time.perf_counter()
+    try:
+        result = fn()
+    except Exception as exc:  # noqa: BLE001 - reported as FAIL with the reason
+        report.claim(name, "figure computed", "—", "FAIL", f"{type(exc).__name__}: {str(exc).splitlines()[0][:160]}")
+        return None
+    report.timings[name] = time.perf_counter() - t0
+    return result
+
+
+def reproduce(out="out", quick=False, executor=None):
+    """Regenerate figures 2–10 and REPORT.md into ``out``. Returns the report's path.
+
+    ``quick`` uses coarse grids (CI); the full run uses ≥ 200 points per swept curve.
+    """
     out = Path(out)
     start = time.perf_counter()
     report = _Report()
+    report.timings = {}
+    npts = 8 if quick else 200
+    ex = executor
 
     # §2: the eigenvalues
     lam = beam.eigenvalues(5)
@@ -82,40 +108,209 @@ def reproduce(out="out", quick=False):
         report.claim("§2", f"λ_{n} = {printed}", f"{float(ours):.10f}", "PASS" if ok else "DIFFERS",
                      "" if ok else "rounded to 4 decimals it differs from the printed value")
 
-    # Fig. 2(a)
-    fig, data = figures.fig2a()
-    _save(out, "fig2a", fig, data, "Fig. 2(a): first response function H_1(t) (Eq. 42), potential flow and in vacuo, "
-          "W = 1, M = 1/8, alpha = 2, gamma = 0.2; exact modal solution with N = 6 beam modes.")
-    vac_amp = np.max(np.abs(data["H1_vacuo_dimensionless"]))
-    pot_amp = np.max(np.abs(data["H1_potential_dimensionless"]))
-    report.claim("§4.2, Fig. 2(a)", "the fluid reduces the amplitude of H_1", f"max|H_1|: potential {pot_amp:.4f}, in vacuo {vac_amp:.4f}",
-                 "PASS" if pot_amp < vac_amp else "DIFFERS")
+    # Fig. 2
+    r = _timed(report, "Fig. 2(a)", figures.fig2a)
+    if r:
+        fig, data = r
+        _save(out, "fig2a", fig, data, "Fig. 2(a): H_1(t) (Eq. 42), potential flow and in vacuo, W = 1, M = 1/8, "
+              "alpha = 2, gamma = 0.2; exact modal solution, N = 6.")
+        vac, pot = np.abs(data["H1_vacuo_dimensionless"]).max(), np.abs(data["H1_potential_dimensionless"]).max()
+        report.claim("§4.2, Fig. 2(a)", "the fluid reduces the amplitude of H_1", f"max|H_1| {pot:.4f} vs {vac:.4f} in vacuo",
+                     "PASS" if pot < vac else "DIFFERS")
+        from .fluids import Potential
+        from .modal import ModalSolution
 
-    # Fig. 7(a)
-    points = 40 if quick else 200
-    bar = _progress(2 * points, "Fig. 7(a)")
-    fig, data = figures.fig7a(points=points, progress=bar)
+        p = cases.FIG2
+        Om1 = float(ModalSolution(Potential(p["alpha"], p["gamma"]), 6, p["W"], p["M"]).coupled_frequencies[0])
+        w1 = p["W"] * float(beam.eigenvalue(1)) ** 2
+        report.claim("§4.2, Fig. 2(a)", "... and its frequency", f"Ω_1 = {Om1:.4f} vs ω_1 = {w1:.4f}",
+                     "PASS" if Om1 < w1 else "DIFFERS")
+    r = _timed(report, "Fig. 2(b)", figures.fig2b)
+    if r:
+        fig, data = r
+        _save(out, "fig2b", fig, data, "Fig. 2(b): H_1(t), potential flow vs the viscous model (beta = 1000, 250), "
+              "W = 1, M = 1/8, alpha = 2, gamma = 0.2; de Hoog inversion, N = 6; *_error columns: error estimates.")
+        t = data["t_dimensionless"]
+        cols = {k: v for k, v in data.items() if k.startswith("H1_viscous") and not k.endswith("error")}
+        pot = data["H1_potential_dimensionless"]
+        late = t >= 20
+        amps = {k: float(np.abs(v[late]).max()) for k, v in cols.items()}
+        pot_late = float(np.abs(pot[late]).max())
+        ordered = sorted(amps.items())
+        report.claim("§4.3, Fig. 2(b)", "viscosity damps H_1, the faster the lower β",
+                     ", ".join(f"{k}: {v:.4f}" for k, v in ordered) + f"; potential {pot_late:.4f} (max over t ≥ 20)",
+                     "PASS" if all(v < pot_late for v in amps.values()) else "DIFFERS")
+
+    # Figs. 3-6: fields and acoustic kernels
+    small = dict(fig3=dict(nr=16, nz=33), fig4=dict(nr=13, nz=21), fig5=dict(points=121), fig6=dict(t_end=20.0, points=201))
+    for name, fn, desc in (
+        ("fig3", figures.fig3, "Fig. 3: viscous velocity kernel Q_3(r, pi/2, z, t) (Eq. 51), alpha = 2, gamma = 0.2, beta = 500; long format."),
+        ("fig4", figures.fig4, "Fig. 4: acoustic pressure kernel K_2(r, 0, z, t) (Eq. 60), alpha = 2, gamma = 0.2, Omega = 1; long format."),
+        ("fig5", figures.fig5, "Fig. 5: acoustic fluid kernels c_i(t) (alpha = 2, 1.5) and C_2^m(t), Omega = 1, gamma = 0.2."),
+        ("fig6", figures.fig6, "Fig. 6: H_1(t) with the acoustic model (Omega = 0.05 vs potential, Omega = 1 vs in vacuo), W = 1, M = 1/8."),
+    ):
+        r = _timed(report, name, lambda fn=fn, name=name: fn(**(small[name] if quick else {})))
+        if r:
+            fig, data = r[0], r[1]
+            _save(out, name, fig, data, desc)
+            if name == "fig5":
+                _claims_fig5(report, data)
+
+    # Fig. 7
+    bar = _progress(2 * (40 if quick else 200), "Fig. 7(a)")
+    r = _timed(report, "Fig. 7(a)", lambda: figures.fig7a(points=40 if quick else 200, progress=bar))
     bar.close()
-    _save(out, "fig7a", fig, data, "Fig. 7(a): max over 0 <= t <= 2pi + 3(2pi/omega_1) of |absolute tip acceleration| "
-          "divided by the peak imposed acceleration 1/2; sine shock (Eqs. 63-64); alpha = 2, gamma = 0.2, M = 1/8; "
-          f"N = 6 beam modes; {points} log-spaced W in [0.02, 10]; exact modal solution.")
-    vac, pot, W = data["max_acc_ratio_vacuo_dimensionless"], data["max_acc_ratio_potential_dimensionless"], data["W_dimensionless"]
-    report.claim("§5.2, Fig. 7(a)", "first-mode pseudo-resonance peak in vacuo is above 5", f"{vac.max():.4f} at W = {W[vac.argmax()]:.3f}",
-                 "PASS" if vac.max() > 5 else "DIFFERS")
-    report.claim("§5.2, Fig. 7(a)", "with potential flow it is 'barely 4'", f"{pot.max():.4f} at W = {W[pot.argmax()]:.3f}",
-                 "PASS" if 3.5 <= pot.max() <= 4.1 else "DIFFERS",
-                 "read as: between 3.5 and 4.1")
-    report.claim("§5.2, Fig. 7(a)", "the curves tend to 1 for large W", f"at W = {W[-1]:.1f}: vacuo {vac[-1]:.4f}, potential {pot[-1]:.4f}",
-                 "PASS" if abs(vac[-1] - 1) < 0.1 and abs(pot[-1] - 1) < 0.1 else "DIFFERS", "within 0.1 of 1 at the largest W")
+    if r:
+        fig, data = r
+        _save(out, "fig7a", fig, data, "Fig. 7(a): max over the window of |absolute tip acceleration| / (1/2); sine shock "
+              "(Eqs. 63-64); alpha = 2, gamma = 0.2, M = 1/8; N = 6; log-spaced W in [0.02, 10]; exact modal solution.")
+        vac, pot, W = data["max_acc_ratio_vacuo_dimensionless"], data["max_acc_ratio_potential_dimensionless"], data["W_dimensionless"]
+        report.claim("§5.2, Fig. 7(a)", "first-mode peak in vacuo is above 5", f"{vac.max():.4f} at W = {W[vac.argmax()]:.3f}",
+                     "PASS" if vac.max() > 5 else "DIFFERS")
+        report.claim("§5.2, Fig. 7(a)", "with potential flow it is 'barely 4'", f"{pot.max():.4f} at W = {W[pot.argmax()]:.3f}",
+                     "PASS" if 3.5 <= pot.max() <= 4.1 else "DIFFERS", "read as: between 3.5 and 4.1")
+        report.claim("§5.2, Fig. 7(a)", "the curves tend to 1 for large W", f"at W = {W[-1]:.1f}: {vac[-1]:.4f}, {pot[-1]:.4f}",
+                     "PASS" if abs(vac[-1] - 1) < 0.1 and abs(pot[-1] - 1) < 0.1 else "DIFFERS", "within 0.1 of 1 at W = 10")
+    r = _timed(report, "Fig. 7(b)", lambda: figures.fig7b(points=npts * 2 if quick else 200, executor=ex))
+    if r:
+        fig, data = r
+        _save(out, "fig7b", fig, data, "Fig. 7(b): as Fig. 7(a), potential flow vs viscous beta = 1000 (de Hoog inversion), "
+              "W in [0.003, 10] log-spaced.")
+        _claims_fig7b(report, data)
+    # quick: the acoustic W sweep stays above W = 0.05 (windows 2π + 3·2π/ω₁ grow like 1/W)
+    r = _timed(report, "Fig. 8", lambda: figures.fig8(points=8 if quick else 200, executor=ex,
+                                                       **({"W_range": (0.05, 10.0)} if quick else {})))
+    if r:
+        fig, data = r
+        _save(out, "fig8", fig, data, "Fig. 8: as Fig. 7, acoustic model Omega = 1 (vs in vacuo) and 0.4 (vs potential).")
+        _claims_fig8(report, data)
+    r = _timed(report, "Fig. 9", lambda: figures.fig9(points=npts, executor=ex))
+    if r:
+        fig, data_a, data_b = r
+        _save(out, "fig9", fig, data_a, "Fig. 9(a): max_t |x(1,t)| of the viscous model / potential, over beta; W = 0.3, "
+              "gamma = 0.2, M = 1/8, alpha = 2 and 1.5; N = 6.")
+        _save(out, "fig9b", fig, data_b, "Fig. 9(b): max_t |x(1,t)| of the acoustic model / potential, over Omega; the in vacuo "
+              "level for reference.")
+        _claims_fig9(report, data_a, data_b)
+    r = _timed(report, "Fig. 10", lambda: figures.fig10(points=npts, executor=ex))
+    if r:
+        fig, data = r
+        _save(out, "fig10", fig, data, "Fig. 10: max_t |x(1,t)| / potential over the dimensional omega_i (1/s); R1 = 0.2 m, "
+              "nu = 1e-6 m^2/s, c_f = 1500 m/s, gamma = 0.2, M = 1/8, W = 0.3; viscous and acoustic models on the whole range.")
+        _claims_fig10(report, data)
+
+    # §4.3: the viscous coefficient of Eqs. (55)-(56), against matched asymptotics with both walls
+    a = 2.0
+    c0 = (a * a + 1) / (a * a - 1)
+    paper, both = 2 * (1 + c0), 4 * a * (a**3 + 1) / (a * a - 1) ** 2
+    report.claim("§4.3, Eqs. (55)-(56)", "strip-limit viscous coefficient 2(1 + c_0) (α = 2)", f"{paper:.4f}; with both walls' "
+                 f"boundary layers {both:.4f}", "DIFFERS", "derivations.boundary_layer: the displacement pressure of the inner "
+                 "layer and the outer wall's layer act at the same order; the exact 2-D Stokes annulus solution gives 8.0000 "
+                 "(notebook 04). fsilib implements the paper's Eqs. (55)-(56).")
 
     header = (
         "# fsilib reproduction report\n\n"
-        f"Run: `python -m fsilib reproduce{' --quick' if quick else ''}`; {time.perf_counter() - start:.1f} s.\n\n"
+        f"Run: `python -m fsilib reproduce{' --quick' if quick else ''}`; {time.perf_counter() - start:.1f} s "
+        f"({', '.join(f'{k} {v:.1f} s' for k, v in report.timings.items())}).\n\n"
         "\"max over t\" is taken over 0 ≤ t ≤ 2π + 3·(2π/ω₁), ω₁ = W λ₁² (the shock plus three periods of the first "
         "in vacuo mode), as the maximum of the continuous history (sampled at ≥ 24 points per period of the highest "
-        "coupled mode, then refined by Brent's method around the six largest sampled maxima).\n\n"
+        "mode, then refined around the largest sampled maxima). N = 6 beam modes; vertical fluid modes chosen by each "
+        "model to double precision (closed-form tail of the q-series). "
+        f"{'Quick mode: coarse grids (' + str(npts) + ' points per swept curve, 40 for Fig. 7(a)); peak claims on coarse grids are indicative.' if quick else 'Full run: 200 points per swept curve.'}\n\n"
     )
     path = out / "REPORT.md"
     _atomic_write(path, lambda p: Path(p).write_text(report.text(header)))
     print(f"wrote {path} and figures into {out}/ in {time.perf_counter() - start:.1f} s")
     return path
+
+
+def _claims_fig5(report, data):
+    keys = [k for k in data if k.startswith("c_i")]
+    t = next((data[k] for k in data if k.startswith("t")), None)
+    if t is None or not keys:
+        return
+    first = [float(np.asarray(data[k])[np.argmax(np.asarray(t) > 0)]) for k in keys]
+    report.claim("§4.4, Fig. 5(a)", "c_i(0⁺) = −1/Ω (Ω = 1): the kernel starts with the radiation jump",
+                 ", ".join(f"{v:.4f}" for v in first), "PASS" if all(abs(v + 1) < 0.05 for v in first) else "DIFFERS",
+                 "value at the first positive time of the grid")
+
+
+def _claims_fig7b(report, data):
+    W = data["W_dimensionless"]
+    pot = data["max_acc_ratio_potential_dimensionless"]
+    vis = next(v for k, v in data.items() if k.startswith("max_acc_ratio_viscous"))
+    pp, vp = figures.peaks(W, pot, 5), figures.peaks(W, vis, 5)
+    if len(pp) < 5 or len(vp) < 5:
+        report.claim("§5.2, Fig. 7(b)", "viscosity lowers the peaks slightly, the 4th more than the 5th",
+                     f"{len(pp)} peaks resolved", "DIFFERS", "grid too coarse to resolve five peaks")
+        return
+    red = [1 - v[1] / p[1] for p, v in zip(pp, vp)]
+    report.claim("§5.2, Fig. 7(b)", "viscosity (β = 1000) lowers every peak slightly",
+                 "reductions " + ", ".join(f"{100 * r:.2f} %" for r in red),
+                 "PASS" if all(0 < r < 0.15 for r in red) else "DIFFERS", "peaks 1..5 from the large-W end; 'slightly': < 15 %")
+    report.claim("§5.2, Fig. 7(b)", "the 4th peak is reduced more than the 5th", f"{100 * red[3]:.2f} % vs {100 * red[4]:.2f} %",
+                 "PASS" if red[3] > red[4] else "DIFFERS")
+
+
+def _claims_fig8(report, data):
+    W = data["W_dimensionless"]
+    vac = figures.peaks(W, data["max_acc_ratio_vacuo_dimensionless"], 3)
+    pot = figures.peaks(W, data["max_acc_ratio_potential_dimensionless"], 3)
+    a1 = figures.peaks(W, next(v for k, v in data.items() if "Omega1_" in k), 3)
+    a04 = figures.peaks(W, next(v for k, v in data.items() if "Omega0.4_" in k), 3)
+    if vac and a1:
+        report.claim("§5.2, Fig. 8(a)", "Ω = 1: peaks higher than in vacuo", f"highest peak {max(v for _, v in a1):.4f} vs "
+                     f"{max(v for _, v in vac):.4f}", "PASS" if max(v for _, v in a1) > max(v for _, v in vac) else "DIFFERS",
+                     "highest peaks compared (the acoustic peaks shift in W)")
+    if pot and a04:
+        report.claim("§5.2, Fig. 8(b)", "Ω = 0.4: lower first peak than potential", f"{a04[0][1]:.4f} vs {pot[0][1]:.4f}",
+                     "PASS" if a04[0][1] < pot[0][1] else "DIFFERS", "first peak = the one at the largest W")
+
+
+def _claims_fig9(report, data_a, data_b):
+    beta = data_a["beta_dimensionless"]
+    for k, v in data_a.items():
+        if k.startswith("max_disp_ratio_viscous"):
+            sel = beta >= 4e4
+            dev = float(np.max(np.abs(1 - v[sel]))) if sel.any() else float("nan")
+            report.claim("§5.3, Fig. 9(a)", f"β ≥ 4·10⁴: viscous within 0.5 % of potential ({k.split('_')[-2]})",
+                         f"max deviation {100 * dev:.3f} %", "PASS" if dev < 0.005 else "DIFFERS")
+    Om = data_b["Omega_dimensionless"]
+    mins = {}
+    for k, v in data_b.items():
+        if k.startswith("max_disp_ratio_acoustic"):
+            al = k.split("_")[-2]
+            vac = float(data_b[f"max_disp_ratio_vacuo_{al}_dimensionless"][0])
+            low, high = v[Om < 0.1], v[Om > 10]
+            report.claim("§5.3, Fig. 9(b)", f"Ω < 0.1 → potential, Ω > 10 → in vacuo ({al})",
+                         f"at Ω = {Om[0]:.2g}: {v[0]:.4f}; at Ω = {Om[-1]:.3g}: {v[-1]:.4f} (in vacuo {vac:.4f})",
+                         "PASS" if abs(v[0] - 1) < 0.02 and abs(v[-1] - vac) < 0.05 * vac else "DIFFERS",
+                         "within 2 % of 1 and 5 % of the in vacuo level at the ends of the range")
+            mins[al] = (float(v.min()), float(v.max()), vac)
+    if len(mins) == 2:
+        (m2, M2, v2), (m15, M15, v15) = mins.get("alpha2", (0, 0, 0)), mins.get("alpha1.5", (0, 0, 0))
+        report.claim("§5.3, Fig. 9(b)", "a minimum below 1, lower for α = 1.5", f"α = 2: {m2:.4f}, α = 1.5: {m15:.4f}",
+                     "PASS" if m2 < 1 and m15 < m2 else "DIFFERS")
+        report.claim("§5.3, Fig. 9(b)", "then a peak above the in vacuo value, higher for α = 2",
+                     f"α = 2: {M2:.4f} (vacuo {v2:.4f}), α = 1.5: {M15:.4f} (vacuo {v15:.4f})",
+                     "PASS" if M2 > v2 and M15 > v15 and M2 > M15 else "DIFFERS")
+
+
+def _claims_fig10(report, data):
+    w = data["omega_i_per_second"]
+    for al in ("alpha2", "alpha1.5"):
+        vis = data.get(f"max_disp_ratio_viscous_{al}_dimensionless")
+        aco = data.get(f"max_disp_ratio_acoustic_{al}_dimensionless")
+        if vis is None or aco is None:
+            continue
+        dev_v = np.abs(1 - vis) > 0.02
+        dev_a = np.abs(1 - aco) > 0.02
+        vb = float(w[dev_v][-1]) if dev_v.any() else float("nan")
+        ab = float(w[dev_a & (w > 1)][0]) if (dev_a & (w > 1)).any() else float("nan")
+        report.claim("§5.4, Fig. 10", f"2 % bounds: viscous below ω_i ≈ 0.1 s⁻¹, acoustic above ≈ 10³ s⁻¹ ({al})",
+                     f"viscous deviates > 2 % up to ω_i = {vb:.3g} s⁻¹; acoustic from ω_i = {ab:.3g} s⁻¹",
+                     "PASS" if 0.01 <= vb <= 1 and 1e2 <= ab <= 1e4 else "DIFFERS", "'about': within a decade")
+        k = int(np.argmin(np.abs(np.log(w / 50.0))))
+        report.claim("§5.4, Fig. 10", f"smooth hand-over of the viscous and acoustic curves at 50 s⁻¹ ({al})",
+                     f"at ω_i = {w[k]:.3g}: viscous {vis[k]:.5f}, acoustic {aco[k]:.5f}",
+                     "PASS" if abs(vis[k] - aco[k]) < 0.005 else "DIFFERS", "within 0.5 % of each other")
