@@ -15,10 +15,12 @@ def test_generated_code_matches_derivations():
 
 
 def test_generation_is_deterministic():
-    from derivations.__main__ import rendered
-    first, second = rendered(), rendered()
-    assert first == second
-    assert first, "no derivation module generated anything"
+    # two renderings in one process give the same bytes (the --check test above compares a fresh
+    # process against the committed files, i.e. across processes); one module keeps this fast
+    from derivations.__main__ import derivation_modules, rendered
+    assert derivation_modules(), "no derivation module found"
+    first, second = rendered(["beam"]), rendered(["beam"])
+    assert first == second and first
 
 
 def test_runtime_never_imports_sympy():
