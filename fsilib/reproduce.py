@@ -131,7 +131,7 @@ def reproduce(out="out", quick=False, executor=None):
         _save(out, "fig2b", fig, data, "Fig. 2(b): H_1(t), potential flow vs the viscous model (beta = 1000, 250), "
               "W = 1, M = 1/8, alpha = 2, gamma = 0.2; de Hoog inversion, N = 6; *_error columns: error estimates.")
         t = data["t_dimensionless"]
-        cols = {k: v for k, v in data.items() if k.startswith("H1_viscous") and not k.endswith("error")}
+        cols = {k: v for k, v in data.items() if k.startswith("H1_viscous") and "error" not in k}
         pot = data["H1_potential_dimensionless"]
         late = t >= 20
         amps = {k: float(np.abs(v[late]).max()) for k, v in cols.items()}
@@ -171,15 +171,15 @@ def reproduce(out="out", quick=False, executor=None):
                      "PASS" if 3.5 <= pot.max() <= 4.1 else "DIFFERS", "read as: between 3.5 and 4.1")
         report.claim("§5.2, Fig. 7(a)", "the curves tend to 1 for large W", f"at W = {W[-1]:.1f}: {vac[-1]:.4f}, {pot[-1]:.4f}",
                      "PASS" if abs(vac[-1] - 1) < 0.1 and abs(pot[-1] - 1) < 0.1 else "DIFFERS", "within 0.1 of 1 at W = 10")
-    r = _timed(report, "Fig. 7(b)", lambda: figures.fig7b(points=npts * 2 if quick else 200, executor=ex))
+    r = _timed(report, "Fig. 7(b)", lambda: figures.fig7b(points=60 if quick else 200, executor=ex))
     if r:
         fig, data = r
         _save(out, "fig7b", fig, data, "Fig. 7(b): as Fig. 7(a), potential flow vs viscous beta = 1000 (de Hoog inversion), "
               "W in [0.003, 10] log-spaced.")
         _claims_fig7b(report, data)
-    # quick: the acoustic W sweep stays above W = 0.05 (windows 2π + 3·2π/ω₁ grow like 1/W)
+    # quick: the acoustic W sweep stays above W = 0.1 (windows 2π + 3·2π/ω₁ grow like 1/W)
     r = _timed(report, "Fig. 8", lambda: figures.fig8(points=8 if quick else 200, executor=ex,
-                                                       **({"W_range": (0.05, 10.0)} if quick else {})))
+                                                       **({"W_range": (0.1, 10.0)} if quick else {})))
     if r:
         fig, data = r
         _save(out, "fig8", fig, data, "Fig. 8: as Fig. 7, acoustic model Omega = 1 (vs in vacuo) and 0.4 (vs potential).")
@@ -216,7 +216,7 @@ def reproduce(out="out", quick=False, executor=None):
         "in vacuo mode), as the maximum of the continuous history (sampled at ≥ 24 points per period of the highest "
         "mode, then refined around the largest sampled maxima). N = 6 beam modes; vertical fluid modes chosen by each "
         "model to double precision (closed-form tail of the q-series). "
-        f"{'Quick mode: coarse grids (' + str(npts) + ' points per swept curve, 40 for Fig. 7(a)); peak claims on coarse grids are indicative.' if quick else 'Full run: 200 points per swept curve.'}\n\n"
+        f"{'Quick mode: coarse grids (' + str(npts) + ' points per swept curve, 40 for Fig. 7(a), 60 for Fig. 7(b), Fig. 8 over W in [0.1, 10]); claims on coarse grids are indicative, not converged.' if quick else 'Full run: 200 points per swept curve.'}\n\n"
     )
     path = out / "REPORT.md"
     _atomic_write(path, lambda p: Path(p).write_text(report.text(header)))
