@@ -721,7 +721,7 @@ class PreparedInversion:
         tail_abs = np.abs(series[0][k_start:].astype(complex))
         with np.errstate(divide="ignore", invalid="ignore"):
             la = np.log(tail_abs)
-        d2 = la[2:] - 2 * la[1:-1] + la[:-2]
+            d2 = la[2:] - 2 * la[1:-1] + la[:-2]  # NaN where terms vanish: no resonance there
         peak = (tail_abs[1:-1] > tail_abs[:-2]) & (tail_abs[1:-1] > tail_abs[2:]) & (-d2 > RESONANCE_CURVATURE)
         out["tail_resonance"] = None
         if peak.any():
@@ -879,8 +879,12 @@ class PreparedInversion:
         if (i, n) not in ser["qd"]:
             ak = ser["ak"][i]
             if self._c["mp"]:
+                block = ak[K0:K0 + n].copy()
+                zero = ~np.any(block != 0, axis=0)
+                if np.any(zero):  # placeholder Σ z^k/(k+1) (mpmath raises on 0/0); their tail is set to 0
+                    block[:, zero] = np.array([[mpmath.mpc(1) / (k + 1)] for k in range(block.shape[0])], dtype=object)
                 with mpmath.workdps(self._c["qd_digits"]):
-                    ser["qd"][i, n] = _qd(ak[K0:K0 + n])
+                    ser["qd"][i, n] = _qd(block)
             else:
                 with np.errstate(all="ignore"):
                     ser["qd"][i, n] = _qd(ak[K0:K0 + n])
@@ -893,6 +897,9 @@ class PreparedInversion:
             zK = _phase(np.array([float(K0)]), x)[0][:, None]
             with np.errstate(all="ignore"):
                 tail = _cf(self._qd_of(ser, i, n, K0), z, np.sqrt)
+            zero = ~np.any(ak[K0:K0 + n] != 0, axis=0)  # a zero tail: its continued fraction is 0, not 0/0
+            if np.any(zero):
+                tail[:, zero] = 0
             return head + zK * tail
         kk = np.arange(K0, K0 + n)
         terms = _phase(kk, x)[:, :, None] * ak[K0:K0 + n][:, None, :]
@@ -901,9 +908,14 @@ class PreparedInversion:
             return _wynn(S)[0]
 
     def _tail_mp(self, ser, i, n, z, zK, head, ak, K0):
+        zero = ~np.any(ak[K0:K0 + n] != 0, axis=0)  # a zero tail: its continued fraction is 0, not 0/0
         with mpmath.workdps(self._c["qd_digits"]):
+            if np.all(zero):
+                return head
             tail = _cf(self._qd_of(ser, i, n, K0), z, np.vectorize(mpmath.sqrt, otypes=[object]))
-        return head + zK * tail
+            if np.any(zero):
+                tail[:, zero] = mpmath.mpc(0)
+            return head + zK * tail
 
 
 class _PreparedTalbot:

@@ -319,3 +319,15 @@ def test_delayed_pieces_keep_high_precision():
     r = invert_delayed([(0, F), (1.0, F)], np.array([1.5]), method="dehoog", digits=30, max_frequency=1.0, t_max=3.0)
     with mpmath.workdps(30):
         assert abs(r.values[0] - (mpmath.sin(1.5) + mpmath.sin(0.5))) < mpmath.mpf(10) ** -28
+
+
+@pytest.mark.parametrize("digits", [None, 20])
+def test_identically_zero_transform_inverts_to_zero(digits):
+    # a zero series has the continued fraction 0 (not the 0/0 of the QD rhombus rules)
+    if digits is None:
+        F = lambda s: np.stack([0 * s, 1 / (s + 1)], axis=1)
+    else:
+        F = lambda s: np.array([[0 * x, 1 / (x + 1)] for x in s], dtype=object)
+    r = invert(F, [0.5, 1.0], digits=digits)
+    assert all(v == 0 for v in r.values[:, 0]) and np.all(r.error_estimate[:, 0] == 0)
+    assert np.max(np.abs(r.values[:, 1].astype(float) - np.exp(-np.array([0.5, 1.0])))) < 1e-12
