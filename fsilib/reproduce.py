@@ -235,19 +235,39 @@ def _claims_fig5(report, data):
                  "value at the first positive time of the grid")
 
 
+def mode_peaks(W, values, modes=5):
+    """The pseudo-resonance peak of each beam mode n on a design curve over W: (W, value) pairs.
+
+    Mode n resonates with the shock near ω_n = W λ_n² ≈ 1, i.e. W_n = 1/λ_n²; its peak is the
+    largest value between the geometric midpoints of consecutive W_n (above W_1: up to 4 W_1).
+    """
+    W, v = np.asarray(W), np.asarray(values)
+    centres = 1.0 / np.asarray(beam.eigenvalues(modes + 1), dtype=float) ** 2
+    edges = np.concatenate(([4 * centres[0]], np.sqrt(centres[:-1] * centres[1:])))
+    out = []
+    for n in range(modes):
+        sel = (W <= edges[n]) & (W > edges[n + 1])
+        if not sel.any():
+            return out
+        k = np.flatnonzero(sel)[np.argmax(v[sel])]
+        out.append((float(W[k]), float(v[k])))
+    return out
+
+
 def _claims_fig7b(report, data):
     W = data["W_dimensionless"]
     pot = data["max_acc_ratio_potential_dimensionless"]
     vis = next(v for k, v in data.items() if k.startswith("max_acc_ratio_viscous"))
-    pp, vp = figures.peaks(W, pot, 5), figures.peaks(W, vis, 5)
+    pp, vp = mode_peaks(W, pot), mode_peaks(W, vis)
     if len(pp) < 5 or len(vp) < 5:
         report.claim("§5.2, Fig. 7(b)", "viscosity lowers the peaks slightly, the 4th more than the 5th",
-                     f"{len(pp)} peaks resolved", "DIFFERS", "grid too coarse to resolve five peaks")
+                     f"{min(len(pp), len(vp))} peaks resolved", "DIFFERS", "W range too short for five peaks")
         return
     red = [1 - v[1] / p[1] for p, v in zip(pp, vp)]
     report.claim("§5.2, Fig. 7(b)", "viscosity (β = 1000) lowers every peak slightly",
                  "reductions " + ", ".join(f"{100 * r:.2f} %" for r in red),
-                 "PASS" if all(0 < r < 0.15 for r in red) else "DIFFERS", "peaks 1..5 from the large-W end; 'slightly': < 15 %")
+                 "PASS" if all(0 < r < 0.15 for r in red) else "DIFFERS",
+                 "peak of mode n = max of the curve around W_n = 1/λ_n²; 'slightly': < 15 %")
     report.claim("§5.2, Fig. 7(b)", "the 4th peak is reduced more than the 5th", f"{100 * red[3]:.2f} % vs {100 * red[4]:.2f} %",
                  "PASS" if red[3] > red[4] else "DIFFERS")
 

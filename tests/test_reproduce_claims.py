@@ -1,0 +1,39 @@
+"""The claim checkers of `python -m fsilib reproduce` on curves whose answer is known by construction."""
+import numpy as np
+
+from fsilib import beam
+from fsilib.reproduce import _Report, _claims_fig7b, mode_peaks
+
+
+def _curve(W, heights):
+    """Bumps of the given heights at W_n = 1/λ_n² on a flat base of 1."""
+    centres = 1 / beam.eigenvalues(len(heights)) ** 2
+    v = np.ones_like(W)
+    for c, h in zip(centres, heights):
+        v += (h - 1) * np.exp(-(np.log(W / c) / 0.08) ** 2)
+    return v
+
+
+def test_mode_peaks_finds_each_mode_resonance():
+    W = np.geomspace(0.003, 10, 2000)  # log step 0.004: sampling lowers a bump of width 0.08 by < 0.3 %
+    heights = [4.0, 2.6, 2.2, 1.9, 1.8]
+    found = mode_peaks(W, _curve(W, heights))
+    centres = 1 / beam.eigenvalues(5) ** 2
+    assert len(found) == 5
+    for (Wk, vk), c, h in zip(found, centres, heights):
+        assert abs(np.log(Wk / c)) < 0.03 and abs(vk - h) < 0.01
+
+
+def test_fig7b_claims_follow_the_data():
+    W = np.geomspace(0.003, 10, 400)
+    pot = _curve(W, [4.0, 2.6, 2.2, 1.9, 1.8])
+    lowered = _curve(W, [3.9, 2.5, 2.1, 1.7, 1.79])  # 4th reduced more than the 5th: both claims hold
+    rep = _Report()
+    _claims_fig7b(rep, {"W_dimensionless": W, "max_acc_ratio_potential_dimensionless": pot,
+                        "max_acc_ratio_viscous_beta1000_dimensionless": lowered})
+    assert [line.count("**PASS**") for line in rep.lines] == [1, 1]
+    raised = _curve(W, [4.1, 2.6, 2.2, 1.9, 1.8])  # first peak higher: the first claim must fail
+    rep = _Report()
+    _claims_fig7b(rep, {"W_dimensionless": W, "max_acc_ratio_potential_dimensionless": pot,
+                        "max_acc_ratio_viscous_beta1000_dimensionless": raised})
+    assert "**DIFFERS**" in rep.lines[0]
