@@ -225,14 +225,20 @@ def reproduce(out="out", quick=False, executor=None):
 
 
 def _claims_fig5(report, data):
-    keys = [k for k in data if k.startswith("c_i")]
-    t = next((data[k] for k in data if k.startswith("t")), None)
-    if t is None or not keys:
+    """Fig. 5(a) claims on the long-format data of figures.fig5 (columns kernel, alpha, t, value)."""
+    kernel, alpha = np.asarray(data["kernel"]), np.asarray(data["alpha_dimensionless"], dtype=float)
+    t, value = np.asarray(data["t_dimensionless"], dtype=float), np.asarray(data["value_dimensionless"], dtype=float)
+    curves = {a: (t[(kernel == "c_i") & (alpha == a)], value[(kernel == "c_i") & (alpha == a)]) for a in (2.0, 1.5)}
+    if any(c[0].size == 0 for c in curves.values()):
         return
-    first = [float(np.asarray(data[k])[np.argmax(np.asarray(t) > 0)]) for k in keys]
+    start = [float(v[np.argmin(tt)]) for tt, v in curves.values()]
     report.claim("§4.4, Fig. 5(a)", "c_i(0⁺) = −1/Ω (Ω = 1): the kernel starts with the radiation jump",
-                 ", ".join(f"{v:.4f}" for v in first), "PASS" if all(abs(v + 1) < 0.05 for v in first) else "DIFFERS",
-                 "value at the first positive time of the grid")
+                 ", ".join(f"{v:.6f}" for v in start), "PASS" if all(abs(v + 1) < 1e-6 for v in start) else "DIFFERS")
+    (t2, v2), (t15, v15) = curves[2.0], curves[1.5]
+    early = t2 < 0.5  # before the outer wall's rarefaction reaches the beam for α = 1.5: t = (α − 1)Ω
+    dev = float(np.max(np.abs(v2[early] - np.interp(t2[early], t15, v15)))) if early.any() else float("nan")
+    report.claim("§4.4, Fig. 5(a)", "before the first reflection c_i does not depend on α", f"max |c_i(α=2) − c_i(α=1.5)| "
+                 f"for t < 0.5: {dev:.2e}", "PASS" if dev < 1e-6 else "DIFFERS")
 
 
 def mode_peaks(W, values, modes=5):
