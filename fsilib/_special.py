@@ -67,17 +67,130 @@ MP_BACKEND = "arb" if _arb.AVAILABLE else "series"
 
 
 def ive_np(nu, z):
-    """e^{-z} I_nu(z) for real or complex z (numpy arrays broadcast)."""
+    """e^{-z} I_nu(z) for real or complex z (numpy arrays broadcast).
+
+    nu ∈ {0, 1} and |z| ≥ ``HANKEL_RADIUS_DOUBLE``, Re z ≥ 0: the Hankel expansion (DLMF 10.40.5,
+    :func:`_hankel_np`); elsewhere scipy's ``ive`` (AMOS) with the phase factor e^{|Re z| − z}.
+    """
     z = np.asarray(z)
+    big = _hankel_mask(nu, z)
+    if big is None:
+        return _ive_scipy(nu, z)
+    out = np.empty(z.shape, dtype=np.result_type(z.dtype, np.float64))
+    out[~big] = _ive_scipy(nu, z[~big])
+    out[big] = _hankel_np(nu, z[big], "I")
+    return out
+
+
+def kve_np(nu, z):
+    """e^{z} K_nu(z) for real or complex z with Re z > 0 (numpy arrays broadcast).
+
+    nu ∈ {0, 1} and |z| ≥ ``HANKEL_RADIUS_DOUBLE``, Re z ≥ 0: the Hankel expansion (DLMF 10.40.2,
+    :func:`_hankel_np`); elsewhere scipy's ``kve`` (AMOS), which scales by e^{+z} for complex z.
+    """
+    z = np.asarray(z)
+    big = _hankel_mask(nu, z)
+    if big is None:
+        return _sc.kve(nu, z)
+    out = np.empty(z.shape, dtype=np.result_type(z.dtype, np.float64))
+    out[~big] = _sc.kve(nu, z[~big])
+    out[big] = _hankel_np(nu, z[big], "K")
+    return out
+
+
+def scipy_kve(nu, z):
+    """scipy's e^{z} K_nu(z) (AMOS) alone, for comparisons with the Hankel branch."""
+    return _sc.kve(nu, np.asarray(z))
+
+
+def _ive_scipy(nu, z):
     scaled = _sc.ive(nu, z)
     if np.iscomplexobj(z):
         return scaled * np.exp(np.abs(z.real) - z)
     return scaled * np.exp(np.abs(z) - z)
 
 
-def kve_np(nu, z):
-    """e^{z} K_nu(z) for real or complex z with Re z > 0 (numpy arrays broadcast)."""
-    return _sc.kve(nu, np.asarray(z))
+# ------------------------------------------------------------------- Hankel expansion in double
+#: relative size of the first omitted Hankel term in double precision. The remainder of the
+#: expansion of K_nu at |ph z| ≤ π/2 is below twice it (DLMF 10.40.10), that of the e^{z} series
+#: of I_nu (K_nu at ph(−z) ∈ [π/2, π]) below ~2·sqrt(πK/2) times it (DLMF 10.40.11): 1e-18 keeps
+#: both under 1e-16 for K ≤ 26
+_HANKEL_EPS_DOUBLE = 1e-18
+
+
+def _hankel_coefficients(nu, K):
+    """a_k(nu), k = 0..K (DLMF 10.17.1): a_k = Π_{j≤k} (4nu² − (2j−1)²) / (k! 8^k)."""
+    out, t = [1.0], 1.0
+    for k in range(1, K + 1):
+        t = t * (4 * nu * nu - (2 * k - 1) ** 2) / (8 * k)
+        out.append(t)
+    return np.array(out)
+
+
+def _hankel_schedule(eps=_HANKEL_EPS_DOUBLE, terms=(26, 22, 18, 15, 12, 10, 8, 7, 6, 5, 4)):
+    """[(r_K, K)]: K terms suffice for |z| ≥ r_K, i.e. max_nu |a_K(nu)| / r_K^K = eps (nu = 0, 1)."""
+    return [(max((abs(_hankel_coefficients(nu, K)[K]) / eps) ** (1.0 / K) for nu in (0, 1)), K) for K in terms]
+
+
+_HANKEL_SCHEDULE = _hankel_schedule()
+#: |z| from which ive_np/kve_np use the Hankel expansion (26 terms there; fewer further out):
+#: 22.0. Measured against mpmath at 30 digits (tests/test_special.py): ≤ 3e-16 relative over
+#: 22 ≤ |z| ≤ 1e9, |ph z| ≤ π/2; 8-30x faster than AMOS per element (benchmarks/run.py, part b)
+HANKEL_RADIUS_DOUBLE = _HANKEL_SCHEDULE[0][0]
+_HANKEL_A = {nu: _hankel_coefficients(nu, _HANKEL_SCHEDULE[0][1]) for nu in (0, 1)}
+
+
+def _hankel_mask(nu, z):
+    """Elements of z where the double Hankel expansion applies, or None if none (or nu ∉ {0, 1})."""
+    if nu not in (0, 1) or z.size == 0 or not np.issubdtype(z.dtype, np.number):
+        return None
+    big = (np.abs(z) >= HANKEL_RADIUS_DOUBLE) & (z.real >= 0)
+    return big if big.any() else None
+
+
+def _hankel_np(nu, z, kind):
+    """e^{z} K_nu(z) (kind "K") or e^{-z} I_nu(z) (kind "I") by the Hankel expansion, |z| ≥ 22, Re z ≥ 0.
+
+    With P_± = Σ_{k<K} (±1)^k a_k(nu) z^{-k} (even and odd parts by Horner in z^{-2}):
+    e^{z} K_nu(z) = √(π/2z) P_+ (DLMF 10.40.2) and
+    e^{-z} I_nu(z) = [P_− ± i (−1)^nu e^{-2z} P_+] / √(2πz), upper sign for Im z ≥ 0 (DLMF 10.40.5;
+    on the real axis the second term is below e^{-44} and is dropped). The number of terms K
+    follows |z| (``_HANKEL_SCHEDULE``).
+    """
+    complex_z = np.iscomplexobj(z)
+    zc = z.astype(complex)
+    r = np.abs(zc)
+    out = np.empty(zc.shape, dtype=complex)
+    a = _HANKEL_A[nu]
+    bounds = [b for b, _ in _HANKEL_SCHEDULE] + [np.inf]
+    for j, (lo, K) in enumerate(_HANKEL_SCHEDULE):
+        sel = (r >= lo) & (r < bounds[j + 1])
+        if j == 0:
+            sel = r < bounds[1]
+        if not sel.any():
+            continue
+        zs = zc[sel]
+        w = 1.0 / zs
+        u = w * w
+        evens, odds = a[0:K:2], a[1:K:2]
+        E = np.full(zs.shape, evens[-1], dtype=complex)
+        for c in evens[-2::-1]:
+            E *= u
+            E += c
+        O = np.full(zs.shape, odds[-1], dtype=complex)
+        for c in odds[-2::-1]:
+            O *= u
+            O += c
+        O *= w
+        if kind == "K":
+            out[sel] = np.sqrt(np.pi / (2 * zs)) * (E + O)
+        else:
+            val = E - O
+            if complex_z:
+                sigma = np.where(zs.imag >= 0, 1.0, -1.0)
+                val = val + (1j * (-1) ** nu) * sigma * np.exp(-2 * zs) * (E + O)
+            out[sel] = val / np.sqrt(2 * np.pi * zs)
+    return out if complex_z else out.real
 
 
 # ---------------------------------------------------------------------------------- reference

@@ -142,3 +142,65 @@ def test_arb_conversion_is_exact():
             b = _arb.to_acb(z)
             assert b.is_exact()
             assert _arb.to_mpc(b) == z
+
+
+# ------------------------------------------------------------------ double precision (ive_np/kve_np)
+def _random_z(n, lo, hi, seed):
+    rng = np.random.default_rng(seed)
+    r = np.exp(rng.uniform(math.log(lo), math.log(hi), n))
+    return r * np.exp(1j * rng.uniform(-math.pi / 2, math.pi / 2, n))
+
+
+@pytest.mark.parametrize("nu", [0, 1])
+def test_double_hankel_branch_agrees_with_mpmath(nu):
+    """ive_np/kve_np beyond HANKEL_RADIUS_DOUBLE (the Hankel expansion) vs mpmath at 30 digits.
+
+    Tolerance 1e-15 relative: the first omitted term is ≤ 1e-18 by construction, the remainder
+    bounds of DLMF 10.40.10–11 multiply it by at most ~15, and the rest is rounding (~4 ulp).
+    The grid includes |ph z| = π/2 (the imaginary axis, where I_nu's two exponentials are equal).
+    """
+    z = np.concatenate([_random_z(60, _special.HANKEL_RADIUS_DOUBLE, 1e8, seed=nu),
+                        1j * np.array([22.5, 40.0, 1e3, -1e3, -37.0]), np.array([23.0, 1e4])])
+    vi, vk = _special.ive_np(nu, z), _special.kve_np(nu, z)
+    with mpmath.workdps(30):
+        for zz, a, b in zip(z, vi, vk):
+            ri = _special.ive_reference(nu, mpmath.mpc(zz))
+            rk = _special.kve_reference(nu, mpmath.mpc(zz))
+            assert abs(a - complex(ri)) <= 1e-15 * abs(complex(ri)), zz
+            assert abs(b - complex(rk)) <= 1e-15 * abs(complex(rk)), zz
+
+
+@pytest.mark.parametrize("nu", [0, 1])
+def test_double_hankel_meets_amos_at_the_radius(nu):
+    """Just inside and just outside the radius the two double routes agree with each other (≤ 2e-15)."""
+    R = _special.HANKEL_RADIUS_DOUBLE
+    ph = np.linspace(-math.pi / 2, math.pi / 2, 41)
+    z = R * (1 + 1e-9) * np.exp(1j * ph)
+    hi, hk = _special._hankel_np(nu, z, "I"), _special._hankel_np(nu, z, "K")
+    ai, ak = _special._ive_scipy(nu, z), _special.scipy_kve(nu, z)
+    assert np.max(np.abs(hi - ai) / np.abs(ai)) < 2e-15
+    assert np.max(np.abs(hk - ak) / np.abs(ak)) < 2e-15
+
+
+@pytest.mark.parametrize("nu", [0, 1])
+def test_double_beyond_amos_range_is_finite_and_right(nu):
+    """AMOS (scipy) returns NaN beyond |z| ~ 1e9; the Hankel branch is exact there to rounding:
+    e^{z}K_nu(z) √(2z/π) → 1 and e^{-z}I_nu(z) √(2πz) → 1 on the real axis (DLMF 10.40.1–2)."""
+    z = np.array([1e9, 1e12, 1e15], dtype=complex)
+    for val, norm in ((_special.kve_np(nu, z), np.sqrt(2 * z / np.pi)), (_special.ive_np(nu, z), np.sqrt(2 * np.pi * z))):
+        assert np.all(np.isfinite(val))
+        assert np.max(np.abs(val * norm - 1)) < 1e-9 + 1e-15  # next term (4nu²−1)/(8z) ≤ 3.75e-10
+    real = _special.kve_np(nu, np.array([30.0, 1e3]))
+    assert real.dtype == np.float64 and np.all(np.isfinite(real))
+
+
+def test_acoustic_c_i_at_very_large_s_is_finite():
+    """Acoustic ĉ_i(1, s) at |s| = 1e9 (NaN through scipy's AMOS) agrees with the 30-digit mpmath path."""
+    from fsilib.fluids import Acoustic
+
+    f = Acoustic(2.0, 0.2, 1.0)
+    s = np.array([1e9, 1e9 + 1e9j, 3e10j + 1.0])
+    v = f.c_i(1.0, s)
+    ref = f.c_i(1.0, s, digits=30)
+    for a, b in zip(v, ref):
+        assert np.isfinite(a) and abs(a - complex(b)) <= 1e-14 * abs(complex(b))
