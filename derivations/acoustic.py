@@ -35,6 +35,24 @@ Steps (each asserted in :func:`checks`):
    transform before inverting (:mod:`fsilib.kernels`). Leading terms: f_{j,1} = −1, 2√α, −2, 2√α, −2 …
    for ĉ_i (geometric acoustics: cylindrical spreading √α from the outer wall, pressure doubling
    at the rigid inner wall) and Δ_q·(1, 2, 2, …) for ĉ_q.
+7. Fronts of the modal kernel (:func:`front_expansion`). Front k of Ĉ_m^n(s) = Σ_q w_q ĉ_q(1, s)/Δ_q,
+   w_q = Δ_q φ_m^q φ_n^q, is e^{−t_k s} T_k(s), t_k = τΩ, τ = 2k(α−1),
+   T_k = Σ_q w_q e^{−τ(κ_q − Ωs)} P_k(κ_q), P_k ~ Σ_p f_p κ^{−p} (step 6). With σ = Ωs, a_q = qπγ,
+   κ_q − σ = a_q²/(κ_q + σ): each summand is a function of x = a_q²/σ with a power series in 1/σ,
+   e^{−τx/2}·Σ_n σ^{−n} π_n(x) (π_n polynomials). The q-sum of such terms is done by its Mellin
+   transform: Σ_q w_q h(εq²) (ε = (πγ)²/σ) ~ Σ_j h_j D_j ε^j + Σ_i (r_i/2) H(½ − 2i) ε^{2i−½}, where
+   h_j are the Taylor coefficients of h, H its Mellin transform, D_j the ζ-regularised moments
+   Σ_q w_q q^{2j} (D_0 = δ_mn and D_1 = ∫φ_m'φ_n'/π² by Parseval; D_j, j ≥ 2, the analytic
+   continuation of the Dirichlet series Σ w_q q^{−z} to z = −2j) and r_i q^{−4i} the non-alternating
+   large-q terms of w_q (beam modes: φ_m^q = (−1)^q E_m + O_m, E ~ k^{−2}, O ~ k^{−4}, k = qπ, so
+   the smooth part of the product has only the powers q^{−4i}; the alternating part (−1)^q q^{−6}…
+   has an entire Dirichlet series and adds nothing but D_j). The half-integer powers
+   σ^{−5/2}, σ^{−7/2}, … are the high vertical modes q ~ √σ: (t − t_k)^{3/2}, (t − t_k)^{5/2}, …
+   in time. The front at t = 0 (τ = 0) is different: h(y) = (1 + y)^{−p/2} of y = a_q²/σ², and
+   its "half-integer" terms fall on integer powers σ^{−p−4i+1} (no (t)^{1/2}-type term at t = 0).
+   Both expansions to σ^{−N_FRONT} are checked against the direct q-sum with a model weight whose
+   regularised moments are ζ and η values (40 digits: the remainder falls like σ^{−13/2},
+   resp. σ^{−7}).
 """
 from __future__ import annotations
 
@@ -172,6 +190,115 @@ def _reflection_checks():
     assert sp.simplify(ser["x"][1] - 2 * sp.sqrt(alpha)) == 0
 
 
+#: highest power ν of 1/(Ωs) in the front expansions of step 7 (ν = 1, 3/2, …, N_FRONT)
+N_FRONT = 6
+#: number of non-alternating large-q terms r_i q^{−4i} of the weight w_q used (i = 1..N_WEIGHT):
+#: r_i enters at σ^{−(n + 2i − 1/2)}, so i ≤ 2 suffices for N_FRONT = 6
+N_WEIGHT = 2
+
+tau = sp.Symbol("tau", positive=True)           # 2k(α − 1): the front at t_k = τ Ω
+pg = sp.Symbol("pg", positive=True)             # π γ
+F_SYM = sp.symbols(f"f1:{N_FRONT + 1}")          # f_p of P_k(κ) ~ Σ f_p κ^{−p} (step 6)
+D_SYM = sp.symbols(f"D0:{N_FRONT}")              # regularised moments Σ_q w_q q^{2j}
+R_SYM = sp.symbols(f"r1:{N_WEIGHT + 1}")         # w_q ~ Σ_i r_i q^{−4i} + alternating terms
+
+
+def front_powers(P=N_FRONT):
+    """ν = 1, 3/2, 2, …, P: the powers of 1/(Ωs) of :func:`front_expansion` (its tuple order)."""
+    return [sp.Rational(n, 2) for n in range(2, 2 * P + 1)]
+
+
+def _binomial(a, j):
+    out = sp.Integer(1)
+    for l in range(j):
+        out = out * (a - l) / (l + 1)
+    return out
+
+
+def front_expansion(P=N_FRONT, origin=False):
+    """{ν: coefficient of σ^{−ν}} of T_k(σ) = Σ_q w_q e^{−τ(κ_q − σ)} Σ_p f_p κ_q^{−p}, σ = Ωs → ∞.
+
+    κ_q = √(σ² + (q·pg)²), w_q with regularised moments D_j = Σ_q w_q q^{2j} and non-alternating
+    large-q terms r_i q^{−4i} (step 7). ``origin=True``: the front at t = 0 (τ = 0).
+    """
+    u, x = sp.Symbol("u", positive=True), sp.Symbol("x", positive=True)
+    half = sp.Rational(1, 2)
+    out = {nu: sp.Integer(0) for nu in front_powers(P)}
+    if origin:
+        # Σ_q w_q (σ² + a_q²)^{−p/2} = σ^{−p} Σ_q w_q h_p(ε' q²), h_p(y) = (1 + y)^{−p/2}, ε' = pg²/σ²,
+        # H_p(w) = B(w, p/2 − w)
+        for p in range(1, P + 1):
+            for j in range((P - p) // 2 + 1):
+                out[p + 2 * j] += F_SYM[p - 1] * _binomial(sp.Rational(-p, 2), j) * D_SYM[j] * pg ** (2 * j)
+            for i in range(1, N_WEIGHT + 1):
+                if p + 4 * i - 1 <= P:
+                    w = half - 2 * i
+                    H = sp.gamma(w) * sp.gamma(sp.Rational(p, 2) - w) / sp.gamma(sp.Rational(p, 2))
+                    out[p + 4 * i - 1] += F_SYM[p - 1] * R_SYM[i - 1] / 2 * H * pg ** (4 * i - 1)
+        return {nu: sp.expand(v) for nu, v in out.items()}
+    # e^{−τ(κ − σ)} κ^{−p} with κ = σ√(1 + x u), u = 1/σ, x = a²/σ: e^{−τx/2} Σ_n u^n π_n(x)
+    shift = sp.series((sp.sqrt(1 + x * u) - 1) / u - x / 2, u, 0, P).removeO()
+    ex = sp.series(sp.exp(-tau * shift), u, 0, P).removeO()
+    kap = sum(F_SYM[p - 1] * u ** p * sp.series((1 + x * u) ** sp.Rational(-p, 2), u, 0, P - p + 1).removeO()
+              for p in range(1, P + 1))
+    G = sp.expand(ex * kap)
+    for n in range(1, P + 1):
+        pin = sp.expand(G.coeff(u, n))
+        # Taylor part: h_j of e^{−τx/2} π_n(x), times D_j ε^j, ε = pg²/σ
+        taylor = sp.expand(sp.series(sp.exp(-tau * x / 2), x, 0, P - n + 1).removeO() * pin)
+        for j in range(P - n + 1):
+            out[n + j] += taylor.coeff(x, j) * D_SYM[j] * pg ** (2 * j)
+        # half-integer part: (r_i/2) H(½ − 2i) ε^{2i − ½}, H(w) = Σ_l π_{n,l} Γ(w + l)(τ/2)^{−w−l}
+        for i in range(1, N_WEIGHT + 1):
+            nu = n + 2 * i - half
+            if nu > P:
+                continue
+            w = half - 2 * i
+            H = sum(c * sp.gamma(w + l) * (tau / 2) ** (-(w + l)) for (l,), c in sp.Poly(pin, x).terms())
+            out[nu] += R_SYM[i - 1] / 2 * H * pg ** (4 * i - 1)
+    return {nu: sp.expand(v) for nu, v in out.items()}
+
+
+def _front_expansion_checks():
+    """Both expansions of step 7 against the direct q-sum (40 digits) with the model weight
+    w_0 = 1, w_q = 2(q⁻⁴ + q⁻⁸ + (−1)^q q⁻⁶): D_j = δ_j0 + 2ζ(4 − 2j) + 2ζ(8 − 2j) − 2η(6 − 2j),
+    r = (2, 2). The remainder after σ^{−N_FRONT} must fall like σ^{−13/2} (τ > 0: the next term is
+    the half-integer σ^{−13/2}), resp. σ^{−7} (τ = 0), when σ doubles."""
+    P = N_FRONT
+    nus = front_powers(P)
+    fv = [1, mpmath.mpf(-1) / 2, mpmath.mpf(1) / 3, 2, -1, mpmath.mpf(1) / 5][:P]
+    with mpmath.workdps(40):
+        pgv = mpmath.pi / 5
+        eta = lambda v: (1 - mpmath.mpf(2) ** (1 - v)) * mpmath.zeta(v)  # noqa: E731
+        Dv = [(1 if j == 0 else 0) + 2 * mpmath.zeta(4 - 2 * j) + 2 * mpmath.zeta(8 - 2 * j) - 2 * eta(6 - 2 * j)
+              for j in range(P)]
+        subs = dict(zip(F_SYM, fv))
+        subs.update(zip(D_SYM, Dv))
+        subs.update(zip(R_SYM, [2, 2]))
+        subs[pg] = pgv
+        for origin, tv, rate in ((False, mpmath.mpf(2), mpmath.mpf(2) ** -6.5), (True, mpmath.mpf(0), mpmath.mpf(2) ** -7)):
+            expansion = front_expansion(P, origin)
+            coef = sp.lambdify([tau], [expansion[nu].subs(subs) for nu in nus], "mpmath")(tv)
+            res = []
+            for sig in (mpmath.mpf(200), mpmath.mpf(400), mpmath.mpf(800)):
+                h = lambda q, sig=sig: sum(fv[p - 1] * mpmath.sqrt(sig ** 2 + (q * pgv) ** 2) ** -p  # noqa: E731
+                                           * mpmath.exp(-tv * (mpmath.sqrt(sig ** 2 + (q * pgv) ** 2) - sig))
+                                           for p in range(1, P + 1))
+                if origin:   # algebraic decay in q: Euler–Maclaurin (smooth part), alternating acceleration
+                    direct = (h(0) + mpmath.nsum(lambda q: 2 * (q ** -4 + q ** -8) * h(q), [1, mpmath.inf],
+                                                 method="euler-maclaurin")
+                              + mpmath.nsum(lambda q: 2 * (-1) ** int(q) * q ** -6 * h(q), [1, mpmath.inf],
+                                            method="alternating"))
+                else:        # e^{−τ a_q²/2σ}: q ≤ √(200σ/τ)/pg leaves < 1e-40
+                    qmax = int(mpmath.sqrt(200 * sig / tv) / pgv) + 10
+                    direct = mpmath.fsum((1 if q == 0 else 2 * (mpmath.mpf(q) ** -4 + mpmath.mpf(q) ** -8
+                                                                + (-1) ** q * mpmath.mpf(q) ** -6)) * h(q)
+                                         for q in range(qmax))
+                res.append(direct - mpmath.fsum(c * sig ** -mpmath.mpf(nu) for c, nu in zip(coef, nus)))
+            for a, b in zip(res, res[1:]):
+                assert abs(b / a / rate - 1) < 0.1, ("front expansion is wrong", origin, res)
+
+
 def checks():
     ode, c = wave_separated()
     target = sp.expand(sp.diff(c(r), r, 2) + sp.diff(c(r), r) / r - c(r) / r**2
@@ -210,6 +337,7 @@ def checks():
         # κ → 0: ĉ_i → r (the potential limit of the imposed-motion field)
         assert abs(f_sc(mpmath.mpf("1e-15"), mpmath.mpf(2), mpmath.mpf("1.5")) - mpmath.mpf("1.5")) < 1e-12
     _reflection_checks()
+    _front_expansion_checks()
     return True
 
 
@@ -250,5 +378,16 @@ def generate():
                sp.Tuple(*[sp.Tuple(*ser[k]) for k in ("g", "rho", "b", "x")]),
                "Large-kappa expansions of (g, rho, b, x): four tuples of the coefficients of kappa**(-p),\n"
                f"p = 0..{N_REFLECTION} (hidden exponentials dropped): the singular parts of the kernels at the fronts."),
+        Kernel("front_expansion", (tau, pg) + F_SYM + D_SYM + R_SYM,
+               sp.Tuple(*[v for v in front_expansion().values()]),
+               "Front k >= 1 of C_m^n(s) (derivations.acoustic step 7): the coefficients of (Omega s)**(-nu),\n"
+               f"nu = 1, 3/2, 2, ..., {N_FRONT}, of T_k = sum_q w_q exp(-tau (kappa_q - Omega s)) P_k(kappa_q),\n"
+               "tau = 2k(alpha - 1), pg = pi gamma, f1.. the large-kappa coefficients of P_k, D0.. the\n"
+               "zeta-regularised moments sum_q w_q q**(2j), r1, r2 the coefficients of q**-4, q**-8 of w_q."),
+        Kernel("front_expansion_origin", (pg,) + F_SYM + D_SYM + R_SYM[:1],
+               sp.Tuple(*[v for v in front_expansion(origin=True).values()]),
+               "The front at t = 0 of C_m^n(s) (derivations.acoustic step 7, tau = 0): coefficients of\n"
+               f"(Omega s)**(-nu), nu = 1, 3/2, ..., {N_FRONT} (the half-integer ones vanish); arguments as\n"
+               "front_expansion."),
     ]
     return ("Acoustic kernels c_i(r, s), c_q(r, s) (paper Eqs. 57-62), derived in derivations/acoustic.py.", kernels)
