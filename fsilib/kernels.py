@@ -25,31 +25,48 @@ they are wrong by 0.4–1.0 (measured), so they are **not** inverted. Instead th
 P_j ~ Σ_p f_{j,p} κ^{−p} give the singular part of the kernel at each front exactly:
 
 * c_i: e^{−t_j s} Σ_{p ≤ P} f_{j,p} (Ωs)^{−p}, P = ``order`` (default 6);
-* C_m^n: with κ_q − Ωs = (qπγ)²/(κ_q + Ωs) → e^{−2k(α−1)κ_q} = e^{−t_k s}(1 − k(α−1)(qπγ)²/(Ωs) + …)
-  and the Parseval sums Σ_q Δ_q φ_m^q φ_n^q = δ_mn, Σ_q Δ_q (qπ)² φ_m^q φ_n^q = S_mn = ∫₀¹ φ_m' φ_n' dz:
-  e^{−t_k s} [f_{k,1} δ_mn /(Ωs) + (f_{k,2} δ_mn − k(α−1)γ² f_{k,1} S_mn)/(Ωs)² + …]. The next sum,
-  Σ_q Δ_q q⁴ φ_m^q φ_n^q, diverges: with φ_m^q ≈ (−1)^q φ_m'(1)/(qπ)² (A = φ_m'(1)φ_n'(1)/π⁴) the high
-  vertical modes q ~ √(Ωs) give 2A f_{k,1}(2√π/3)(k(α−1)(πγ)²)^{3/2} (Ωs)^{−5/2} (a (t − t_k)^{3/2}
-  term), and the s^{−3} coefficient carries the ζ-regularised (finite) part of that sum
-  (``order`` = 4, the default: jump, slope, s^{−5/2}, s^{−3}).
+* C_m^n (derivations.acoustic step 7, generated ``front_expansion``): front k of
+  Ĉ_m^n = Σ_q w_q ĉ_q(1, s)/Δ_q, w_q = Δ_q φ_m^q φ_n^q, is e^{−t_k s} Σ_q w_q e^{−τ(κ_q − Ωs)} P_k(κ_q),
+  τ = 2k(α−1). With κ_q − Ωs = (qπγ)²/(κ_q + Ωs) each summand is a power series in 1/(Ωs) whose
+  coefficients are functions of x = (qπγ)²/(Ωs), and the q-sum of each is done by its Mellin
+  transform: integer powers (Ωs)^{−n} carry the ζ-regularised moments D_j = Σ_q w_q q^{2j}
+  (:func:`weight_moments`: D_0 = δ_mn, D_1 = ∫φ_m'φ_n'/π², D_2 = λ_m⁴δ_mn/π⁴, …), and the high
+  vertical modes q ~ √(Ωs) (w_q ~ r_1 q^{−4} + r_2 q^{−8}, r_1 = 2φ_m'(1)φ_n'(1)/π⁴) give the
+  half-integer powers (Ωs)^{−5/2}, (Ωs)^{−7/2}, …, i.e. (t − t_k)^{3/2}, (t − t_k)^{5/2}, … in time
+  (the first, f_{k,1} r_1 √(2π)/6 · τ^{3/2}(πγ)³(Ωs)^{−5/2}, is the s^{−5/2} term of the previous
+  version). At t = 0 (τ = 0) the same sum has integer powers only. ``order`` P subtracts the powers
+  ν = 1, 2, 5/2, 3, …, (P + 2)/2 (:func:`front_powers`; default P = 10: up to s^{−6}, the remainder
+  starts like (t − t_k)^{11/2}). Fronts beyond t_max are subtracted to ``FAR_ORDER_C`` = 4 only.
 The jumps are f_{j,1}/Ω: c_i: −1, 2√α, −2, 2√α, −2, … (geometric acoustics: cylindrical spreading
 from the outer wall √α, pressure doubling at the rigid inner wall); C_n^n: 1, 2, 2, …; C_m^n, m ≠ n:
-none (only the slope jumps, by the orthogonality of the modes). Each s^{−p} is represented by the
-decaying e^{−t_j s}·(s + σ)^{−p} combination with the same expansion (time functions
-(t − t_j)^{p−1} e^{−σ(t − t_j)}/(p−1)!, σ = 1), the remainder — continuous, with only
-(t − t_j)^P-type singularities — is inverted by de Hoog's method with ``max_frequency`` directly
-summed terms, and the subtracted part is added back in closed form. Fronts are subtracted up to
-4 t_max (the period of the Fourier series). Measured (α = 2, γ = 0.2, Ω = 1, t ≤ 8, jumps included):
-c_i: max_frequency 100 vs 150 agree to 8e-13 (0.1 s, 3e3 samples); C_2^2: 60 vs 100 to 8e-7, 100 vs
-150 to 1.1e-6 (C_1^2: 2e-7), 3–5 s per sample set (the q-series of Ĉ costs ~1 ms per s). Error
-estimate: de Hoog's (trapezoid vs midpoint) plus |kernel(order) − kernel(order − 1)| on the same
-samples — the former alone underestimates C's error 15-fold (it cannot see the truncated expansion).
+none (only the slope jumps, by the orthogonality of the modes). Each family of powers s^{−ν},
+s^{−ν−1}, … (integers; half-integers) is represented by the decaying e^{−t_j s}·(s + σ)^{−ν}
+combination with the same expansion (time functions (t − t_j)^{ν−1} e^{−σ(t − t_j)}/Γ(ν), σ = 1),
+the remainder — continuous, with only the singularities beyond the subtracted order — is inverted
+by de Hoog's method with ``max_frequency`` directly summed terms, and the subtracted part is added
+back in closed form. Fronts are subtracted up to 4 t_max (the period of the Fourier series); the
+coefficients of the far ones grow like τ^{ν−1} (ν = 6 at t_k = 28: 2.6e5), and at full order their
+terms, aliased from the end of the period with e^{−2aT} ≈ 1e-13, left errors of 1e-8 (order 10 vs 9:
+1.2e-8, t_max = 7 vs 9: 4.8e-8; with order 4 beyond t_max: 5e-11 and 2e-9, the latter in the
+small-t bands). Measured (α = 2, γ = 0.2, Ω = 1, 0 ≤ t ≤ 7 on a step of 0.05, fronts included): c_i:
+max_frequency 60 vs 100 agree to 1.2e-11, 100 vs 150 to 3e-13 (0.1 s, 3e3 samples); C_m^n,
+max_frequency 60 vs 100 (100 vs 150): order 10: C_1^1 6.7e-11 (1.7e-13), C_1^2 1.6e-10 (1.6e-12),
+C_2^2 4.6e-10 (1.2e-11), largest in the small-t bands t ≤ 0.2 (beyond 0.2 from every front:
+7e-13, 3e-12, 3e-11); the previous version (to s^{−3}): 4.4e-7 (1.1e-7), 6.9e-7 (9.8e-8),
+2.4e-6 (3.6e-7), largest at the fronts. Against an independent inversion (Bromwich
+integral by Gauss–Legendre quadrature on Re s = 1, W = 200–400, tests/test_time_domain_acoustic.py):
+≤ 1e-10 for t > 0.25 (order 4: 8e-7); against de Hoog at 20 digits (t = 1.3, 2, 2.5): ≤ 6e-12.
+2–4 s per sample set (the q-series of Ĉ costs ~1 ms per s). Error estimate: de Hoog's (trapezoid vs
+midpoint) plus |kernel(order) − kernel(order − 1)| on the same samples — the former alone
+underestimated C's error 15-fold with the expansion to s^{−3} (it cannot see the truncated
+expansion).
 
 Every function returns a :class:`KernelValues`: the regular part on the grid (right limits at the
 fronts), the coefficient of δ(t), the error estimate of the regular part, and how it was obtained.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -57,9 +74,11 @@ import mpmath
 import numpy as np
 
 from . import beam
+from ._generated import acoustic as _ga
 from .validation import MAX_MODES, check_digits, check_fluid, check_int, check_modes, check_real, check_times
 
-__all__ = ["KernelValues", "fluid_kernel", "KERNEL_NAMES", "acoustic_fronts", "mode_slope_products"]
+__all__ = ["KernelValues", "fluid_kernel", "KERNEL_NAMES", "acoustic_fronts", "front_powers", "mode_slope_products",
+           "weight_moments"]
 
 KERNEL_NAMES = ("c_i", "C_i", "C")
 
@@ -68,12 +87,20 @@ KERNEL_NAMES = ("c_i", "C_i", "C")
 DEFAULT_MAX_FREQUENCY = 100.0
 #: order of the singular part subtracted at each front of c_i (C_m^n: 2, see the module docstring)
 DEFAULT_ORDER_CI = 6
-#: C_m^n: 1 jump, 2 slope, 3 the s^{-5/2} term of the high vertical modes, 4 the s^{-3} term
-DEFAULT_ORDER_C = 4
+#: C_m^n: 1 jump (s^{-1}), 2 slope (s^{-2}), 3 the s^{-5/2} term of the high vertical modes,
+#: 4 s^{-3}, ..., P s^{-(P+2)/2} (derivations.acoustic step 7)
+DEFAULT_ORDER_C = 10
+#: highest order of the front expansion printed by derivations.acoustic (s^{-6})
+MAX_ORDER_C = 10
 #: decay rate of the representation (s + σ)^{-p} of the front terms s^{-p}
 SIGMA = 1.0
 #: the fronts are subtracted up to this multiple of t_max (the Fourier series has period 2T = 4 t_max)
 FRONT_WINDOW = 4.0
+#: C_m^n: order of the singular part at the fronts beyond t_max (kept only to smooth the periodic
+#: extension of the Fourier series): their coefficients grow like τ^{ν−1} (ν = 6 at t_k = 28: 2.6e5),
+#: and at full order their terms, aliased from the end of the period 2T = 4 t_max with e^{−2aT} ≈ 1e-13,
+#: left errors of 1e-8 (measured, module docstring)
+FAR_ORDER_C = 4
 
 
 @dataclass(frozen=True)
@@ -116,7 +143,8 @@ def fluid_kernel(fluid, name, t, m=None, n=None, N=None, Q=None, digits=None, me
     max_frequency : acoustic only: terms of the Fourier series summed directly up to this
         frequency (default ``DEFAULT_MAX_FREQUENCY / Omega``)
     order : acoustic only: order P of the singular part subtracted at each front (c_i, C_i:
-        1..8, default 6; C: 1 or 2, default 2)
+        the powers s^{−1} … s^{−P}, 1..8, default 6; C: the powers s^{−1}, s^{−2}, s^{−5/2}, …,
+        s^{−(P+2)/2} (:func:`front_powers`), 1..10, default 10)
 
     Returns
     -------
@@ -157,7 +185,7 @@ def fluid_kernel(fluid, name, t, m=None, n=None, N=None, Q=None, digits=None, me
         max_frequency = DEFAULT_MAX_FREQUENCY / float(fluid.Omega)
     max_frequency = float(check_real("max_frequency", max_frequency, lo=0, lo_open=True,
                                      what="highest frequency summed directly"))
-    hi = 4 if name == "C" else 8
+    hi = MAX_ORDER_C if name == "C" else 8
     order = (DEFAULT_ORDER_C if name == "C" else DEFAULT_ORDER_CI) if order is None else \
         check_int("order", order, lo=1, hi=hi, what="order of the singular part subtracted at each front")
     return _acoustic_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, order)
@@ -185,25 +213,102 @@ def mode_slope_products(N, digits=None):
         return out
 
 
-def _quartic_finite_part(m, n, A, Q=20000):
-    """Σ_{q≥1} (2 φ_m^q φ_n^q q⁴ − 2A) − A: the ζ-regularised Σ_q Δ_q φ_m^q φ_n^q q⁴ (double precision).
+#: ζ-regularised moments D_j, j < N_MOMENTS, of the weight w_q = Δ_q φ_m^q φ_n^q (the front expansion
+#: of derivations.acoustic step 7 uses D_0..D_5)
+N_MOMENTS = 6
+#: the moments' direct part runs over q < max(MOMENT_SPLIT, 8λ_N/π) (the large-q expansion of φ_m^q
+#: converges for qπ > λ_m, geometrically with ratio (λ_N/qπ)⁴ per term)
+MOMENT_SPLIT = 64
+#: extra digits for the moments: the direct part cancels growing terms ~ q^{2j−4} (2j·log10 Q₀ digits)
+MOMENT_GUARD_DIGITS = 30
 
-    φ_m^q φ_n^q = A/q⁴ + (−1)^q O(q⁻⁶) + O(q⁻⁸): the summand is alternating at O(q⁻²) and the mean of
-    two consecutive partial sums removes it (remaining error ~Q⁻³).
+
+@functools.lru_cache(maxsize=64)
+def _weight_moments(m, n, digits, split):
+    from .fluids.potential import hurwitz_tables
+
+    N = max(m, n)
+    dps = (digits or 15) + MOMENT_GUARD_DIGITS
+    with mpmath.workdps(dps):
+        lam_N = float(beam.eigenvalue(N))
+        k0 = split * math.pi
+        # terms of the large-k expansion: each 4 powers of k gain (λ_N/k₀)⁴; plus the 2j powers of q^{2j}
+        J = int(math.ceil((dps + 5) / (4 * math.log10(k0 / lam_N)))) + N_MOMENTS // 2 + 2
+        a, b = beam.projection_parts(N, digits=dps).coefficients(J)
+        a, b = a[[m - 1, n - 1]], b[[m - 1, n - 1]]
+        c = [mpmath.mpf(0)] * (8 * J + 9)    # φ_mφ_n, non-alternating part: Σ c_p k^{−p}
+        d = [mpmath.mpf(0)] * (8 * J + 9)    # alternating part: (−1)^q Σ d_p k^{−p}
+        for j in range(J):
+            for l in range(J):
+                c[4 * (j + l) + 4] += a[0, j] * a[1, l]
+                c[4 * (j + l) + 8] += b[0, j] * b[1, l]
+                d[4 * (j + l) + 6] += a[0, j] * b[1, l] + b[0, j] * a[1, l]
+        Pmax = 4 * J                         # beyond it the products above are incomplete
+        pi = mpmath.pi
+        w = beam.projections(N, split - 1, digits=dps)
+        w = [(1 if q == 0 else 2) * w[m - 1, q] * w[n - 1, q] for q in range(split)]
+        zt, at = hurwitz_tables(split, Pmax + 1, dps)
+        D = []
+        for j in range(N_MOMENTS):
+            # Σ_{q≥1} [w_q q^{2j} − poly_j(q)] + FP Σ_{q≥1} poly_j(q), poly_j: the terms q^{2j−p}, p ≤ 2j,
+            # of the expansion; FP Σ q^{2l} = ζ(−2l) = 0 (l ≥ 1), −1/2 (l = 0); FP Σ (−1)^q q^{2l} = −η(−2l)
+            # likewise; the rest (p > 2j) from split on: Hurwitz ζ values
+            def poly(q, j=j):
+                return mpmath.fsum(2 * (c[p] + (-1) ** q * d[p]) * pi ** -p * mpmath.mpf(q) ** (2 * j - p)
+                                   for p in range(4, 2 * j + 1, 2))
+            direct = mpmath.fsum(w[q] * mpmath.mpf(q) ** (2 * j) - poly(q) for q in range(1, split))
+            fp = -(c[2 * j] + d[2 * j]) * pi ** (-2 * j) if 2 * j >= 4 else 0
+            tail = mpmath.fsum(2 * (c[p] * zt[p - 2 * j] + d[p] * at[p - 2 * j])
+                               for p in range(max(4, 2 * j + 2), Pmax + 1, 2)) * pi ** (-2 * j)
+            D.append((w[0] if j == 0 else 0) + direct + fp + tail)
+        r = (2 * c[4] / pi ** 4, 2 * c[8] / pi ** 8)
+        return tuple(D), r
+
+
+def weight_moments(m, n, digits=None, split=None):
+    """ζ-regularised moments and large-q terms of the weight w_q = Δ_q φ_m^q φ_n^q of Ĉ_m^n (Eq. 62).
+
+    Returns ``(D, r)``: D_j = Σ_{q≥0} w_q q^{2j} (j < N_MOMENTS; D_0 = δ_mn and D_1 = ∫φ_m'φ_n'/π² by
+    Parseval, j ≥ 2 the analytic continuation of the Dirichlet series Σ_q w_q q^{−z} to z = −2j) and
+    r = (r_1, r_2), w_q = r_1 q^{−4} + r_2 q^{−8} + … + (−1)^q O(q^{−6}) (r_1 = 2φ_m'(1)φ_n'(1)/π⁴):
+    the inputs of the front expansion of derivations.acoustic step 7.
+
+    The sums use the exact parity split φ_m^q = (−1)^q E_m(qπ) + O_m(qπ) (:func:`fsilib.beam.projection_parts`):
+    q < ``split`` directly, q ≥ ``split`` by the convergent large-q expansion with Hurwitz ζ values,
+    the polynomial part of the expansion regularised with ζ(−2l), η(−2l) (0 for l ≥ 1, ∓1/2 for l = 0).
+    The result does not depend on ``split`` (a check; default max(MOMENT_SPLIT, ⌈8λ_N/π⌉), N = max(m, n)).
+    Floats, or mpf at ``digits``.
     """
-    P = beam.projections(max(m, n), Q)
-    q = np.arange(1, Q + 1, dtype=float)
-    terms = 2 * P[m - 1, 1:] * P[n - 1, 1:] * q ** 4 - 2 * float(A)
-    part = np.cumsum(terms)
-    return float((part[-1] + part[-2]) / 2 - float(A))
+    m = check_modes(m, "m", what="beam mode")
+    n = check_modes(n, "n", what="beam mode")
+    if digits is not None:
+        digits = check_digits(digits)
+    lo = int(math.ceil(4 * float(beam.eigenvalue(max(m, n))) / math.pi))
+    if split is None:
+        split = max(MOMENT_SPLIT, 2 * lo)
+    split = check_int("split", split, lo=lo, hi=100000, what="first q of the closed-form tail (> 4 lambda_N/pi)")
+    D, r = _weight_moments(min(m, n), max(m, n), digits, split)
+    if digits is None:
+        return tuple(float(v) for v in D), tuple(float(v) for v in r)
+    with mpmath.workdps(digits):
+        return tuple(+v for v in D), tuple(+v for v in r)
+
+
+def front_powers(name, order):
+    """The powers ν of the terms e^{−t_j s} s^{−ν} subtracted at each front (``order`` P):
+    c_i: ν = 1..P; C: ν = 1, 2, 5/2, 3, …, (P + 2)/2 (half-integers: the high vertical modes)."""
+    if name == "C":
+        return [1.0] + [1 + i / 2 for i in range(2, order + 1)]   # no s^{−3/2} term (step 7)
+    return [float(p) for p in range(1, order + 1)]
 
 
 def acoustic_fronts(fluid, name, t_max, m=None, n=None, order=None, digits=None):
     """The fronts t_j ≤ FRONT_WINDOW·t_max and the singular part of the kernel at each.
 
-    Returns a list of (t_j, d_j) with d_j[p−1] the coefficient of e^{−t_j s} s^{−p} (p = 1..order)
-    in the large-s expansion of ĉ_i(1, s) (``name="c_i"``) or Ĉ_m^n(s) (``name="C"``); d_j[0] is the
-    jump of the kernel at t_j. Double precision, or object arrays of mpf at ``digits``.
+    Returns a list of (t_j, d_j) with d_j[i] the coefficient of e^{−t_j s} s^{−ν_i} in the large-s
+    expansion of ĉ_i(1, s) (``name="c_i"``) or Ĉ_m^n(s) (``name="C"``), ν_i = ``front_powers(name,
+    order)[i]`` (c_i: ν = 1, 2, 3, …; C: ν = 1, 2, 5/2, 3, …); d_j[0] is the jump of the kernel at t_j.
+    Double precision, or object arrays of mpf at ``digits``.
     """
     a, Om, gam = fluid.alpha, fluid.Omega, fluid.gamma
     if name == "C":
@@ -219,28 +324,28 @@ def acoustic_fronts(fluid, name, t_max, m=None, n=None, order=None, digits=None)
         f = fluid.front_series("c_i" if name == "c_i" else "c_q", J, digits=digits)
         out = []
         if name == "C":
-            delta = 1 if m == n else 0
-            S = mode_slope_products(max(m, n), digits)[m - 1, n - 1]
-            # large-q projections φ_m^q ≈ (−1)^q φ_m'(1)/(qπ)² (Eq. 9 by parts, φ_m'(0) = 0)
-            slope = [beam.mode_shape(k, 1.0, derivative=1, digits=digits) for k in (m, n)]
-            A = slope[0] * slope[1] / (mpmath.pi if digits else math.pi) ** 4
-            I0 = 2 * (mpmath.sqrt(mpmath.pi) if digits else math.sqrt(math.pi)) / 3
-            FP = _quartic_finite_part(m, n, A) if order >= 4 else 0
+            # derivations.acoustic step 7: T_k(s) = Σ_ν c_ν (Ωs)^{−ν} from f_{k,p}, the regularised
+            # moments D_j of w_q = Δ_q φ_m^q φ_n^q and its large-q terms r_i q^{−4i}
+            D, r = weight_moments(m, n, digits)
+            pg = (mpmath.pi if digits else math.pi) * gam
+            backend = "mp" if digits else "np"
+            nf = len(D)
+            for j in range(J + 1):
+                fj = list(f[j, 1:nf + 1])
+                if j == 0:
+                    c = getattr(_ga, "front_expansion_origin_" + backend)(pg, *fj, *D, r[0])
+                    tj = 0.0 if digits is None else mpmath.mpf(0)
+                else:
+                    tau = 2 * j * (a - 1)
+                    c = getattr(_ga, "front_expansion_" + backend)(tau, pg, *fj, *D, *r)
+                    tj = tau * Om
+                half = mpmath.mpf(1) / 2 if digits else 0.5
+                d = [c[0] / Om] + [c[i] / Om ** (1 + i * half) for i in range(2, order + 1)]
+                out.append((tj, np.array(d, dtype=float if digits is None else object)))
+            return out
         for j in range(J + 1):
-            tj = j * step if digits is None else j * (2 if name == "C" else 1) * (a - 1) * Om
-            if name == "C":
-                d = [f[j, 1] * delta / Om, (f[j, 2] * delta - j * (a - 1) * gam ** 2 * f[j, 1] * S) / Om ** 2]
-                # Σ_q 2(A/q⁴)(f_1/Ωs)[e^{−βq²} − 1 + βq²], β = j(α−1)(πγ)²/(Ωs): the s^{−5/2} term
-                pg = (mpmath.pi if digits else math.pi) * gam
-                d.append(2 * A * f[j, 1] * I0 * (j * (a - 1) * pg ** 2) ** 1.5 / Om ** 2.5 if digits is None else
-                         2 * A * f[j, 1] * I0 * (j * (a - 1) * pg ** 2) ** mpmath.mpf(1.5) / Om ** mpmath.mpf(2.5))
-                if order >= 4:   # s^{-3}: the finite part (ζ(0) = −1/2) of the divergent Σ_q Δ_q φ_m^q φ_n^q (qπγ)⁴
-                    bj = j * (a - 1)
-                    d.append((f[j, 3] * delta - (f[j, 1] / 2 + bj * f[j, 2]) * gam ** 2 * S
-                              + bj ** 2 * f[j, 1] / 2 * pg ** 4 * FP) / Om ** 3)
-                d = d[:order]
-            else:
-                d = [f[j, p] / Om ** p for p in range(1, order + 1)]
+            tj = j * step if digits is None else j * (a - 1) * Om
+            d = [f[j, p] / Om ** p for p in range(1, order + 1)]
             out.append((tj, np.array(d, dtype=float if digits is None else object)))
         return out
 
@@ -264,58 +369,85 @@ def _memo_kernels(fluid, s, N, Q, dps):
     return _MEMO[key]
 
 
-def _decaying_basis(d, sigma):
-    """e_p with Σ_p e_p (s+σ)^{−p} = Σ_p d_p s^{−p} + O(s^{−P−1}) (triangular solve, current precision)."""
+def _decaying_basis(d, sigma, nu0=1):
+    """e_i with Σ_i e_i (s+σ)^{−(ν₀+i)} = Σ_i d_i s^{−(ν₀+i)} + O(s^{−ν₀−P}) (triangular solve, current
+    precision): (s+σ)^{−ν} = Σ_l binom(−ν, l) σ^l s^{−ν−l}."""
     P = len(d)
     e = [None] * P
-    for nn in range(1, P + 1):
-        acc = d[nn - 1]
-        for p in range(1, nn):
-            i = nn - p
+    for nn in range(P):
+        acc = d[nn]
+        for p in range(nn):
+            nu = nu0 + p
             bi = 1
-            for ii in range(i):
-                bi = bi * (-p - ii) / (ii + 1)
-            acc = acc - e[p - 1] * bi * sigma ** i
-        e[nn - 1] = acc
+            for ii in range(nn - p):
+                bi = bi * (-nu - ii) / (ii + 1)
+            acc = acc - e[p] * bi * sigma ** (nn - p)
+        e[nn] = acc
     return e
+
+
+def _front_families(nus, d, sigma, mp):
+    """Split the terms d_i s^{−ν_i} of one front into families of consecutive powers ν₀, ν₀+1, …
+    (integers; half-integers) and write each in the decaying basis (s+σ)^{−ν}: [(ν₀, [e_0, e_1, …])]."""
+    out = []
+    for frac in (0.0, 0.5):
+        idx = [i for i, nu in enumerate(nus) if nu % 1 == frac]
+        if not idx:
+            continue
+        nu0 = nus[idx[0]]
+        assert [nus[i] for i in idx] == [nu0 + k for k in range(len(idx))]
+        nu0 = (mpmath.mpf(int(2 * nu0)) / 2) if mp else nu0
+        out.append((nu0, _decaying_basis([d[i] for i in idx], sigma, nu0)))
+    return out
 
 
 def _acoustic_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, order, second=True):
     """The kernel with the singular parts to ``order`` subtracted; with ``second`` the same again at
     order − 1 (same samples of the fluid kernels, memoised) and |difference| added to the error
     estimate: de Hoog's own estimate (trapezoid vs midpoint) does not see the truncation of the
-    singular expansion (measured for C_2^2: estimate 5e-8, actual 8e-7 at max_frequency = 60)."""
+    singular expansion (measured for C_2^2 with the expansion to s^{−3}: estimate 5e-8, actual 8e-7
+    at max_frequency = 60)."""
     from .laplace import invert
 
     t_max = float(np.max(t)) if np.max(t) > 0 else 1.0
-    fronts = acoustic_fronts(fluid, "C" if name == "C" else "c_i", t_max, m=m, n=n, order=order, digits=digits)
+    kind = "C" if name == "C" else "c_i"
+    fronts = acoustic_fronts(fluid, kind, t_max, m=m, n=n, order=order, digits=digits)
+    nus = front_powers(kind, order)
+    mp = digits is not None
     with mpmath.workdps(digits or 15):
-        sigma = SIGMA if digits is None else mpmath.mpf(SIGMA)
-        half = name == "C" and order >= 3
-        basis = [(tj, _decaying_basis(list(d[:2]) + list(d[3:]) if half else list(d), sigma), d[2] if half else 0)
-                 for tj, d in fronts]
-        g52 = math.gamma(2.5) if digits is None else mpmath.gamma(mpmath.mpf(2.5))
+        sigma = mpmath.mpf(SIGMA) if mp else SIGMA
+        # per front: [(ν₀, e, 1/Γ(ν₀ + i))]
+        basis = []
+        for tj, d in fronts:
+            P = len(d) if kind != "C" or float(tj) <= t_max * (1 + 1e-12) else min(len(d), FAR_ORDER_C)
+            fam = _front_families(nus[:P], list(d[:P]), sigma, mp)
+            basis.append((tj, [(nu0, e, [1 / (mpmath.gamma(nu0 + i) if mp else math.gamma(nu0 + i))
+                                         for i in range(len(e))]) for nu0, e in fam]))
 
     def singular(s):
-        """Σ_j e^{−t_j s} Σ_p e_p (s+σ)^{−p} + 1/(s+1): the subtracted part (at the current precision).
+        """Σ_j e^{−t_j s} Σ_ν e_ν (s+σ)^{−ν} + 1/(s+1): the subtracted part (at the current precision).
 
         The carrier 1/(s+1) (inverse e^{−t}) keeps the series terms of the remainder away from exact
         zeros, where the resonance detector of fsilib.laplace takes log|a_k| = −inf (NaN results).
         """
         if s.dtype != object:
             out = 1 / (s + 1)
-            for tj, e, h in basis:
-                ex = np.exp(-tj * s)
-                out = out + ex * (sum(e[p - 1] / (s + sigma) ** p for p in range(1, len(e) + 1))
-                                  + h * (s + sigma) ** -2.5)
+            lg = np.log(s + sigma)
+            for tj, fam in basis:
+                acc = 0
+                for nu0, e, _ in fam:
+                    acc = acc + sum(ei * np.exp(-(nu0 + i) * lg) for i, ei in enumerate(e))
+                out = out + np.exp(-tj * s) * acc
             return out
         out = np.empty(s.shape, dtype=object)
         for k, sv in enumerate(s):
             acc = 1 / (sv + 1)
-            for tj, e, h in basis:
-                ex = mpmath.exp(-tj * sv)
-                acc += ex * (sum(e[p - 1] / (sv + sigma) ** p for p in range(1, len(e) + 1))
-                             + h * (sv + sigma) ** mpmath.mpf(-2.5))
+            lg = mpmath.log(sv + sigma)
+            for tj, fam in basis:
+                part = 0
+                for nu0, e, _ in fam:
+                    part += sum(ei * mpmath.exp(-(nu0 + i) * lg) for i, ei in enumerate(e))
+                acc += mpmath.exp(-tj * sv) * part
             out[k] = acc
         return out
 
@@ -340,7 +472,8 @@ def _acoustic_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, 
     pos = tf > 0
     values = np.zeros(tf.shape, dtype=float if digits is None else object)
     err = np.zeros(tf.shape)
-    settings = {"max_frequency": max_frequency, "order": order, "sigma": SIGMA,
+    settings = {"max_frequency": max_frequency, "order": order, "sigma": SIGMA, "powers": nus,
+                "far_order": FAR_ORDER_C if kind == "C" else order,
                 "fronts": [float(tj) for tj, _ in fronts], "jumps": [float(d[0]) for _, d in fronts]}
     if np.any(pos):
         res = invert(F, tf[pos], method=method, digits=digits, max_frequency=max_frequency,
@@ -357,12 +490,13 @@ def _acoustic_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, 
             acc = 0.0 if digits is None else mpmath.mpf(0)
             if tv > 0:
                 acc += math.exp(-tv) if digits is None else mpmath.exp(-tt)
-            for tj, e, h in basis:
-                if tv >= float(tj):
+            for tj, fam in basis:
+                if tv >= float(tj):   # L⁻¹[(s+σ)^{−ν}] = x^{ν−1} e^{−σx}/Γ(ν), x = t − t_j
                     x = tt - tj
                     ex = math.exp(-SIGMA * float(x)) if digits is None else mpmath.exp(-sigma * x)
-                    acc += ex * (sum(e[p - 1] * x ** (p - 1) / math.factorial(p - 1) for p in range(1, len(e) + 1))
-                                 + h * x ** 1.5 / g52)
+                    for nu0, e, ig in fam:
+                        acc += ex * sum(ei * gi * (x ** (nu0 + i - 1) if x > 0 else (1 if nu0 + i == 1 else 0))
+                                        for i, (ei, gi) in enumerate(zip(e, ig)))
             values[k] = values[k] + acc
         if name == "C_i":
             phi = beam.phi0(N, digits=digits)[n - 1]

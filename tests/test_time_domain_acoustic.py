@@ -18,6 +18,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import mpmath
 import numpy as np
 import pytest
 import scipy.special as sc
@@ -25,7 +26,7 @@ import scipy.special as sc
 from fsilib import beam
 from fsilib.figures.fig6 import acoustic_response_function
 from fsilib.fluids import Acoustic, InVacuo, Potential
-from fsilib.kernels import acoustic_fronts, fluid_kernel, mode_slope_products
+from fsilib.kernels import acoustic_fronts, fluid_kernel, front_powers, mode_slope_products, weight_moments
 from fsilib.laplace import invert
 from fsilib.modal import ModalSolution
 
@@ -185,17 +186,140 @@ def test_C_initial_values_and_jumps():
     assert np.max(np.abs(1e4 * big - np.eye(3))) < 1e-3
 
 
-def test_C_two_settings_and_fronts():
+def test_weight_moments_closed_forms():
+    """The ζ-regularised moments D_j = Σ_q Δ_q φ_m^q φ_n^q q^{2j} and the large-q terms r_i q^{−4i} of the
+    weight, inputs of the front expansion (derivations.acoustic step 7), against closed forms from the
+    beam equation φ'''' = λ⁴φ and the clamped-free conditions. With k = qπ the cosine coefficients obey
+    k²φ^q = −(φ'')^q + (−1)^q φ'(1) and k⁴φ^q = λ⁴φ^q + φ'''(0) + (−1)^q k²φ'(1); Parseval
+    (Σ Δ_q f^q g^q = ∫fg, Σ Δ_q f^q = f(0), Σ Δ_q (−1)^q f^q = f(1)) with ζ(0) = −1/2, η(0) = 1/2,
+    ζ(−2l) = η(−2l) = 0 (l ≥ 1) gives D_0 = δ_mn, D_1 = S_mn/π², D_2 = λ⁴δ_mn/π⁴, D_4 = λ⁸δ_mn/π⁸,
+    D_3 = [λ_n⁴S_mn + λ_m⁴φ_m(1)φ_n'(1) − φ_m''(0)φ_n'''(0)]/π⁶, and the smooth part of
+    φ_m^q φ_n^q = [φ_m'''(0)φ_n'''(0) + k⁴φ_m'(1)φ_n'(1)]/((k⁴ − λ_m⁴)(k⁴ − λ_n⁴)) gives r_1, r_2;
+    S_mn = ∫φ_m'φ_n' by Gauss–Legendre quadrature. D_5 has no such form: it must not depend on where
+    the direct sum hands over to the closed-form tail. Tolerances: double-precision rounding (the
+    moments are summed at 45 digits; S and the end values carry ~1e-15 relative)."""
+    S = mode_slope_products(3)
+    ph = lambda k, z, d: beam.mode_shape(k, z, derivative=d)  # noqa: E731
+    for m, n in [(1, 1), (1, 2), (2, 2), (1, 3), (3, 2)]:
+        D, r = weight_moments(m, n)
+        lm, ln, dl = beam.eigenvalue(m), beam.eigenvalue(n), float(m == n)
+        d3 = (ln ** 4 * S[m - 1, n - 1] + lm ** 4 * ph(m, 1.0, 0) * ph(n, 1.0, 1) - ph(m, 0.0, 2) * ph(n, 0.0, 3))
+        expect = [dl, S[m - 1, n - 1] / math.pi ** 2, dl * lm ** 4 / math.pi ** 4, d3 / math.pi ** 6,
+                  dl * lm ** 8 / math.pi ** 8]
+        for j, (v, e) in enumerate(zip(D, expect)):
+            assert abs(v - e) < 1e-13 * max(1.0, abs(e)), (m, n, j, v, e)
+        r1 = 2 * ph(m, 1.0, 1) * ph(n, 1.0, 1) / math.pi ** 4
+        r2 = 2 * (ph(m, 1.0, 1) * ph(n, 1.0, 1) * (lm ** 4 + ln ** 4) + ph(m, 0.0, 3) * ph(n, 0.0, 3)) / math.pi ** 8
+        assert abs(r[0] - r1) < 1e-14 * abs(r1) and abs(r[1] - r2) < 1e-13 * abs(r2)
+        D_late = weight_moments(m, n, split=160)[0]
+        assert abs(D_late[5] - D[5]) < 1e-13 * max(1.0, abs(D[5]))
+    # at 30 digits (the mpmath path of the kernels)
+    D30 = weight_moments(2, 2, digits=30)[0]
+    with mpmath.workdps(30):
+        lam = beam.eigenvalue(2, digits=30)
+        assert abs(D30[2] - lam ** 4 / mpmath.pi ** 4) < mpmath.mpf(10) ** -28
+        assert abs(D30[4] - lam ** 8 / mpmath.pi ** 8) < mpmath.mpf(10) ** -27
+
+
+def _triangular(d, nu0, sigma):
+    """e_i with Σ_i e_i (s+σ)^{−(ν₀+i)} = Σ_i d_i s^{−(ν₀+i)} to the order of d (written afresh here)."""
+    e = []
+    for i, di in enumerate(d):
+        acc = di
+        for p in range(i):
+            b = 1.0
+            for l in range(i - p):
+                b *= (-(nu0 + p) - l) / (l + 1)
+            acc -= e[p] * b * sigma ** (i - p)
+        e.append(acc)
+    return e
+
+
+def _bromwich_C(fl, t, N=2, order=10, c=1.0, W=120.0, h=0.5, nodes=10, sigma=2.0):
+    """C_m^n(t) for all m, n ≤ N by an inversion independent of fsilib.laplace: the Bromwich integral
+    f(t) = (1/π) ∫₀^W Re[e^{(c+iω)t} F(c + iω)] dω by composite Gauss–Legendre quadrature (panels h,
+    ``nodes`` points; no periodisation, no continued fraction) of F = Ĉ − Σ_k e^{−t_k s} Σ_ν e_ν (s+σ)^{−ν},
+    the front terms of :func:`fsilib.kernels.acoustic_fronts` rewritten here with σ = 2 (the library
+    uses 1) for every front up to max(t) + 14 at full order (later fronts are damped by
+    e^{−c(t_k − t)} < 1e-6 and contribute ≲ 1e-6/(πW·14) to the truncated integral), added back in
+    closed form, x^{ν−1}e^{−σx}/Γ(ν). F falls like ω^{−13/2}: the truncation at W = 120 is ≤ 3e-11
+    (measured against W = 400, 16 nodes). 2400 samples of Ĉ (N = 2): ~1.5 s."""
+    x, wg = np.polynomial.legendre.leggauss(nodes)
+    edges = np.arange(0.0, W + h / 2, h)
+    om = ((edges[:-1, None] + edges[1:, None]) / 2 + h / 2 * x[None, :]).ravel()
+    wt = np.tile(wg * h / 2, len(edges) - 1)
+    s = c + 1j * om
+    C = fl.kernels(s, N).C
+    nus = np.array(front_powers("C", order))
+    out = np.zeros((len(t), N, N))
+    for m in range(1, N + 1):
+        for n in range(m, N + 1):
+            fam = []
+            for tk, d in acoustic_fronts(fl, "C", (max(t) + 14) / 4, m=m, n=n, order=order):
+                for frac in (0.0, 0.5):
+                    sel = np.nonzero(nus % 1 == frac)[0]
+                    fam.append((tk, nus[sel[0]], _triangular(d[sel], nus[sel[0]], sigma)))
+            F = C[:, n - 1, m - 1] - sum(np.exp(-tk * s) * sum(ei * (s + sigma) ** -(nu0 + i) for i, ei in enumerate(e))
+                                         for tk, nu0, e in fam)
+            for k, tv in enumerate(t):
+                val = np.sum(wt * (np.exp(s * tv) * F).real) / math.pi
+                val += sum(math.exp(-sigma * (tv - tk)) * ei * (tv - tk) ** (nu0 + i - 1) / math.gamma(nu0 + i)
+                           for tk, nu0, e in fam if tv >= tk for i, ei in enumerate(e))
+                out[k, m - 1, n - 1] = out[k, n - 1, m - 1] = val
+    return out
+
+
+def _away(t, step, h):
+    return np.min(np.abs(t[:, None] - step * np.arange(0, 40)[None, :]), axis=1) > h
+
+
+def test_C_two_dehoog_settings_agree_to_1e_8():
+    """Issue 7: two de Hoog settings agree away from the jumps to 1e-8. Settings: max_frequency 60 and
+    100 (different sample sets, heads of 200 vs 330 directly summed terms, different QD tails) on
+    0 ≤ t ≤ 5: fronts of C at 0, 2, 4 (jumps 1, 2, 2 for C_n^n, slope jumps only for C_1^2), of c_i at
+    every integer. The remainder after the subtraction is continuous, so no neighbourhood of the jumps
+    has to be left out: the bound holds at every grid point, the fronts (right limits) included
+    (measured on this grid: 4.6e-10 for C_2^2, 1.6e-10 for C_1^2, 6.7e-11 for C_1^1, 1e-11 for c_i,
+    largest in the small-t band t ≤ 0.2). Tolerance: the issue's. The singular part to s^{−3} only
+    (order 4, the default before derivations.acoustic step 7) leaves the high vertical modes'
+    (t − t_k)^{5/2}, (t − t_k)^3, … terms to the series: the same comparison gives 8e-7 at the
+    fronts and 1.6e-8 with a neighbourhood of 0.05 left out (asserted: > 1e-7)."""
     fl = Acoustic(ALPHA, GAMMA, 1.0)
-    t = np.linspace(0.0, 5.0, 51)
-    a = fluid_kernel(fl, "C", t, m=2, n=2, max_frequency=60.0)
-    b = fluid_kernel(fl, "C", t, m=2, n=2, max_frequency=100.0)
-    diff = np.abs(a.regular - b.regular)
-    # measured 8e-7 (60 vs 100): the remainder's next singularity is (t − t_k)^{5/2} (module docstring)
-    assert np.max(diff) < 5e-6
-    assert np.all(diff <= a.error_estimate + b.error_estimate)
+    t = np.linspace(0.0, 5.0, 101)
+    for m, n in [(1, 1), (1, 2), (2, 2)]:
+        a = fluid_kernel(fl, "C", t, m=m, n=n, N=2, max_frequency=60.0)
+        b = fluid_kernel(fl, "C", t, m=m, n=n, N=2, max_frequency=100.0)
+        diff = np.abs(a.regular - b.regular)
+        assert np.max(diff) < 1e-8, (m, n, np.max(diff))
+        assert np.all(diff <= a.error_estimate + b.error_estimate)
+    old = [fluid_kernel(fl, "C", t, m=2, n=2, N=2, max_frequency=f, order=4).regular for f in (60.0, 100.0)]
+    assert np.max(np.abs(old[0] - old[1])) > 1e-7
+    ci = [fluid_kernel(fl, "c_i", t, max_frequency=f).regular for f in (60.0, 100.0)]
+    assert np.max(np.abs(ci[0] - ci[1])) < 1e-8
     fr = acoustic_fronts(fl, "C", 5.0, m=2, n=2)
     assert [round(f, 12) for f, _ in fr[:4]] == [0.0, 2.0, 4.0, 6.0]
+
+
+def test_C_agrees_with_an_independent_bromwich_inversion():
+    """C_1^1, C_1^2, C_2^2 from de Hoog's method (fsilib.laplace; the grid and max_frequency = 100 of
+    the previous test, whose memoised samples it reuses) against the Bromwich integral done by
+    Gauss–Legendre quadrature on Re s = 1 (:func:`_bromwich_C`: no Fourier series, no QD, its own
+    basis σ = 2 for the subtracted fronts), on 0 ≤ t ≤ 5, the fronts t = 0, 2, 4 (right limits)
+    included. Measured: ≤ 8e-11 for t > 0.25; 6e-10 (C_2^2) in the small-t bands, the same for
+    max_frequency 60 and 100: the samples there reach |s| ≈ 700, where the double-precision Ĉ caps its
+    q-sum (fluids.acoustic.DIRECT_CAP), amplified by e^{at}/T ≈ 2e3; de Hoog's error estimate covers
+    it. Also measured: Bromwich with W = 400 and 16 nodes changes the reference by ≤ 3e-11; de Hoog at
+    20 digits (t = 1.3, 2, 2.5) differs from double by ≤ 6e-12. Tolerances: 1e-9 for t > 0.25 (the
+    Bromwich truncation 3e-11 plus de Hoog's estimate there, ≤ 4e-10), the issue's 1e-8 everywhere,
+    and the error estimate must cover the difference."""
+    fl = Acoustic(ALPHA, GAMMA, 1.0)
+    t = np.linspace(0.0, 5.0, 101)
+    ref = _bromwich_C(fl, t)
+    for m, n in [(1, 1), (1, 2), (2, 2)]:
+        k = fluid_kernel(fl, "C", t, m=m, n=n, N=2, max_frequency=100.0)
+        err = np.abs(k.regular - ref[:, m - 1, n - 1])
+        assert np.max(err[t > 0.25]) < 1e-9 and np.max(err) < 1e-8, (m, n, np.max(err))
+        assert np.all(err <= k.error_estimate + 3e-11)
 
 
 # ------------------------------------------------------------------------- CLI contract
