@@ -220,6 +220,16 @@ def arb_rows(table):
     return out
 
 
+def _log2(x):
+    """log₂ of a non-negative arb's midpoint (−inf for 0), without going through a double."""
+    man, exp = x.mid().man_exp()
+    man = abs(int(man))
+    if man == 0:
+        return -math.inf
+    shift = max(man.bit_length() - 53, 0)
+    return math.log2(man >> shift) + shift + int(exp)
+
+
 def _to_objects(M, rows, cols, prec):
     """acb_mat → object array of mpc at the current precision, after checking the radii.
 
@@ -227,11 +237,13 @@ def _to_objects(M, rows, cols, prec):
     dot product of the same terms would commit); a wider ball raises ArithmeticError.
     """
     vals = [[M[i, j] for j in range(cols)] for i in range(rows)]
-    big = max((abs(complex(v.mid())) for r in vals for v in r), default=0.0)
-    worst = max((float(v.rad()) for r in vals for v in r), default=0.0)
-    if big > 0 and worst > big * 2.0 ** (-prec):
-        raise ArithmeticError(f"Arb matrix product lost its precision: radius {worst:.3g} against "
-                              f"entries of size {big:.3g} at {prec} bits")
+    # compared as base-2 logarithms: entries beyond the double range (the coefficients G_p of the
+    # acoustic tail reach 1e460 at |s| ~ 100) made complex(v.mid()) raise OverflowError
+    big = max((_log2(v.mid().abs_upper()) for r in vals for v in r), default=-math.inf)
+    worst = max((_log2(v.rad()) for r in vals for v in r), default=-math.inf)
+    if big > -math.inf and worst > big - prec:
+        raise ArithmeticError(f"Arb matrix product lost its precision: radius 2^{worst:.1f} against "
+                              f"entries of size 2^{big:.1f} at {prec} bits")
     out = np.empty((rows, cols), dtype=object)
     for i in range(rows):
         for j in range(cols):
@@ -280,6 +292,21 @@ def hankel_products(G, table, rows):
     return [mpmath.re(v) for v in out] if real else list(out)
 
 
+_CACHE = {}
+
+
+def _cached(key, keep, make):
+    """Memoised Arb matrices built from (immutable, cached) tables: ``key`` holds the ids of ``keep``,
+    which are stored with the value so that an id is never reused while its entry lives. Exact
+    entries (the matrices are built from exact balls), so the working precision does not matter."""
+    hit = _CACHE.get(key)
+    if hit is None:
+        if len(_CACHE) > 256:
+            _CACHE.clear()
+        hit = _CACHE[key] = (keep, make())
+    return hit[1]
+
+
 def closed_form_tail(G, zeta_table, alt_table, a, b):
     """The bilinear form a Z₄ aᵀ + b Z₈ bᵀ + a W₆ bᵀ + b W₆ aᵀ of
     :func:`fsilib.fluids.potential.closed_form_tail`, entirely in Arb (one radius check at the end).
@@ -292,22 +319,26 @@ def closed_form_tail(G, zeta_table, alt_table, a, b):
     N, J = a.shape
     PG = len(G)
     R = 8 * J + 8
-    real = not any(isinstance(v, (mpmath.mpc, complex)) for v in G)
+    real = not any(isinstance(v, (mpmath.mpc, complex, _flint.acb)) for v in G)
     mat = _flint.arb_mat if real else _flint.acb_mat
     conv = _arb_of if real else to_acb
     with _flint.ctx.workprec(prec + GUARD_BITS):
-        g = mat([[conv(v)] for v in G])
-        Z = mat([[zeta_table[i + p] for p in range(PG)] for i in range(R)]) * g
-        W = mat([[alt_table[i + p] for p in range(PG)] for i in range(R)]) * g
+        # G may hold acb balls (polynomial_rows(..., balls=True)): their radii enter the result's
+        g = mat([[v if isinstance(v, _flint.acb) else conv(v)] for v in G])
+        Hz, Hw = _cached(("hankel", id(zeta_table), id(alt_table), R, PG, real), (zeta_table, alt_table), lambda: (
+            mat([[zeta_table[i + p] for p in range(PG)] for i in range(R)]),
+            mat([[alt_table[i + p] for p in range(PG)] for i in range(R)])))
+        Z, W = Hz * g, Hw * g
         Zl = [Z[i, 0] for i in range(R)]
         Wl = [W[i, 0] for i in range(R)]
 
         def H(X, off):
             return mat([[X[4 * j + 4 * l + off] for l in range(J)] for j in range(J)])
 
-        A = mat([[conv(v) for v in row] for row in a])
-        B = mat([[conv(v) for v in row] for row in b])
-        At, Bt = A.transpose(), B.transpose()
+        A, B, At, Bt = _cached(("beam", id(a), id(b), real), (a, b), lambda: (
+            mat([[conv(v) for v in row] for row in a]), mat([[conv(v) for v in row] for row in b]),
+            mat([[conv(v) for v in row] for row in a]).transpose(),
+            mat([[conv(v) for v in row] for row in b]).transpose()))
         T = A * H(Zl, 4) * At + B * H(Zl, 8) * Bt + A * H(Wl, 6) * Bt + B * H(Wl, 6) * At
         out = _to_objects(T, N, N, prec)
     if real:
@@ -315,16 +346,54 @@ def closed_form_tail(G, zeta_table, alt_table, a, b):
     return out
 
 
-def polynomial_rows(rows, w, degree):
+def polynomial_rows(rows, w, degree, balls=False):
     """[Σ_i rows[p][i] w^i for each p] (a list of mpc at the current precision), in Arb.
 
     ``rows``: exact arb balls (:func:`arb_rows`), each ``degree + 1`` long; ``w``: mpc.
+    ``balls=True``: the acb balls themselves (computed with 64 more bits), for a caller that keeps
+    computing in Arb and checks the radius of its own result (:func:`closed_form_tail`). The
+    entries can span hundreds of orders of magnitude (the acoustic G_p, p = 0..~170, multiply
+    k^{−p}), so a radius check against the largest entry, as the conversion does, is only
+    meaningful for the combination the caller forms.
     """
     prec = mpmath.mp.prec
-    with _flint.ctx.workprec(prec + GUARD_BITS):
+    with _flint.ctx.workprec(prec + GUARD_BITS + (64 if balls else 0)):
         x = to_acb(w)
         powers = [_flint.acb(1)]
         for _ in range(degree):
             powers.append(powers[-1] * x)
-        M = _flint.acb_mat(rows) * _flint.acb_mat([[v] for v in powers])
-        return list(_to_objects(M, len(rows), 1, prec)[:, 0])
+        table = rows if isinstance(rows, _flint.acb_mat) else _flint.acb_mat(rows)
+        M = table * _flint.acb_mat([[v] for v in powers])
+        if balls:
+            return [M[i, 0] for i in range(M.nrows())]
+        return list(_to_objects(M, M.nrows(), 1, prec)[:, 0])
+
+
+def solve(A, b):
+    """x with A x = b for an (n, n) object array A and an (n,) array b of mpc/mpf, in Arb.
+
+    Gaussian elimination with Arb's ``acb_mat.solve`` at mpmath's precision + ``GUARD_BITS``
+    (retried with twice the guard bits while the ball is too wide); each component is converted
+    after its radius is checked against 2^{−prec} times the largest component. Measured: ~0.3 ms
+    for n = 9 at 43 digits against ~30 ms for ``mpmath.lu_solve`` (the coupled system of every
+    sample of a high-precision inversion).
+    """
+    prec = mpmath.mp.prec
+    n = len(b)
+    extra = GUARD_BITS
+    for _ in range(MAX_RETRIES + 1):
+        with _flint.ctx.workprec(prec + extra):
+            M = _flint.acb_mat([[to_acb(v) for v in row] for row in A])
+            rhs = _flint.acb_mat([[to_acb(v)] for v in b])
+            try:
+                x = M.solve(rhs)
+            except ZeroDivisionError:   # singular to the working precision: retry wider
+                x = None
+            if x is not None:
+                try:
+                    return _to_objects(x, n, 1, prec)[:, 0]
+                except ArithmeticError:
+                    pass
+        extra *= 2
+    raise ArithmeticError(f"Arb solve of a {n}x{n} system did not reach {prec} bits with {prec + extra // 2} bits")
+

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import mpmath
 import numpy as np
 
-from . import beam
+from . import _arb, beam
 from .excitations import SineShock
 from .maxima import max_abs
 from .modal import ModalSolution, instantaneous_kernels
@@ -383,7 +383,10 @@ class InvertedSolution:
             else:
                 kern = system.kernels(s)
             self.fluid_modes = kern.Q
-            self._memo[key] = np.ascontiguousarray(system.response_functions(s, kern))
+            if s.dtype == object and _arb.AVAILABLE:
+                self._memo[key] = np.ascontiguousarray(_response_functions_arb(system, s, kern))
+            else:
+                self._memo[key] = np.ascontiguousarray(system.response_functions(s, kern))
             self.samples_drawn += s.size
         return self._memo[key]
 
@@ -405,13 +408,22 @@ class InvertedSolution:
         """φ(1)ᵀ (s² Ĥ(s) − G∞), the decaying part of the tip acceleration's transform."""
         return (s * s * self._tip_H(s) - self.g_tip)[:, None]
 
-    def prepared(self, quantity):
+    def prepared(self, quantity, grid=None):
         """The prepared inversion of "displacement", "relative_acceleration" or "response_functions".
 
         For the tip quantities it is the inversion of the response to one *unit* sine piece,
         transform(s)/(s² + 1): the sine shock's pieces ±½ sin(t − τ_k) u(t − τ_k) are that one
         function evaluated at the shifted times (one sample set and one set of QD tables serve
         both pieces, and one call evaluates both; see :meth:`_shock_sum`).
+
+        ``grid`` (used at high precision only, on the first call): the (shifted) times the first
+        evaluation asks for. Only the bands holding a positive time of it are drawn at once
+        (:func:`fsilib.laplace.prepare` with ``grid``); any other band is drawn when first asked
+        for. Without it the bands t_max/2^j, j ≤ ``laplace.DEFAULT_BANDS``, are drawn: at 30
+        digits the acoustic samples of the small-t bands cost ∝ |s| (q-series), and the bands
+        j = 13..16 that a 1000-point history on the default window never uses would hold 90 % of
+        the cost (measured: 2.1e8 against 1.9e7 direct q-terms). In double precision the grid
+        is not used (the bands are cheap and the batching of the kernels stays as it was).
         """
         from .laplace import prepare
 
@@ -422,7 +434,13 @@ class InvertedSolution:
             else:
                 tr = (lambda s: self._tip_H(s)[:, None]) if quantity == "displacement" else self._relative
                 F = lambda s, tr=tr: tr(s) / (s * s + 1)[:, None]
-            self._prepared[quantity] = prepare(F, self.t_max, method=self.method, digits=self.digits, **kw)
+            hint = None
+            if self.digits is not None and self.method != "talbot" and grid is not None:
+                g = np.asarray(grid, dtype=float).ravel()
+                g = g[(g > 0) & (g <= self.t_max * (1 + 1e-12))]
+                hint = g if g.size else None
+            self._prepared[quantity] = prepare(F, self.t_max, method=self.method, digits=self.digits,
+                                               grid=hint, **kw)
         return self._prepared[quantity]
 
     def _shock_sum(self, quantity, t, estimate, derivative, order=None):
@@ -458,7 +476,7 @@ class InvertedSolution:
         if mp:
             values[...] = mpmath.mpf(0)
         err = np.zeros(tf.size)
-        prep = self.prepared(quantity)
+        prep = self.prepared(quantity, grid=np.concatenate([np.asarray(x, dtype=float) for x in shifted]))
         info = []
         for p, mask, tk in zip(pieces, masks, shifted):
             if not mask.any():
@@ -492,7 +510,7 @@ class InvertedSolution:
     def response_functions(self, t):
         """H_n(t) (Eq. 42), an Inversion with values (len(t), N)."""
         t = np.atleast_1d(t)
-        return self._from_rest(self.prepared("response_functions")(t), t)
+        return self._from_rest(self.prepared("response_functions", grid=t)(t), t)
 
     def tip_displacement(self, t, derivative=0, estimate=True, order=None):
         """x(1, t) (or its m-th time derivative, ``derivative=m`` ≤ 2): an Inversion with values (len(t),).
@@ -519,6 +537,28 @@ class InvertedSolution:
                 t_arr = np.array([mpmath.mpf(x) for x in np.asarray(t).ravel()], dtype=object)
                 values = res.values + (self.g_tip + 1) * _excitation_derivative(self.excitation, t_arr, derivative)
         return type(res)(values, res.error_estimate, res.method, res.settings)
+
+
+def _response_functions_arb(system, s, kernels):
+    """Ĥ(s) of :meth:`fsilib.coupling.ModalSystem.response_functions` at mpmath precision, each
+    N×N system [s²(I + M Ĉ) + diag ω²] Ĥ = M Ĉ_i − φ⁰ (Eqs. 37–40, assembled from Eqs. 8 and 36 as
+    there) solved in Arb (:func:`fsilib._arb.solve`, radius checked) instead of ``mpmath.lu_solve``
+    (~30 ms per sample at 43 digits, N = 9: 450 s over the 15000 samples of a 30-digit acoustic
+    history). tests/test_high_precision.py compares the two."""
+    N = system.N
+    phi0 = beam.phi0(N, digits=system.digits)
+    out = np.empty((s.size, N), dtype=object)
+    with mpmath.workdps(system.digits):
+        omega2 = [w * w for w in system.omega]
+        Mf = mpmath.mpf(system.M)
+        for k, sk in enumerate(s):
+            s2 = sk * sk
+            C = kernels.C[k]
+            A = [[s2 * ((1 if m == n else 0) + Mf * C[n, m]) + (omega2[n] if m == n else 0) for m in range(N)]
+                 for n in range(N)]
+            rhs = [Mf * kernels.C_i[k, n] - phi0[n] for n in range(N)]
+            out[k] = list(_arb.solve(A, rhs))
+    return out
 
 
 def _excitation_derivative(excitation, t, m):

@@ -155,3 +155,108 @@ def test_results_do_not_depend_on_the_call_history():
     after30 = Potential(1.5, 0.3).added_mass(3, digits=30)
     assert fresh.tolist() == after.tolist()
     assert [repr(v) for v in fresh30.ravel()] == [repr(v) for v in after30.ravel()]
+
+
+# ------------------------------------------------------------------------------ fast acoustic q-sum
+def _cq_reference(fluid, s, q):
+    """ĉ_q(1, s)/Δ_q by the generated kernel with Arb Bessel functions (fsilib._arb, itself tested
+    against mpmath.besseli/besselk in tests/test_special.py)."""
+    from fsilib._generated import acoustic as _ga
+
+    a, g, Om = (mpmath.mpf(v) for v in (fluid.alpha, fluid.gamma, fluid.Omega))
+    return _ga.cq1_mp(s, q, a, g, Om) / (1 if q == 0 else 2)
+
+
+@pytest.mark.parametrize("D, s, Q0, step", [
+    (43, ("0.7626", "120.3"), 330, 1),     # propagating (Hankel with reflections), near cut-off, evanescent
+    (43, ("12.2", "40.5"), 200, 1),        # Re s large: reflection-free Hankel form for most q
+    (60, ("0.5", "75.1"), 260, 3),         # a higher precision (other truncations and radius)
+])
+def test_acoustic_fast_q_terms_equal_generated_kernel(D, s, Q0, step):
+    """Every branch of fluids/_acoustic_arb.QSum (Hankel form with and without reflections, ascending
+    series at κ with Hankel or ascending at ακ) against the generated Eq. (58) to 100 ulps."""
+    from fsilib.fluids._acoustic_arb import QSum
+
+    fluid = Acoustic(2.0, 0.2, 1.0)
+    with mpmath.workdps(D):
+        sv = mpmath.mpc(*s)
+        qs = QSum(fluid, 3, mpmath.mp.prec)
+        got = qs.cq(sv, Q0)
+        assert qs.stats["bessel"] > 0 and qs.stats["hankel"] + qs.stats["hankel_free"] > 0
+        worst = 0
+        for q in range(0, Q0, step):
+            ref = _cq_reference(fluid, sv, q)
+            assert got[q].rel_accuracy_bits() > mpmath.mp.prec - 8, q
+            worst = max(worst, abs(_arb.to_mpc(got[q]) - ref) / abs(ref))
+    assert worst < mpmath.mpf(10) ** (-D + 2)
+
+
+def test_acoustic_kernels_fast_path_equal_reference_path(monkeypatch):
+    """Ĉ (direct sum + tail) with the fast q-sum (Q₀ rounded up, tail orders of the worst case) against
+    the generated kernel for every q (FAST_QSUM off): the same to the rounding the kernels report."""
+    from fsilib.fluids import acoustic as _ac
+
+    D = 30
+    with mpmath.workdps(D):
+        s = np.array([mpmath.mpc("0.76", "35.2"), mpmath.mpc("3.05", "-8.4")], dtype=object)
+    fast = Acoustic(2.0, 0.2, 1.0).kernels(s, 4, digits=D)
+    monkeypatch.setattr(_ac, "FAST_QSUM", False)
+    ref = Acoustic(2.0, 0.2, 1.0).kernels(s, 4, digits=D)
+    assert _rel(fast.C, ref.C) < 10 * 10.0 ** (-D) * np.sqrt(fast.Q)
+    assert fast.Q >= ref.Q
+
+
+def test_arb_matrix_conversion_beyond_the_double_range():
+    """Entries of 1e500 (the acoustic G_p at |s| ~ 100 reach 1e460) convert; a too wide ball raises."""
+    fl = _arb._flint
+    with fl.ctx.workprec(200):
+        M = fl.acb_mat([[fl.acb(fl.arb(10) ** 500, 1)], [fl.acb(3)]])
+    with mpmath.workdps(50):
+        out = _arb._to_objects(M, 2, 1, mpmath.mp.prec)
+        assert abs(out[0, 0] / mpmath.mpf(10) ** 500 - 1) < mpmath.mpf(10) ** -49 and out[1, 0] == 3
+        wide = fl.acb_mat([[fl.acb(fl.arb(10 ** 500, 10 ** 480))]])
+        with pytest.raises(ArithmeticError, match="lost its precision"):
+            _arb._to_objects(wide, 1, 1, mpmath.mp.prec)
+
+
+def test_arb_solve_against_mpmath_lu_solve():
+    rng = np.random.default_rng(5)
+    with mpmath.workdps(40):
+        A = [[mpmath.mpc(*map(float, rng.normal(size=2))) for _ in range(6)] for _ in range(6)]
+        b = [mpmath.mpc(*map(float, rng.normal(size=2))) for _ in range(6)]
+        ref = mpmath.lu_solve(mpmath.matrix(A), mpmath.matrix(b))
+        got = _arb.solve(A, b)
+        assert max(abs(got[i] - ref[i]) for i in range(6)) / max(abs(v) for v in ref) < mpmath.mpf(10) ** -38
+
+
+def test_response_functions_in_arb_equal_coupling():
+    """The Arb solve of the coupled system (responses._response_functions_arb) = ModalSystem's mpmath LU."""
+    from fsilib.coupling import ModalSystem
+    from fsilib.responses import _response_functions_arb
+
+    system = ModalSystem(Acoustic(2.0, 1.0, 1.0), 3, 0.3, 0.125, digits=30)
+    with mpmath.workdps(30):
+        s = np.array([mpmath.mpc("0.5", "7.25")], dtype=object)
+        kern = system.kernels(s)
+        ref = system.response_functions(s, kern)
+        got = _response_functions_arb(system, s, kern)
+    assert _rel(got, ref) < 10.0 ** -28
+
+
+def test_high_precision_history_draws_only_the_bands_of_its_grid():
+    """At mpmath precision the first evaluation's grid picks the bands (samples identical per band):
+    two late times draw band 0 only, and give the values of the object that drew all 17 bands."""
+    from fsilib.fluids import InVacuo
+    from fsilib.responses import InvertedSolution
+
+    t = np.array([20.0, 24.0])
+    hinted = InvertedSolution(InVacuo(), 2, 0.3, 0.125, 24.2, digits=20)
+    x = hinted.tip_displacement(t).values
+    prep = hinted.prepared("displacement")
+    assert sorted(prep._bands) == [0]
+    assert hinted.samples_drawn == 2 * prep._bands[0]["n_terms"]
+    full = InvertedSolution(InVacuo(), 2, 0.3, 0.125, 24.2, digits=20)
+    full.prepared("displacement")               # no grid: every band t_max/2^j, j <= 16
+    assert len(full.prepared("displacement")._bands) == 17
+    y = full.tip_displacement(t).values
+    assert [repr(v) for v in x] == [repr(v) for v in y]

@@ -56,6 +56,20 @@ def _binom_half(j, i):
     return out
 
 
+#: high precision: the direct q-sum from the Hankel form of ĉ_q where |κ_q| is large and Arb's Bessel
+#: functions elsewhere, Gram sum in Arb (fluids/_acoustic_arb.py); False: the generated kernel for
+#: every q (the reference path of tests/test_high_precision.py)
+FAST_QSUM = True
+
+def _round_up(Q0):
+    """Q₀ rounded up to m·2^e with 16 ≤ m < 32 (≤ 6 % more direct terms): samples of one band
+    then share a few tail starts, hence the Hurwitz and coefficient tables of the closed-form tail
+    (a fresh table at a new Q₀ cost ~0.2 s at 53 digits, measured, against ~0.05 s for the direct
+    sum of 700 terms in :mod:`fsilib.fluids._acoustic_arb`)."""
+    e = max(0, Q0.bit_length() - 5)
+    return -(-Q0 // 2 ** e) * 2 ** e
+
+
 #: largest number of directly summed vertical modes in double precision; beyond it (|Ωs| ≳ 300 for
 #: γ = 0.2) the closed-form tail is replaced by a bound (see Acoustic._kernels_np)
 DIRECT_CAP = 1024
@@ -225,7 +239,8 @@ class Acoustic(FluidModel):
                     wp = wp * w
             return G
         if _arb.AVAILABLE:   # G_p = Σ_i C[p, i] w^i with the real table C cached: one Arb product
-            return _arb.polynomial_rows(self._G_table(g, Jg, I, P), w, I)
+            # kept as balls: closed_form_tail checks the radius of the tail it forms from them
+            return _arb.polynomial_rows(self._G_table(g, Jg, I, P), w, I, balls=True)
         G = [mpmath.mpc(0)] * P
         gam = mpmath.mpf(self.gamma)
         for j in range(1, Jg + 1):
@@ -356,21 +371,27 @@ class Acoustic(FluidModel):
         C_i = np.empty((s.size, N), dtype=object)
         C = np.empty((s.size, N, N), dtype=object)
         Qused, est = 0, 0.0
+        fast = FAST_QSUM and _arb.AVAILABLE
         for k, sv in enumerate(s):
             ci1 = mpmath.mpc(1) if sv == 0 else _g.ci1_mp(sv, a, Om)
             C_i[k] = [p * ci1 for p in phi0]
             if Q is None:
                 Q0s, _ = self.tail_start([sv], N, D)
                 Q0 = int(Q0s[0])
+                if fast and sv != 0:
+                    Q0 = _round_up(Q0)
             else:
                 Q0 = Q
             Qused = max(Qused, Q0)
             qs = np.arange(Q0)
             self._check_poles([sv], qs, D)
-            P, P_rows = self._projections_mp(N, Q0, D)
+            if not (fast and sv != 0):   # the fast path keeps its own table (QSum)
+                P, P_rows = self._projections_mp(N, Q0, D)
             if sv == 0:
                 c = self._potential._cq1(Q0, D)
                 A = (P * c[None, :]).dot(P.T)
+            elif fast:   # Hankel form / Arb Bessel, Arb Gram (fluids/_acoustic_arb.py)
+                A = self._qsum(N, mpmath.mp.prec).gram(sv, Q0)
             else:
                 c = [_g.cq1_mp(sv, int(q), a, gm, Om) for q in qs]
                 if P_rows is not None:   # Σ_q φ_m^q φ_n^q c_q in Arb (radius checked), ~70x faster
@@ -379,7 +400,7 @@ class Acoustic(FluidModel):
                     A = (P * np.array(c, dtype=object)[None, :]).dot(P.T)
             if Q is None:
                 with mpmath.workdps(D + 10):
-                    T = self._tail_mp(sv, N, Q0, D)
+                    T = self._tail_mp(sv, N, Q0, D, worst_case=fast)
                 A = A + T
                 est = max(est, math.sqrt(Q0) * 10.0 ** (-D) * float(max(abs(v) for v in A.ravel())))
             C[k] = A
@@ -387,6 +408,15 @@ class Acoustic(FluidModel):
             est = self._potential._tail_leading(N, Q)
         return FluidKernels(C_i=C_i, C=C, Q=Qused, tail_estimate=est,
                             settings={**self.parameters(), "tail": Q is None})
+
+    def _qsum(self, N, prec):
+        """The cached :class:`fsilib.fluids._acoustic_arb.QSum` for N modes at ``prec`` bits."""
+        cache = self.__dict__.setdefault("_qsums", {})
+        if (N, prec) not in cache:
+            from ._acoustic_arb import QSum
+
+            cache[(N, prec)] = QSum(self, N, prec)
+        return cache[(N, prec)]
 
     def _G_table(self, g, Jg, I, P):
         """C[p, i] = 2 g_j γ^{−j} binom(−j/2, i), j = p − 2i (1 ≤ j ≤ Jg), as exact Arb balls (cached
@@ -403,7 +433,8 @@ class Acoustic(FluidModel):
                     if j + 2 * i < P:
                         C[j + 2 * i][i] = base * bino
                     bino *= (-mpmath.mpf(j) / 2 - i) / (i + 1)
-            cache[key] = _arb.arb_rows(C)
+            fl = _arb._flint
+            cache[key] = fl.acb_mat(_arb.arb_rows(C))   # exact entries: one conversion, reused
         return cache[key]
 
     def _projections_mp(self, N, Q0, D):
@@ -419,11 +450,24 @@ class Acoustic(FluidModel):
         rows = None if have[2] is None else [r[:Q0] for r in have[2]]
         return have[1][:, :Q0], rows
 
-    def _tail_mp(self, sv, N, Q0, D):
-        """Closed-form tail Σ_{q≥Q₀} at one s, current precision; returns object array (N, N)."""
-        J, Jg, I = self._tail_orders(Q0, abs(complex(sv)), N, D)
+    def _tail_mp(self, sv, N, Q0, D, worst_case=False):
+        """Closed-form tail Σ_{q≥Q₀} at one s, current precision; returns object array (N, N).
+
+        ``worst_case``: the orders (J, Jg, I) for the largest |s| this Q₀ admits,
+        |Ωs| ≤ (Q₀ − 1)πγ/2, instead of this s: a function of Q₀ alone, so that samples sharing
+        Q₀ (see :func:`_round_up`) share the cached Hurwitz and coefficient tables (more terms
+        than this s needs: the tail is only more accurate).
+        """
+        smax = abs(complex(sv))
+        if worst_case:
+            smax = max(smax, (Q0 - 1) * math.pi * float(self.gamma) / (2 * float(self.Omega)))
+        J, Jg, I = self._tail_orders(Q0, smax, N, D)
         G = self._G((self.Omega * sv / self.gamma) ** 2, _g_coefficients(mpmath.mp.dps), Jg, I, Jg + 2 * I + 1, "mp")
-        aco, bco = beam.projection_parts(N, digits=mpmath.mp.dps).coefficients(J)
+        cache = self.__dict__.setdefault("_parts_mp", {})
+        key = (N, mpmath.mp.dps, J)
+        if key not in cache:   # the same arrays every call (fsilib._arb caches their Arb matrices by id)
+            cache[key] = beam.projection_parts(N, digits=mpmath.mp.dps).coefficients(J)
+        aco, bco = cache[key]
         return closed_form_tail(G, Q0, aco, bco)
 
     # ------------------------------------------------------------------ reflections (time domain)
