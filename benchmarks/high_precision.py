@@ -3,7 +3,9 @@ one 30-digit acoustic tip history.
 
     python benchmarks/high_precision.py                  # everything but the full history (~5-10 min)
     python benchmarks/high_precision.py --quick          # Bessel table and one sample per precision
-    python benchmarks/high_precision.py --history-run    # also run the full 30-digit history (hours)
+    python benchmarks/high_precision.py --history-run    # also run the full 30-digit history (old row 4)
+    python benchmarks/high_precision.py --history-full   # only row 5: the 30-digit history, in full
+    python benchmarks/high_precision.py --history-estimate  # only row 6: row 5 extrapolated (minutes)
 
 Every timing line carries the machine load (os.getloadavg(), 1-minute value) when it was taken:
 this is a shared 2-core machine, and a load of L > 2 inflates wall times by roughly L/2.
@@ -20,6 +22,12 @@ Sections
 4. A 30-digit tip history of the acoustic model (1000 points, N = 9, W = 0.3, M = 1/8): the de Hoog
    sample set is drawn with a trivial transform (which measures the inversion's own cost), then
    the kernel cost is extrapolated from timed samples spread over |s|.
+5. The issue's target row: that history run in full on t = linspace(0, t_max, 1000) (the prepared
+   inversion draws only the bands of this grid, 0..9 and 12 for the piece delayed by 2π): CPU and
+   wall time, samples, and the max error estimate over all t and ≥ 0.1 away from the acoustic fronts
+   t_j = j(α−1)Ω of both pieces.
+6. Row 5's cost extrapolated (marked as such) from blocks of consecutive samples per band, timed
+   after the band's tables are warm.
 """
 import argparse
 import math
@@ -177,12 +185,92 @@ def history(run=False, W=0.3, M=0.125, N=9, D=30, n_points=1000, n_timed=12):
               f"max error estimate = {float(np.max(res.error_estimate)):.2e}   [{load()}]")
 
 
+# ------------------------------------------------------------------------------------------- 5
+def history_full(W=0.3, M=0.125, N=9, D=30, n_points=1000, away=0.1):
+    """The issue's target row: one 30-digit acoustic tip history, run in full (no extrapolation)."""
+    from fsilib.responses import InvertedSolution
+
+    print(f"\n5. 30-digit acoustic tip history, run in full: {n_points} points on [0, t_max], N = {N}, "
+          f"W = {W}, M = {M}, alpha = 2, gamma = 0.2, Omega = 1, de Hoog   [{load()}]")
+    t_max = float(default_window(W))
+    t = np.linspace(0, t_max, n_points)
+    fluid = Acoustic(**FLUID)
+    c0, w0 = time.process_time(), time.perf_counter()
+    sol = InvertedSolution(fluid, N, W, M, t_max, digits=D)
+    res = sol.tip_displacement(t)
+    cpu, wall = time.process_time() - c0, time.perf_counter() - w0
+    err = np.asarray(res.error_estimate, dtype=float)
+    # "jumps": the acoustic fronts t_j = j (alpha - 1) Omega of each sine piece (delays 0 and 2 pi), where
+    # c_i(t) and C(t) jump and the de Hoog estimate rises
+    step = (fluid.alpha - 1) * fluid.Omega
+    fronts = np.concatenate([d + step * np.arange(0, t_max / step + 1) for d in (0.0, 2 * math.pi)])
+    dist = np.min(np.abs(t[:, None] - fronts[None, :]), axis=1)
+    far = dist >= away
+    peak = max(abs(float(v)) for v in res.values)
+    print(f"   cpu {cpu:.0f} s, wall {wall:.0f} s, {sol.samples_drawn} samples; max |x(1,t)| = {peak:.6g}; "
+          f"max error estimate {np.max(err):.2e} (all t), {np.max(err[far]):.2e} (>= {away} from the fronts, "
+          f"{int(far.sum())} points)   [{load()}]")
+    return res
+
+
+def history_estimate(W=0.3, M=0.125, N=9, D=30, n_points=1000, blocks=3, block=6, seed=0):
+    """Row 6: the cost of the history of row 5, extrapolated (clearly an estimate) from timed blocks.
+
+    The bands the grid needs are found with a trivial transform (exactly the s of the real run);
+    in every band ``blocks`` runs of ``block`` consecutive samples (random starts) are timed after
+    the caches (tables up to the band's largest Q0) are warm, and the band's cost is its sample count
+    times the mean CPU time per sample. Warm-up (table building) is timed and added once.
+    """
+    from fsilib.responses import InvertedSolution
+
+    print(f"\n6. 30-digit acoustic tip history, EXTRAPOLATED from {blocks} x {block} timed samples per band "
+          f"(grid of row 5)   [{load()}]")
+    t_max = float(default_window(W))
+    t = np.linspace(0, t_max, n_points)
+    sol = InvertedSolution(Acoustic(**FLUID), N, W, M, t_max, digits=D)
+    drawn = {}
+    kw = sol._settings()
+    prep = laplace.prepare(lambda s: np.array([1 / (v * v + 1) for v in s], dtype=object)[:, None], t_max,
+                           method="dehoog", digits=D, grid=np.concatenate([t[t > d] - d for d in (0.0, 2 * math.pi)]), **kw)
+    rng = np.random.default_rng(seed)
+    work = prep._c["work"]
+    total_cpu, warm_cpu = 0.0, 0.0
+    for j in sorted(prep._bands):
+        b = prep._bands[j]
+        s_band = np.concatenate(b["_s"])
+        with mpmath.workdps(work):
+            c0 = time.process_time()
+            sol._tip_H(s_band[-2:])                 # warm-up: tables up to the band's largest Q0
+            warm_cpu += time.process_time() - c0
+            per = []
+            for _ in range(blocks):
+                k = int(rng.integers(0, len(s_band) - block))
+                c0 = time.process_time()
+                sol._tip_H(s_band[k:k + block])
+                per.append((time.process_time() - c0) / block)
+        cost = float(np.mean(per)) * len(s_band)
+        total_cpu += cost
+        print(f"   band {j:2d}: T = {b['T']:.4g}, {len(s_band)} samples, {np.mean(per) * 1e3:7.1f} ms/sample "
+              f"(blocks {', '.join(f'{x * 1e3:.0f}' for x in per)}) -> {cost:6.0f} s   [{load()}]")
+    print(f"   estimated CPU for the history's samples: {total_cpu:.0f} s + warm-up {warm_cpu:.0f} s "
+          f"(+ the inversion itself, row 4's trivial-F time)")
+    return total_cpu + warm_cpu
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="Bessel table and one sample per precision")
-    ap.add_argument("--history-run", action="store_true", help="also run the full 30-digit history")
+    ap.add_argument("--history-run", action="store_true", help="also run the full 30-digit history (old row 4)")
+    ap.add_argument("--history-full", action="store_true", help="only row 5: the full 30-digit acoustic history")
+    ap.add_argument("--history-estimate", action="store_true", help="only row 6: row 5 extrapolated from timed samples")
     args = ap.parse_args()
     print(f"python-flint available: {_arb.AVAILABLE}; MP_BACKEND = {_special.MP_BACKEND!r}; {load()}")
+    if args.history_full:
+        history_full()
+        return
+    if args.history_estimate:
+        history_estimate()
+        return
     bessel_table()
     if args.quick:
         acoustic_samples(s_values=(0.1 + 10j,), reference=False)
@@ -191,6 +279,7 @@ def main():
     acoustic_samples()
     potential()
     history(run=args.history_run)
+    history_full()
 
 
 if __name__ == "__main__":
