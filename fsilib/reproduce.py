@@ -22,6 +22,15 @@ from . import beam, cases, figures
 
 __all__ = ["reproduce"]
 
+#: quick mode (CI): points per swept curve of Figs. 9-10 (each an acoustic solve of ~2-15 s), and the
+#: Fig. 8 grid (acoustic solves over W)
+QUICK_POINTS = 6
+QUICK_FIG8_POINTS = 6
+QUICK_FIG8_W_RANGE = (0.1, 1.0)
+#: quick mode: points of Fig. 7(b) (viscous solves over W in [0.003, 10]; 11 per decade keep the five
+#: mode peaks of the claim apart)
+QUICK_FIG7B_POINTS = 40
+
 
 def _atomic_write(path: Path, writer):
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -64,7 +73,9 @@ class _Report:
         self.lines = []
 
     def claim(self, where, claim, value, verdict, reason=""):
-        self.lines.append(f"| {where} | {claim} | {value} | **{verdict}** | {reason} |")
+        # a "|" inside a cell (|H_1|, |c_i|) would split the Markdown table: escaped as "\|"
+        cells = [str(c).replace("|", "\\|") for c in (where, claim, value, f"**{verdict}**", reason)]
+        self.lines.append("| " + " | ".join(cells) + " |")
 
     def text(self, header):
         table = ["| where | claim of the paper | fsilib | verdict | evidence |", "|---|---|---|---|---|"]
@@ -98,7 +109,7 @@ def reproduce(out="out", quick=False, executor=None):
     start = time.perf_counter()
     report = _Report()
     report.timings = {}
-    npts = 8 if quick else 200
+    npts = QUICK_POINTS if quick else 200
     ex = executor
 
     # §2: the eigenvalues
@@ -116,7 +127,7 @@ def reproduce(out="out", quick=False, executor=None):
               "alpha = 2, gamma = 0.2; exact modal solution, N = 6.")
         vac, pot = np.abs(data["H1_vacuo_dimensionless"]).max(), np.abs(data["H1_potential_dimensionless"]).max()
         report.claim("§4.2, Fig. 2(a)", "the fluid reduces the amplitude of H_1", f"max|H_1| {pot:.4f} vs {vac:.4f} in vacuo",
-                     "PASS" if pot < vac else "DIFFERS")
+                     "PASS" if pot < vac else "DIFFERS", "tested: max_t |H_1| with potential flow < in vacuo")
         from .fluids import Potential
         from .modal import ModalSolution
 
@@ -124,7 +135,7 @@ def reproduce(out="out", quick=False, executor=None):
         Om1 = float(ModalSolution(Potential(p["alpha"], p["gamma"]), 6, p["W"], p["M"]).coupled_frequencies[0])
         w1 = p["W"] * float(beam.eigenvalue(1)) ** 2
         report.claim("§4.2, Fig. 2(a)", "... and its frequency", f"Ω_1 = {Om1:.4f} vs ω_1 = {w1:.4f}",
-                     "PASS" if Om1 < w1 else "DIFFERS")
+                     "PASS" if Om1 < w1 else "DIFFERS", "tested: first coupled frequency < first in vacuo frequency")
     r = _timed(report, "Fig. 2(b)", figures.fig2b)
     if r:
         fig, data = r
@@ -139,7 +150,8 @@ def reproduce(out="out", quick=False, executor=None):
         ordered = sorted(amps.items())
         report.claim("§4.3, Fig. 2(b)", "viscosity damps H_1, the faster the lower β",
                      ", ".join(f"{k}: {v:.4f}" for k, v in ordered) + f"; potential {pot_late:.4f} (max over t ≥ 20)",
-                     "PASS" if all(v < pot_late for v in amps.values()) else "DIFFERS")
+                     "PASS" if all(v < pot_late for v in amps.values()) else "DIFFERS",
+                     "tested: every viscous amplitude (max over t ≥ 20) below the potential one")
 
     # Figs. 3-6: fields and acoustic kernels
     small = dict(fig3=dict(nr=16, nz=33), fig4=dict(nr=13, nz=21), fig5=dict(points=121), fig6=dict(t_end=20.0, points=201))
@@ -166,20 +178,22 @@ def reproduce(out="out", quick=False, executor=None):
               "(Eqs. 63-64); alpha = 2, gamma = 0.2, M = 1/8; N = 6; log-spaced W in [0.02, 10]; exact modal solution.")
         vac, pot, W = data["max_acc_ratio_vacuo_dimensionless"], data["max_acc_ratio_potential_dimensionless"], data["W_dimensionless"]
         report.claim("§5.2, Fig. 7(a)", "first-mode peak in vacuo is above 5", f"{vac.max():.4f} at W = {W[vac.argmax()]:.3f}",
-                     "PASS" if vac.max() > 5 else "DIFFERS")
+                     "PASS" if vac.max() > 5 else "DIFFERS", "tested: max of the in vacuo curve > 5")
         report.claim("§5.2, Fig. 7(a)", "with potential flow it is 'barely 4'", f"{pot.max():.4f} at W = {W[pot.argmax()]:.3f}",
                      "PASS" if 3.5 <= pot.max() <= 4.1 else "DIFFERS", "read as: between 3.5 and 4.1")
         report.claim("§5.2, Fig. 7(a)", "the curves tend to 1 for large W", f"at W = {W[-1]:.1f}: {vac[-1]:.4f}, {pot[-1]:.4f}",
                      "PASS" if abs(vac[-1] - 1) < 0.1 and abs(pot[-1] - 1) < 0.1 else "DIFFERS", "within 0.1 of 1 at W = 10")
-    r = _timed(report, "Fig. 7(b)", lambda: figures.fig7b(points=60 if quick else 200, executor=ex))
+    r = _timed(report, "Fig. 7(b)", lambda: figures.fig7b(points=QUICK_FIG7B_POINTS if quick else 200, executor=ex))
     if r:
         fig, data = r
         _save(out, "fig7b", fig, data, "Fig. 7(b): as Fig. 7(a), potential flow vs viscous beta = 1000 (de Hoog inversion), "
               "W in [0.003, 10] log-spaced.")
         _claims_fig7b(report, data)
-    # quick: the acoustic W sweep stays above W = 0.1 (windows 2π + 3·2π/ω₁ grow like 1/W)
-    r = _timed(report, "Fig. 8", lambda: figures.fig8(points=8 if quick else 200, executor=ex,
-                                                       **({"W_range": (0.1, 10.0)} if quick else {})))
+    # quick: the acoustic W sweep covers the first pseudo-resonance only, W in [0.1, 1] (below, the
+    # windows 2π + 3·2π/ω₁ grow like 1/W; above, ω_N = W λ_N² and the propagating fluid modes
+    # ~ Ω ω_N/(πγ) make each point cost 10-100 s)
+    r = _timed(report, "Fig. 8", lambda: figures.fig8(points=QUICK_FIG8_POINTS if quick else 200, executor=ex,
+                                                       **({"W_range": QUICK_FIG8_W_RANGE} if quick else {})))
     if r:
         fig, data = r
         _save(out, "fig8", fig, data, "Fig. 8: as Fig. 7, acoustic model Omega = 1 (vs in vacuo) and 0.4 (vs potential).")
@@ -216,7 +230,7 @@ def reproduce(out="out", quick=False, executor=None):
         "in vacuo mode), as the maximum of the continuous history (sampled at ≥ 24 points per period of the highest "
         "mode, then refined around the largest sampled maxima). N = 6 beam modes; vertical fluid modes chosen by each "
         "model to double precision (closed-form tail of the q-series). "
-        f"{'Quick mode: coarse grids (' + str(npts) + ' points per swept curve, 40 for Fig. 7(a), 60 for Fig. 7(b), Fig. 8 over W in [0.1, 10]); claims on coarse grids are indicative, not converged.' if quick else 'Full run: 200 points per swept curve.'}\n\n"
+        f"{f'Quick mode: coarse grids ({npts} points per swept curve of Figs. 9-10, 40 for Fig. 7(a), {QUICK_FIG7B_POINTS} for Fig. 7(b), {QUICK_FIG8_POINTS} for Fig. 8 over W in [{QUICK_FIG8_W_RANGE[0]:g}, {QUICK_FIG8_W_RANGE[1]:g}]); claims on coarse grids are indicative, not converged.' if quick else 'Full run: 200 points per swept curve.'}\n\n"
     )
     path = out / "REPORT.md"
     _atomic_write(path, lambda p: Path(p).write_text(report.text(header)))
@@ -233,12 +247,14 @@ def _claims_fig5(report, data):
         return
     start = [float(v[np.argmin(tt)]) for tt, v in curves.values()]
     report.claim("§4.4, Fig. 5(a)", "c_i(0⁺) = −1/Ω (Ω = 1): the kernel starts with the radiation jump",
-                 ", ".join(f"{v:.6f}" for v in start), "PASS" if all(abs(v + 1) < 1e-6 for v in start) else "DIFFERS")
+                 ", ".join(f"{v:.6f}" for v in start), "PASS" if all(abs(v + 1) < 1e-6 for v in start) else "DIFFERS",
+                 "tested: the first sample of c_i (α = 2, 1.5) within 1e-6 of −1/Ω")
     (t2, v2), (t15, v15) = curves[2.0], curves[1.5]
     early = t2 < 0.5  # before the outer wall's rarefaction reaches the beam for α = 1.5: t = (α − 1)Ω
     dev = float(np.max(np.abs(v2[early] - np.interp(t2[early], t15, v15)))) if early.any() else float("nan")
     report.claim("§4.4, Fig. 5(a)", "before the first reflection c_i does not depend on α", f"max |c_i(α=2) − c_i(α=1.5)| "
-                 f"for t < 0.5: {dev:.2e}", "PASS" if dev < 1e-6 else "DIFFERS")
+                 f"for t < 0.5: {dev:.2e}", "PASS" if dev < 1e-6 else "DIFFERS",
+                 "tested: below 1e-6 before the rarefaction from the outer wall reaches the beam for α = 1.5")
 
 
 def mode_peaks(W, values, modes=5):
@@ -275,7 +291,8 @@ def _claims_fig7b(report, data):
                  "PASS" if all(0 < r < 0.15 for r in red) else "DIFFERS",
                  "peak of mode n = max of the curve around W_n = 1/λ_n²; 'slightly': < 15 %")
     report.claim("§5.2, Fig. 7(b)", "the 4th peak is reduced more than the 5th", f"{100 * red[3]:.2f} % vs {100 * red[4]:.2f} %",
-                 "PASS" if red[3] > red[4] else "DIFFERS")
+                 "PASS" if red[3] > red[4] else "DIFFERS",
+                 "tested: relative reduction of the mode-4 peak > that of the mode-5 peak (peaks as above)")
 
 
 def _claims_fig8(report, data):
@@ -300,7 +317,8 @@ def _claims_fig9(report, data_a, data_b):
             sel = beta >= 4e4
             dev = float(np.max(np.abs(1 - v[sel]))) if sel.any() else float("nan")
             report.claim("§5.3, Fig. 9(a)", f"β ≥ 4·10⁴: viscous within 0.5 % of potential ({k.split('_')[-2]})",
-                         f"max deviation {100 * dev:.3f} %", "PASS" if dev < 0.005 else "DIFFERS")
+                         f"max deviation {100 * dev:.3f} %", "PASS" if dev < 0.005 else "DIFFERS",
+                         "tested: max over the swept β ≥ 4·10⁴ of |1 − viscous/potential| < 0.5 %")
     Om = data_b["Omega_dimensionless"]
     mins = {}
     for k, v in data_b.items():
@@ -316,10 +334,12 @@ def _claims_fig9(report, data_a, data_b):
     if len(mins) == 2:
         (m2, M2, v2), (m15, M15, v15) = mins.get("alpha2", (0, 0, 0)), mins.get("alpha1.5", (0, 0, 0))
         report.claim("§5.3, Fig. 9(b)", "a minimum below 1, lower for α = 1.5", f"α = 2: {m2:.4f}, α = 1.5: {m15:.4f}",
-                     "PASS" if m2 < 1 and m15 < m2 else "DIFFERS")
+                     "PASS" if m2 < 1 and m15 < m2 else "DIFFERS",
+                     "tested: min over Ω of the ratio < 1 for α = 2, and lower for α = 1.5")
         report.claim("§5.3, Fig. 9(b)", "then a peak above the in vacuo value, higher for α = 2",
                      f"α = 2: {M2:.4f} (vacuo {v2:.4f}), α = 1.5: {M15:.4f} (vacuo {v15:.4f})",
-                     "PASS" if M2 > v2 and M15 > v15 and M2 > M15 else "DIFFERS")
+                     "PASS" if M2 > v2 and M15 > v15 and M2 > M15 else "DIFFERS",
+                     "tested: max over Ω above the in vacuo ratio for both α, and higher for α = 2")
 
 
 def _claims_fig10(report, data):

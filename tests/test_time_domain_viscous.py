@@ -220,7 +220,7 @@ def test_fig2b_viscous_H1_coincides_early_then_is_damped_faster_for_smaller_beta
     rates, late_amp = {}, {}
     for beta in (1000.0, 250.0):
         H = data[f"H1_viscous_beta{beta:g}_dimensionless"]
-        assert np.max(data[f"H1_viscous_beta{beta:g}_error_estimate"]) < 1e-9
+        assert np.max(data[f"H1_viscous_beta{beta:g}_error_estimate_dimensionless"]) < 1e-9
         d_early = np.max(np.abs(H - H_pot)[early])
         d_late = np.max(np.abs(H - H_pot)[late])
         # early: deviation below the size 2/√β of the viscous correction of Ĉ and ≪ later deviation

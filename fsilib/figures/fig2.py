@@ -58,7 +58,7 @@ def fig2b(t_end=30.0, points=1201, N=6, betas=(1000.0, 250.0), Q=None):
     data : dict
         ``t_dimensionless``, ``H1_potential_dimensionless`` and, per β,
         ``H1_viscous_beta<β>_dimensionless`` with its inversion error estimate
-        ``H1_viscous_beta<β>_error_estimate``.
+        ``H1_viscous_beta<β>_error_estimate_dimensionless``.
     """
     from ..fluids import Potential, Viscous
     from ..modal import ModalSolution
@@ -75,7 +75,7 @@ def fig2b(t_end=30.0, points=1201, N=6, betas=(1000.0, 250.0), Q=None):
         res = sol.response_functions(t)
         key = f"H1_viscous_beta{beta:g}"
         data[key + "_dimensionless"] = res.values[:, 0]
-        data[key + "_error_estimate"] = res.error_estimate[:, 0]
+        data[key + "_error_estimate_dimensionless"] = res.error_estimate[:, 0]
         ax.plot(t, res.values[:, 0], "-", color=f"C{k}", label=rf"viscous, $\beta={beta:g}$")
     ax.set_xlabel("t")
     ax.set_ylabel("$H_1(t)$")

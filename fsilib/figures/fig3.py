@@ -38,7 +38,7 @@ def fig3(times=(0.5, 2.0), nr=60, nz=121, Q=100, m=3, level=0.01):
     data : dict
         Long format, one row per (t, r, z): ``t_dimensionless``, ``r_dimensionless``,
         ``z_dimensionless``, ``Q_viscous_dimensionless`` (Eq. 51), ``Q_potential_dimensionless``
-        (outer term, Eq. 48), ``relative_difference`` and ``phi_m_dimensionless`` (φ_m(z), panel a).
+        (outer term, Eq. 48), ``relative_difference_dimensionless`` and ``phi_m_dimensionless`` (φ_m(z), panel a).
     """
     from ..fluids import Viscous
 
@@ -56,7 +56,7 @@ def fig3(times=(0.5, 2.0), nr=60, nz=121, Q=100, m=3, level=0.01):
     ax0.set_ylabel("z")
     ax0.set_title(f"(a) mode {m}")
     cols = {k: [] for k in ("t_dimensionless", "r_dimensionless", "z_dimensionless", "Q_viscous_dimensionless",
-                            "Q_potential_dimensionless", "relative_difference", "phi_m_dimensionless")}
+                            "Q_potential_dimensionless", "relative_difference_dimensionless", "phi_m_dimensionless")}
     fields = [fl.velocity_kernel_parts(m, R, Z, float(t), Q=Q) for t in times]
     vmax = max(float(np.max(np.abs(f["composite"]))) for f in fields)
     levels = np.linspace(-vmax, vmax, 31)
@@ -74,7 +74,7 @@ def fig3(times=(0.5, 2.0), nr=60, nz=121, Q=100, m=3, level=0.01):
         ax.set_title(f"({chr(ord('b') + k)}) $Q_{m}$, t = {t:g}")
         for name, v in (("t_dimensionless", np.full(R.size, float(t))), ("r_dimensionless", R.ravel()),
                         ("z_dimensionless", Z.ravel()), ("Q_viscous_dimensionless", visc.ravel()),
-                        ("Q_potential_dimensionless", pot.ravel()), ("relative_difference", rel.ravel()),
+                        ("Q_potential_dimensionless", pot.ravel()), ("relative_difference_dimensionless", rel.ravel()),
                         ("phi_m_dimensionless", np.broadcast_to(phi, R.shape).ravel())):
             cols[name].append(v)
     fig.colorbar(cs, ax=list(axes[1:]), label=rf"$Q_{m}(r, \pi/2, z, t)$")
@@ -92,7 +92,7 @@ def shear_front(data, t, level=0.01, z_range=(0.0, 1.0)):
     """
     sel = np.isclose(data["t_dimensionless"], t) & (data["z_dimensionless"] >= z_range[0]) \
         & (data["z_dimensionless"] <= z_range[1])
-    r, z, rel = data["r_dimensionless"][sel], data["z_dimensionless"][sel], data["relative_difference"][sel]
+    r, z, rel = data["r_dimensionless"][sel], data["z_dimensionless"][sel], data["relative_difference_dimensionless"][sel]
     fronts = []
     for zv in np.unique(z):
         col = z == zv
