@@ -54,6 +54,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -127,11 +128,14 @@ class Record:
         return np.sum(np.exp(-self.t * s) * (self.jumps / s + self.slope_changes / s**2), axis=-1)
 
 
-def make_record(t, a, name="record"):
-    """A :class:`Record` from arrays, validated: finite, t strictly increasing, t_0 ≥ 0, ≥ 2 samples.
+def make_record(t, a, name="record", *, lines=None):
+    """A :class:`Record` from arrays, validated: finite, t strictly increasing, t_0 ≥ 0, ≥ 2 samples,
+    finite slopes between samples.
 
-    Raises ValueError naming ``name`` and the first offending row (rows counted from 1).
+    Raises ValueError naming ``name`` and the first offending row (rows counted from 1; with
+    ``lines``, the file line of each row, the rows are named by their lines).
     """
+    row = (lambda k: f"line {lines[k - 1]}") if lines is not None else (lambda k: f"row {k}")
     t = np.asarray(t, dtype=float).ravel()
     a = np.asarray(a, dtype=float).ravel()
     if t.size != a.size:
@@ -142,19 +146,47 @@ def make_record(t, a, name="record"):
         bad = ~np.isfinite(v)
         if bad.any():
             k = int(np.argmax(bad))
-            raise ValueError(f"{name}: row {k + 1} has {label} = {v[k]!r}: every sample must be finite")
+            raise ValueError(f"{name}: {row(k + 1)} has {label} = {float(v[k])!r}: every sample must be finite")
     if t[0] < 0:
-        raise ValueError(f"{name}: row 1 has t = {t[0]!r}: the record must start at t >= 0")
+        raise ValueError(f"{name}: {row(1)} has t = {float(t[0])!r}: the record must start at t >= 0")
     step = np.diff(t)
     if np.any(step <= 0):
         k = int(np.argmax(step <= 0)) + 1
-        raise ValueError(f"{name}: row {k + 1} has t = {t[k]!r} after t = {t[k - 1]!r}: "
+        raise ValueError(f"{name}: {row(k + 1)} has t = {float(t[k])!r} after t = {float(t[k - 1])!r}: "
                          "t must increase strictly (the record is not monotone in time)")
+    with np.errstate(over="ignore", invalid="ignore"):
+        slope = np.diff(a) / step
+    if not np.all(np.isfinite(slope)):
+        k = int(np.argmax(~np.isfinite(slope))) + 1
+        raise ValueError(f"{name}: {row(k)} and {row(k + 1)} (t = {float(t[k - 1])!r}, {float(t[k])!r}; acceleration "
+                         f"{float(a[k - 1])!r}, {float(a[k])!r}) give a slope that overflows double precision")
+    with np.errstate(over="ignore", invalid="ignore"):
+        change = np.diff(np.concatenate([[0.0], slope, [0.0]]))  # the slope changes S_k of the interpolant
+    if not np.all(np.isfinite(change)):
+        k = int(np.argmax(~np.isfinite(change))) + 1
+        raise ValueError(f"{name}: the change of slope at {row(k)} (t = {float(t[k - 1])!r}) overflows double precision: "
+                         "the samples vary too fast for their spacing")
     return Record(t, a, name)
 
 
+#: a number in a record: decimal notation with an optional exponent (Python's float() would also take
+#: "1_0" = 10 or non-ASCII digits); nan and inf are read so that the finiteness check names their row
+_NUMBER = re.compile(r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|nan|inf|infinity)", re.IGNORECASE | re.ASCII)
+
+
+def _number(text):
+    text = text.strip()
+    if not _NUMBER.fullmatch(text):
+        raise ValueError(text)
+    return float(text)
+
+
 def read_record(path, units="dimensionless", omega_i=None, U_i=None, name=None):
-    """Read a record from a CSV file of two columns t, ẍ_i (a header line and ``#`` comments allowed).
+    """Read a record from a CSV file of two columns t, ẍ_i (one header line and ``#`` comments allowed).
+
+    Every data row has exactly two fields, both numbers; the first non-comment line is taken as a
+    header only when none of its fields is a number (a malformed first data row is refused, not
+    skipped). UTF-8 text, an optional byte-order mark.
 
     Parameters
     ----------
@@ -165,33 +197,47 @@ def read_record(path, units="dimensionless", omega_i=None, U_i=None, name=None):
     name : label used in error messages (default: the path)
     """
     name = name or str(path)
-    rows = []
+    if not isinstance(units, str) or units not in ("dimensionless", "SI"):
+        raise ValueError(f"{name}: units = {units!r} is unknown: units must be 'dimensionless' or 'SI'")
+    if units == "SI":
+        for label, v in (("omega_i", omega_i), ("U_i", U_i)):
+            if v is None or isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"{name}: units = 'SI' needs {label} > 0 (got {v!r})")
+    rows, lines = [], []
+    seen_line = False  # a non-comment line was read (only the first can be a header)
+    line_no = 0
     try:
-        with open(path, newline="") as fh:
-            for line_no, row in enumerate(csv.reader(fh), start=1):
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            for line_no, row in enumerate(csv.reader(fh, strict=True), start=1):
                 if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
                     continue
+                first, seen_line = not seen_line, True
                 try:
-                    vals = [float(x) for x in row if x.strip()]
+                    vals = [_number(x) for x in row]
                 except ValueError:
-                    if not rows:  # a header line
-                        continue
-                    raise ValueError(f"{name}: line {line_no} = {','.join(row)!r} is not two numbers (t, acceleration)") from None
+                    if first and not any(_NUMBER.fullmatch(x.strip()) for x in row):
+                        continue  # the header line
+                    raise ValueError(f"{name}: line {line_no} = {_shorten(','.join(row))!r} is not two numbers "
+                                     "(t, acceleration)") from None
                 if len(vals) != 2:
-                    raise ValueError(f"{name}: line {line_no} has {len(vals)} values: each row must be t, acceleration")
+                    raise ValueError(f"{name}: line {line_no} has {len(vals)} fields: each row must be t, acceleration")
                 rows.append(vals)
+                lines.append(line_no)
     except OSError as exc:
         raise ValueError(f"{name}: cannot read the record ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{name}: not UTF-8 text (byte {exc.start}: {exc.reason}): the record must be a CSV text file") from None
+    except csv.Error as exc:  # e.g. a field beyond the csv module's size limit, a stray quote
+        raise ValueError(f"{name}: line {line_no + 1}: not CSV ({str(exc).splitlines()[0]})") from None
     arr = np.array(rows, dtype=float).reshape(-1, 2)
     t, a = arr[:, 0], arr[:, 1]
     if units == "SI":
-        for label, v in (("omega_i", omega_i), ("U_i", U_i)):
-            if v is None or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"{name}: units = 'SI' needs {label} > 0 (got {v!r})")
         t, a = omega_i * t, a / (U_i * omega_i)
-    elif units != "dimensionless":
-        raise ValueError(f"{name}: units = {units!r} is unknown: units must be 'dimensionless' or 'SI'")
-    return make_record(t, a, name)
+    return make_record(t, a, name, lines=lines)
+
+
+def _shorten(text, width=60):
+    return text if len(text) <= width else text[:width - 3] + "..."
 
 
 @dataclass(frozen=True, eq=False)

@@ -58,9 +58,16 @@ from :mod:`fsilib.cases`) or a TOML file (``--spec FILE.toml``)::
     method = "auto"                      # modal | dehoog | fourier | talbot
 
 Every key is checked: an unknown key, a missing or out-of-range parameter, a bad record ends with
-one line naming the field (``ValueError``; exit code 2 on the command line). Files are written to
-temporary names and renamed only when every file is complete; on an error the temporaries are
-removed.
+one line naming the field (``ValueError``; exit code 2 on the command line). Times must increase
+strictly; the sizes are bounded (:data:`MAX_TIMES`, :data:`MAX_Z_POINTS`, :data:`MAX_FIELD_VALUES`,
+:data:`MAX_SWEEP_POINTS`, N <= 200, digits <= 1000); what the solvers would refuse later (the q-series
+for alpha -> 1 or gamma -> 0, omega_N t beyond :data:`MAX_MODAL_PHASE` or the inversion's limit) is
+refused before any work; SI values are converted and the dimensionless numbers range-checked with
+the fields they come from; and a computed NaN or infinity (other than the documented viscous
+C_m^n(0) = inf) is refused instead of written (tests/test_spec_fuzz.py). Files are written to
+temporary names and renamed only when every file is complete — the sidecar last, after any older
+sidecar of the same name is removed — and on an error the temporaries are removed: a folder never
+holds a sidecar whose data files are incomplete or from another run.
 
 Error estimates are those of the numerical steps (Laplace inversion, q-series tail of the added
 mass, rounding, the record superposition); the truncation to N beam modes is *not* estimated (the
@@ -84,6 +91,7 @@ import mpmath
 import numpy as np
 
 from . import __version__, beam, cases
+from .validation import MAX_ALPHA, MAX_DIGITS, MAX_DIRECT_FLUID_MODES, MAX_MODES
 
 __all__ = ["CASES", "FLUIDS", "load_spec", "resolve", "generate", "regenerate", "dimensionless_parameters"]
 
@@ -91,7 +99,7 @@ FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
 #: dimensionless parameters each fluid model needs (W and M only when a beam output is asked for)
 FLUID_PARAMETERS = {"vacuo": (), "potential": ("alpha", "gamma"), "viscous": ("alpha", "gamma", "beta"),
                     "acoustic": ("alpha", "gamma", "Omega")}
-PARAMETER_RANGES = {  # name: (lo, lo_open, meaning)
+PARAMETER_RANGES = {  # name: (lo, lo_open, meaning); alpha is also <= validation.MAX_ALPHA
     "W": (0.0, True, "dimensionless frequency, Eq. 3"), "M": (0.0, False, "density ratio rho_f/rho_s, Eq. 3"),
     "alpha": (1.0, True, "confinement ratio R2/R1"), "gamma": (0.0, True, "aspect ratio R1/L"),
     "beta": (0.0, True, "Stokes number R1^2 omega_i/nu, Eq. 16"),
@@ -104,6 +112,19 @@ DIMENSIONAL = {  # name: (unit, meaning)
     "nu": ("m^2/s", "kinematic viscosity"), "c_f": ("m/s", "speed of sound"),
     "omega_i": ("1/s", "characteristic frequency of the imposed motion"),
 }
+#: limits of a spec (beyond them the arrays alone exhaust the memory, or the run takes days): times
+#: per grid, heights of the field, values of the field (times x heights), points of a maxima sweep
+MAX_TIMES = 10**6
+MAX_Z_POINTS = 10**4
+MAX_FIELD_VALUES = 10**7
+MAX_SWEEP_POINTS = 10**5
+#: longest file prefix (bytes of UTF-8): the longest file name written is ".{name}_histories.csv.XXXXXXXX.tmp",
+#: which must stay within the 255 bytes of a file name
+MAX_NAME_BYTES = 200
+#: largest omega_N * t_max (omega_N = W lambda_N^2) of the exact modal histories in double precision:
+#: their error estimate moves the coupled frequencies by 8 ulp, i.e. ~2e-15 omega_N t relative: at 5e11
+#: that alone is 1e-3 of the values (and from ~1e300 the phases overflow to NaN)
+MAX_MODAL_PHASE = 5e11
 TOP_KEYS = ("name", "description", "fluid", "parameters", "dimensional", "excitation", "time", "outputs", "numerics")
 OUTPUT_KEYS = ("tip_displacement", "tip_acceleration", "response_functions", "kernels", "field", "maxima")
 METHODS = ("auto", "modal", "dehoog", "fourier", "talbot")
@@ -198,6 +219,10 @@ def load_spec(path):
         raise SpecError(f"--spec {str(path)!r}: cannot read the file ({exc.strerror})") from None
     except tomllib.TOMLDecodeError as exc:
         raise SpecError(f"--spec {str(path)!r}: invalid TOML: {str(exc).splitlines()[0]}") from None
+    except UnicodeDecodeError as exc:  # TOML is UTF-8 text
+        raise SpecError(f"--spec {str(path)!r}: invalid TOML: not UTF-8 text (byte {exc.start}: {exc.reason})") from None
+    except RecursionError:
+        raise SpecError(f"--spec {str(path)!r}: invalid TOML: nested too deeply") from None
     spec.setdefault("name", path.stem)
     exc_ = spec.get("excitation")
     if isinstance(exc_, dict) and isinstance(exc_.get("file"), str) and not os.path.isabs(exc_["file"]):
@@ -205,22 +230,33 @@ def load_spec(path):
     return spec
 
 
-def _real(where, value, lo=None, lo_open=False, what=""):
+def _real(where, value, lo=None, lo_open=False, what="", hi=None):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SpecError(f"{where} = {value!r} is not a number{f' ({what})' if what else ''}")
-    v = float(value)
-    if not math.isfinite(v) or (lo is not None and (v <= lo if lo_open else v < lo)):
-        rng = f"{'>' if lo_open else '>='} {lo:g}" if lo is not None else "finite"
-        raise SpecError(f"{where} = {value!r} is out of range: {where} must be {rng}{f' ({what})' if what else ''}")
+        raise SpecError(f"{where} = {_short(value)} is not a number{f' ({what})' if what else ''}")
+    try:
+        v = float(value)
+    except OverflowError:  # a TOML integer beyond double precision
+        v = math.inf
+    if not math.isfinite(v) or (lo is not None and (v <= lo if lo_open else v < lo)) or (hi is not None and v > hi):
+        rng = " and ".join(([f"{'>' if lo_open else '>='} {lo:g}"] if lo is not None else [])
+                           + ([f"<= {hi:g}"] if hi is not None else [])) or "finite"
+        raise SpecError(f"{where} = {_short(value)} is out of range: {where} must be {rng}{f' ({what})' if what else ''}")
     return v
 
 
-def _int(where, value, lo):
+def _int(where, value, lo, hi=None):
+    rng = f">= {lo}" + (f" and <= {hi}" if hi is not None else "")
     if isinstance(value, bool) or not isinstance(value, int):
-        raise SpecError(f"{where} = {value!r} is not an integer: {where} must be an integer >= {lo}")
-    if value < lo:
-        raise SpecError(f"{where} = {value!r} is out of range: {where} must be an integer >= {lo}")
+        raise SpecError(f"{where} = {_short(value)} is not an integer: {where} must be an integer {rng}")
+    if value < lo or (hi is not None and value > hi):
+        raise SpecError(f"{where} = {_short(value)} is out of range: {where} must be an integer {rng}")
     return value
+
+
+def _key(where, k):
+    """``where.k`` for a key that prints as itself on one line, ``where[repr(k)]`` otherwise."""
+    plain = isinstance(k, str) and k and k.isprintable() and not any(c.isspace() for c in k)
+    return f"{where}.{k}" if plain else f"{where}[{k!r}]"
 
 
 def _table(where, value, keys):
@@ -228,8 +264,16 @@ def _table(where, value, keys):
         raise SpecError(f"{where} = {value!r} is not a table")
     for k in value:
         if k not in keys:
-            raise SpecError(f"{where}.{k} is an unknown key: {where} takes {', '.join(keys)}")
+            raise SpecError(f"{_key(where, k)} is an unknown key: {where} takes {', '.join(keys)}")
     return value
+
+
+def _exclusive(where, table, *groups):
+    """At most one of the key groups of ``table`` is given (e.g. values vs from/to/points)."""
+    given = [g for g in groups if any(k in table for k in g)]
+    if len(given) > 1:
+        names = lambda g: "/".join(f"{where}.{k}" for k in g)
+        raise SpecError(f"{names(given[0])} and {names(given[1])} exclude each other: give one of them")
 
 
 def dimensionless_parameters(dim, fluid):
@@ -253,14 +297,34 @@ def dimensionless_parameters(dim, fluid):
          for k, x in dim.items()}
     S = math.pi * v["R1"] ** 2
     I = v.get("I", math.pi * v["R1"] ** 4 / 4)
-    out = {"W": math.sqrt(v["E"] * I / (v["rho_s"] * S * v["L"] ** 4 * v["omega_i"] ** 2)), "M": v["rho_f"] / v["rho_s"]}
+    formulas = {  # each dimensionless number, its formula and the SI values it comes from
+        "W": ("sqrt(E I/(rho_s S L^4 omega_i^2)) with S = pi R1^2", ("E", "I", "rho_s", "R1", "L", "omega_i"),
+              lambda: math.sqrt(v["E"] * I / (v["rho_s"] * S * v["L"] ** 4 * v["omega_i"] ** 2))),
+        "M": ("rho_f/rho_s", ("rho_f", "rho_s"), lambda: v["rho_f"] / v["rho_s"])}
     if fluid != "vacuo":
-        out["alpha"] = v["R2"] / v["R1"]
-        out["gamma"] = v["R1"] / v["L"]
+        formulas["alpha"] = ("R2/R1", ("R2", "R1"), lambda: v["R2"] / v["R1"])
+        formulas["gamma"] = ("R1/L", ("R1", "L"), lambda: v["R1"] / v["L"])
     if fluid == "viscous":
-        out["beta"] = v["R1"] ** 2 * v["omega_i"] / v["nu"]
+        formulas["beta"] = ("R1^2 omega_i/nu", ("R1", "omega_i", "nu"), lambda: v["R1"] ** 2 * v["omega_i"] / v["nu"])
     if fluid == "acoustic":
-        out["Omega"] = v["R1"] * v["omega_i"] / v["c_f"]
+        formulas["Omega"] = ("R1 omega_i/c_f", ("R1", "omega_i", "c_f"), lambda: v["R1"] * v["omega_i"] / v["c_f"])
+    out = {}
+    for name, (formula, sources, f) in formulas.items():
+        try:  # the products can leave double precision (overflow to inf, underflow to 0)
+            x = f()
+        except (OverflowError, ZeroDivisionError):
+            x = math.nan
+        lo, lo_open, what = PARAMETER_RANGES[name]
+        hi = MAX_ALPHA if name == "alpha" else None
+        if not (math.isfinite(x) and x > 0) or (x <= lo if lo_open else x < lo) or (hi is not None and x > hi):
+            given = ", ".join(f"dimensional.{k} = {v[k]!r}" for k in sources if k in v)
+            rng = f"{'>' if lo_open else '>='} {lo:g}" + (f" and <= {hi:g}" if hi is not None else "")
+            why = "" if math.isfinite(x) and x > 0 else " (the SI values leave double precision)"
+            raise SpecError(f"{name} = {formula} = {x!r}{why} from {given} is out of range: "
+                            f"{name} must be {rng} ({what})")
+        out[name] = x
+    if not (math.isfinite(S) and S > 0 and math.isfinite(I) and I > 0):
+        raise SpecError(f"dimensional.R1 = {v['R1']!r}: S = pi R1^2 = {S!r}, I = {I!r} leave double precision")
     return out, {"S_m2": S, "I_m4": I}
 
 
@@ -287,25 +351,57 @@ class Resolved:
     notes: list = field(default_factory=list)
 
 
+def _check_name(name):
+    """The file prefix: a one-line, printable, non-hidden name without path separators, short enough."""
+    usable = isinstance(name, str) and name and name.isprintable() and not name.startswith(".") \
+        and not any(c in name for c in "/\\")
+    if usable:
+        try:
+            usable = len(name.encode("utf-8")) <= MAX_NAME_BYTES
+        except UnicodeEncodeError:  # a lone surrogate (possible from JSON, not from TOML)
+            usable = False
+    if not usable:
+        shown = repr(name) if len(repr(name)) <= 80 else repr(name)[:77] + "..."
+        raise SpecError(f"name = {shown} is not a usable file prefix: a printable string without '/' or '\\', "
+                        f"not starting with '.', at most {MAX_NAME_BYTES} bytes")
+    return name
+
+
+def _wanted(outputs, k):
+    """An output is asked for: a boolean output when true, a table/list output when present (and then
+    not empty: ``field = {}`` or ``kernels = []`` are refused rather than silently ignored)."""
+    if k in ("tip_displacement", "tip_acceleration", "response_functions"):
+        return outputs.get(k) is True
+    if k in outputs and not outputs[k] and outputs[k] is not None:
+        raise SpecError(f"outputs.{k} = {outputs[k]!r} is empty: remove it or say what to compute "
+                        + {"field": "(z = [...] or z_points = n)", "maxima": "(param, and values or from/to/points)",
+                           "kernels": f"(a list of {', '.join(KERNELS)})"}[k])
+    return k in outputs
+
+
 def resolve(spec):
     """Check a spec dict (TOML schema, see the module docstring) and convert it: a :class:`Resolved`."""
-    spec = copy.deepcopy(spec)
+    try:
+        spec = copy.deepcopy(spec)
+    except RecursionError:
+        raise SpecError("spec: nested too deeply (arrays or tables within each other)") from None
     _table("spec", spec, TOP_KEYS)
-    name = spec.get("name", "reference")
-    if not isinstance(name, str) or not name or any(c in name for c in "/\\\0") or name.startswith("."):
-        raise SpecError(f"name = {name!r} is not a usable file prefix (a non-empty string without '/')")
+    name = _check_name(spec.get("name", "reference"))
+    if "description" in spec and not isinstance(spec["description"], str):
+        raise SpecError(f"description = {spec['description']!r} is not a string")
     fluid = spec.get("fluid")
     if fluid is None:
         raise SpecError(f"fluid is missing: fluid must be one of {', '.join(FLUIDS)}")
-    if fluid not in FLUIDS:
+    if not isinstance(fluid, str) or fluid not in FLUIDS:
         raise SpecError(f"fluid = {fluid!r} is unknown: fluid must be one of {', '.join(FLUIDS)}")
     outputs = _table("outputs", spec.get("outputs", {}), OUTPUT_KEYS)
-    if not any(outputs.get(k) for k in OUTPUT_KEYS):
-        raise SpecError(f"outputs is empty: ask for at least one of {', '.join(OUTPUT_KEYS)}")
     for k in ("tip_displacement", "tip_acceleration", "response_functions"):
         if k in outputs and not isinstance(outputs[k], bool):
             raise SpecError(f"outputs.{k} = {outputs[k]!r} is not true/false")
-    beam_out = any(outputs.get(k) for k in ("tip_displacement", "tip_acceleration", "response_functions", "field", "maxima"))
+    wanted = {k for k in OUTPUT_KEYS if _wanted(outputs, k)}
+    if not wanted:
+        raise SpecError(f"outputs is empty: ask for at least one of {', '.join(OUTPUT_KEYS)}")
+    histories = wanted & {"tip_displacement", "tip_acceleration", "response_functions", "field"}
     # parameters
     if "parameters" in spec and "dimensional" in spec:
         raise SpecError("parameters and dimensional are both given: give one of them (dimensionless or SI)")
@@ -318,31 +414,36 @@ def resolve(spec):
         params = {}
         for k, v in raw.items():
             lo, lo_open, what = PARAMETER_RANGES[k]
-            params[k] = _real(f"parameters.{k}", v, lo=lo, lo_open=lo_open, what=what)
+            params[k] = _real(f"parameters.{k}", v, lo=lo, lo_open=lo_open, what=what,
+                              hi=MAX_ALPHA if k == "alpha" else None)
         allowed = set(FLUID_PARAMETERS[fluid]) | {"W", "M"}
         for k in params:
             if k not in allowed:
                 raise SpecError(f"parameters.{k} is not a parameter of fluid {fluid!r}: it takes {', '.join(sorted(allowed))}")
+    # every output but the maxima needs all its parameters; the maxima sweep one of them
     maxima = outputs.get("maxima")
-    swept = maxima.get("param") if isinstance(maxima, dict) else None
-    need = list(FLUID_PARAMETERS[fluid]) + (["W", "M"] if beam_out else [])
+    swept = _maxima_param(maxima, fluid) if "maxima" in wanted else None
+    need = list(FLUID_PARAMETERS[fluid]) + (["W", "M"] if histories or "maxima" in wanted else [])
+    others = wanted - {"maxima"}
     for k in need:
-        if k not in params and k != swept:
+        if k not in params and (k != swept or others):
+            because = f" (outputs.{', outputs.'.join(sorted(others))} need it: only outputs.maxima sweeps {k})" \
+                if k == swept else ""
             raise SpecError(f"parameters.{k} is missing: fluid {fluid!r} with these outputs needs {', '.join(need)} "
-                            f"({PARAMETER_RANGES[k][2]})")
+                            f"({PARAMETER_RANGES[k][2]}){because}")
     # numerics
     num = _table("numerics", spec.get("numerics", {}), ("N", "Q", "precision", "method"))
-    N = _int("numerics.N", num.get("N", 6), 1)
-    Q = _int("numerics.Q", num["Q"], 1) if "Q" in num else None
+    N = _int("numerics.N", num.get("N", 6), 1, MAX_MODES)
     prec = num.get("precision", "double")
     if prec == "double":
         digits = None
-    elif isinstance(prec, int) and not isinstance(prec, bool) and prec >= 15:
+    elif isinstance(prec, int) and not isinstance(prec, bool) and 15 <= prec <= MAX_DIGITS:
         digits = prec
     else:
-        raise SpecError(f"numerics.precision = {prec!r} is invalid: it must be \"double\" or a number of digits >= 15")
+        raise SpecError(f"numerics.precision = {prec!r} is invalid: it must be \"double\" or a number of digits "
+                        f">= 15 and <= {MAX_DIGITS}")
     method = num.get("method", "auto")
-    if method not in METHODS:
+    if not isinstance(method, str) or method not in METHODS:
         raise SpecError(f"numerics.method = {method!r} is unknown: it must be one of {', '.join(METHODS)}")
     instantaneous = fluid in ("vacuo", "potential")
     if method == "auto":
@@ -350,49 +451,93 @@ def resolve(spec):
     if method == "modal" and not instantaneous:
         raise SpecError(f"numerics.method = 'modal' is exact only for vacuo and potential flow, not {fluid!r}: "
                         "use 'dehoog', 'fourier' or 'talbot'")
+    # the q-series is summed at mpmath precision when digits are asked for or by the modal decomposition
+    mp_series = digits is not None or method == "modal"
+    Q_limit = MAX_DIRECT_FLUID_MODES["mpmath" if mp_series else "double"]
+    Q = _int("numerics.Q", num["Q"], 1, Q_limit) if "Q" in num else None
     res = Resolved(spec=spec, name=name, fluid=fluid, params=params, derived=derived, t=None, outputs=outputs,
                    N=N, Q=Q, digits=digits, method=method, excitation={})
     # time grid
-    time_out = any(outputs.get(k) for k in ("tip_displacement", "tip_acceleration", "response_functions", "kernels", "field"))
-    if time_out:
+    if wanted & {"tip_displacement", "tip_acceleration", "response_functions", "kernels", "field"}:
         res.t = _time_grid(spec.get("time"))
     elif "time" in spec:
         _time_grid(spec["time"])
     # excitation
-    if "excitation" in spec or any(outputs.get(k) for k in ("tip_displacement", "tip_acceleration", "field")):
+    if "excitation" in spec or wanted & {"tip_displacement", "tip_acceleration", "field"}:
         ex = _table("excitation", spec.get("excitation", {"kind": "sine-shock"}), ("kind", "file", "units", "U_i"))
         kind = ex.get("kind", "sine-shock")
-        if kind not in ("sine-shock", "record"):
+        if not isinstance(kind, str) or kind not in ("sine-shock", "record"):
             raise SpecError(f"excitation.kind = {kind!r} is unknown: it must be 'sine-shock' or 'record'")
         res.excitation = {"kind": kind}
         if kind == "record":
             _record(res, ex, spec)
         elif any(k in ex for k in ("file", "units", "U_i")):
             raise SpecError("excitation.file/units/U_i belong to kind = 'record', not 'sine-shock'")
-    if outputs.get("field"):
+    if "field" in wanted:
         fz = _table("outputs.field", outputs["field"], ("z", "z_points"))
+        _exclusive("outputs.field", fz, ("z",), ("z_points",))
         if "z" in fz:
             z = fz["z"]
-            if not isinstance(z, list) or not z:
-                raise SpecError(f"outputs.field.z = {z!r} is not a non-empty list of heights in [0, 1]")
-            res.z = np.array([_real("outputs.field.z", v, lo=0.0) for v in z])
-            if np.any(res.z > 1):
-                raise SpecError(f"outputs.field.z = {float(res.z.max())!r} is out of range: every z must be in [0, 1]")
+            if not isinstance(z, list) or not z or len(z) > MAX_Z_POINTS:
+                raise SpecError(f"outputs.field.z = {_short(z)} is not a list of 1 to {MAX_Z_POINTS} heights in [0, 1]")
+            res.z = np.array([_real("outputs.field.z", v, lo=0.0, hi=1.0, what="height along the beam") for v in z])
         else:
-            res.z = np.linspace(0.0, 1.0, _int("outputs.field.z_points", fz.get("z_points", 11), 2))
-    if outputs.get("kernels"):
+            res.z = np.linspace(0.0, 1.0, _int("outputs.field.z_points", fz.get("z_points", 11), 2, MAX_Z_POINTS))
+        if res.t.size * res.z.size > MAX_FIELD_VALUES:
+            raise SpecError(f"outputs.field: {res.t.size} times x {res.z.size} heights = {res.t.size * res.z.size} values "
+                            f"(at most {MAX_FIELD_VALUES:.0e}): coarsen the time grid or outputs.field")
+    if "kernels" in wanted:
         ks = outputs["kernels"]
-        if not isinstance(ks, list) or not ks or any(k not in KERNELS for k in ks):
-            raise SpecError(f"outputs.kernels = {ks!r} is invalid: it must be a list of {', '.join(KERNELS)}")
+        if not isinstance(ks, list) or not ks or any(not isinstance(k, str) or k not in KERNELS for k in ks):
+            raise SpecError(f"outputs.kernels = {_short(ks)} is invalid: it must be a non-empty list of {', '.join(KERNELS)}")
         if fluid == "vacuo":
             raise SpecError("outputs.kernels: fluid 'vacuo' has no fluid kernels")
         if "c_i" in ks and fluid != "acoustic":
             raise SpecError(f"outputs.kernels: 'c_i' is the acoustic kernel of Eq. (61), not one of fluid {fluid!r}")
-    if maxima:
+    if "maxima" in wanted:
         _sweep(res, maxima)
     if digits is not None and method == "fourier":
         raise SpecError("numerics.method = 'fourier' is double precision only: use 'dehoog' with numerics.precision digits")
+    _check_feasible(res, others)
     return res
+
+
+def _short(value, width=80):
+    text = repr(value)
+    return text if len(text) <= width else text[:width - 3] + "..."
+
+
+def _check_feasible(res, others):
+    """What the solvers would refuse (or get wrong) later, named by the spec's fields, before any work.
+
+    The fluid model is built (its constructor checks the parameters) and checked for the q-series
+    (validation.check_fluid: Q0 for alpha -> 1, gamma -> 0 at the precision the outputs use); the
+    exact modal histories in double precision are limited to omega_N t_max <= MAX_MODAL_PHASE.
+    """
+    from .validation import check_fluid
+
+    if not others:  # maxima only: each sweep point is checked by solve_shock itself
+        return
+    source = "parameters" if "dimensional" not in res.spec else "dimensional"
+    try:
+        fluid = _fluid(res)
+        check_fluid(fluid, res.N, res.digits if res.digits is not None else
+                    (MODAL_GUARD_DIGITS if res.method == "modal" else None))
+    except SpecError:
+        raise
+    except ValueError as exc:
+        raise SpecError(f"{source} (fluid {res.fluid!r}, numerics.N = {res.N}): {str(exc).splitlines()[0]}") from None
+    if res.t is not None and others & {"tip_displacement", "tip_acceleration", "response_functions", "field"}:
+        from .responses import MAX_INVERSION_PERIODS
+
+        omega_N = res.params["W"] * float(beam.eigenvalue(res.N)) ** 2
+        phase = (omega_N if res.method == "modal" else max(omega_N, 1.0)) * float(res.t.max())  # as InvertedSolution
+        limit, why = (MAX_MODAL_PHASE, "the rounding of the modal phases exceeds 1e-3 of the values") \
+            if res.method == "modal" else (MAX_INVERSION_PERIODS, f"the Laplace inversion ({res.method}) needs too many terms")
+        if phase > limit:
+            raise SpecError(f"time: the last time {float(res.t.max())!r} with {source} W = {res.params['W']!r} and "
+                            f"numerics.N = {res.N} gives omega_N t = {phase:.3g} (omega_N = W lambda_N^2; at most {limit:.0e}: "
+                            f"beyond, {why})")
 
 
 def _time_grid(tspec):
@@ -403,21 +548,32 @@ def _time_grid(tspec):
         if any(k in tspec for k in ("t_max", "points", "step")):
             raise SpecError("time.values excludes time.t_max/points/step")
         vals = tspec["values"]
-        if not isinstance(vals, list) or not vals:
-            raise SpecError(f"time.values = {vals!r} is not a non-empty list of times >= 0")
-        return np.array([_real("time.values", v, lo=0.0) for v in vals])
-    if "t_max" not in tspec:
-        raise SpecError("time.t_max is missing: the end of the time grid (dimensionless, > 0)")
-    t_max = _real("time.t_max", tspec["t_max"], lo=0.0, lo_open=True, what="end of the time grid")
-    if ("points" in tspec) == ("step" in tspec):
-        raise SpecError("time: give exactly one of time.points and time.step")
-    if "points" in tspec:
-        return np.linspace(0.0, t_max, _int("time.points", tspec["points"], 2))
-    step = _real("time.step", tspec["step"], lo=0.0, lo_open=True, what="time step")
-    n = int(math.floor(t_max / step * (1 + 1e-12)))
-    if n > 10**6:
-        raise SpecError(f"time.step = {step!r} gives {n} times: at most 1e6")
-    return np.arange(n + 1) * step
+        if not isinstance(vals, list) or not vals or len(vals) > MAX_TIMES:
+            raise SpecError(f"time.values = {_short(vals)} is not a list of 1 to {MAX_TIMES} times >= 0")
+        t = np.array([_real("time.values", v, lo=0.0, what="times") for v in vals])
+        where = "time.values"
+    else:
+        if "t_max" not in tspec:
+            raise SpecError("time.t_max is missing: the end of the time grid (dimensionless, > 0)")
+        t_max = _real("time.t_max", tspec["t_max"], lo=0.0, lo_open=True, what="end of the time grid")
+        if ("points" in tspec) == ("step" in tspec):
+            raise SpecError("time: give exactly one of time.points and time.step")
+        if "points" in tspec:
+            t = np.linspace(0.0, t_max, _int("time.points", tspec["points"], 2, MAX_TIMES))
+            where = "time.points"
+        else:
+            step = _real("time.step", tspec["step"], lo=0.0, lo_open=True, what="time step")
+            ratio = t_max / step * (1 + 1e-12)
+            if not ratio <= MAX_TIMES:  # also inf (t_max/step overflows)
+                raise SpecError(f"time.step = {step!r} gives {ratio:.3g} times up to t_max = {t_max!r}: at most {MAX_TIMES:.0e}")
+            t = np.arange(int(math.floor(ratio)) + 1) * step
+            where = "time.step"
+    steps = np.diff(t)
+    if np.any(steps <= 0):  # unsorted or repeated values, or a grid finer than double precision resolves
+        k = int(np.argmax(steps <= 0)) + 1
+        raise SpecError(f"{where}: the times must increase strictly, but t[{k}] = {float(t[k])!r} follows "
+                        f"t[{k - 1}] = {float(t[k - 1])!r}")
+    return t
 
 
 def _sha256(path):
@@ -434,6 +590,8 @@ def _record(res, ex, spec):
     if "file" not in ex or not isinstance(ex["file"], str):
         raise SpecError("excitation.file is missing: kind = 'record' needs a CSV file of t, acceleration")
     units = ex.get("units", "dimensionless")
+    if not isinstance(units, str) or units not in ("dimensionless", "SI"):
+        raise SpecError(f"excitation.units = {units!r} is unknown: it must be 'dimensionless' or 'SI'")
     omega_i = spec.get("dimensional", {}).get("omega_i")
     if units == "SI" and "dimensional" not in spec:
         raise SpecError("excitation.units = 'SI' needs the [dimensional] table (omega_i) to convert the record")
@@ -456,27 +614,35 @@ def _record(res, ex, spec):
         raise SpecError("numerics.method = 'talbot' cannot invert the record's delayed pieces: use 'dehoog'")
 
 
-def _sweep(res, mx):
+def _maxima_param(mx, fluid):
+    """The swept parameter of outputs.maxima (checked before the parameters it replaces)."""
     _table("outputs.maxima", mx, ("param", "values", "from", "to", "points", "log"))
     p = mx.get("param")
-    if p not in ("W", "beta", "Omega"):
-        raise SpecError(f"outputs.maxima.param = {p!r} is invalid: it must be 'W', 'beta' or 'Omega'")
-    if p == "beta" and res.fluid != "viscous" or p == "Omega" and res.fluid != "acoustic":
-        raise SpecError(f"outputs.maxima.param = {p!r} is not a parameter of fluid {res.fluid!r}")
+    if not isinstance(p, str) or p not in ("W", "beta", "Omega"):
+        raise SpecError(f"outputs.maxima.param = {_short(p)} is invalid: it must be 'W', 'beta' or 'Omega'")
+    if p == "beta" and fluid != "viscous" or p == "Omega" and fluid != "acoustic":
+        raise SpecError(f"outputs.maxima.param = {p!r} is not a parameter of fluid {fluid!r}")
+    return p
+
+
+def _sweep(res, mx):
+    p = _maxima_param(mx, res.fluid)
     if p in res.params:
         raise SpecError(f"parameters.{p} is the swept parameter of outputs.maxima: remove it from the parameters")
+    _exclusive("outputs.maxima", mx, ("values",), ("from", "to", "points", "log"))
+    what = f"swept {p} ({PARAMETER_RANGES[p][2]})"
     if "values" in mx:
         vals = mx["values"]
-        if not isinstance(vals, list) or not vals:
-            raise SpecError(f"outputs.maxima.values = {vals!r} is not a non-empty list")
-        res.sweep_values = np.array([_real("outputs.maxima.values", v, lo=0.0, lo_open=True) for v in vals])
+        if not isinstance(vals, list) or not vals or len(vals) > MAX_SWEEP_POINTS:
+            raise SpecError(f"outputs.maxima.values = {_short(vals)} is not a list of 1 to {MAX_SWEEP_POINTS} values")
+        res.sweep_values = np.array([_real("outputs.maxima.values", v, lo=0.0, lo_open=True, what=what) for v in vals])
     else:
         for k in ("from", "to", "points"):
             if k not in mx:
                 raise SpecError(f"outputs.maxima.{k} is missing: give values = [...] or from, to, points")
-        a = _real("outputs.maxima.from", mx["from"], lo=0.0, lo_open=True)
-        b = _real("outputs.maxima.to", mx["to"], lo=0.0, lo_open=True)
-        n = _int("outputs.maxima.points", mx["points"], 1)
+        a = _real("outputs.maxima.from", mx["from"], lo=0.0, lo_open=True, what=what)
+        b = _real("outputs.maxima.to", mx["to"], lo=0.0, lo_open=True, what=what)
+        n = _int("outputs.maxima.points", mx["points"], 1, MAX_SWEEP_POINTS)
         log = mx.get("log", False)
         if not isinstance(log, bool):
             raise SpecError(f"outputs.maxima.log = {log!r} is not true/false")
@@ -492,6 +658,7 @@ class Column:
     values: np.ndarray
     description: str
     error: np.ndarray | None = None  # per-point error estimate (absolute)
+    singular: np.ndarray | None = None  # where an infinite value is the documented answer (viscous C at t = 0)
 
 
 def _fluid(res, overrides=None):
@@ -687,7 +854,8 @@ def _kernel_columns(res, fluid, t, cols, info):
             if delta:
                 text += f"; regular part only, plus {delta!r} delta(t)"
             deltas[label] = delta
-            cols.append(Column(f"{label}_dimensionless", vals, text + "; unit rho_f pi R1^2 (Table 1a)", err))
+            cols.append(Column(f"{label}_dimensionless", vals, text + "; unit rho_f pi R1^2 (Table 1a)", err,
+                               singular=None if tt is t else ~tpos))
     info["settings"]["kernels"] = {"method": method, "delta_coefficients": deltas}
 
 
@@ -833,6 +1001,7 @@ def generate(spec, out, command_line=None, source=None):
     """
     res = resolve(spec)
     files, info = _compute(res)
+    _check_finite(res, files)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     temps = []
@@ -885,8 +1054,15 @@ def generate(spec, out, command_line=None, source=None):
         Path(tmp).write_text(json.dumps(sidecar, indent=2, sort_keys=False, default=str) + "\n")
         umask = os.umask(0)
         os.umask(umask)
-        for tmp, final in temps:  # the sidecar last: its presence marks a complete dataset
+        for tmp, _ in temps:
             os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600 files
+        # the sidecar's presence marks a complete dataset: an older sidecar of this name goes first (a
+        # failure among the renames then leaves data files without any sidecar, never a sidecar whose
+        # files are a mixture of two runs), the new one last
+        old_sidecar = out / (res.name + ".json")
+        if old_sidecar.is_file() or old_sidecar.is_symlink():
+            os.remove(old_sidecar)
+        for tmp, final in temps:
             os.replace(tmp, final)
         temps = []
         return sidecar
@@ -894,6 +1070,40 @@ def generate(spec, out, command_line=None, source=None):
         for tmp, _ in temps:
             if os.path.exists(tmp):
                 os.remove(tmp)
+
+
+def _finite_mask(values):
+    a = np.asarray(values)
+    if a.dtype == object:
+        return np.array([bool(mpmath.isfinite(v)) for v in a.ravel()]).reshape(a.shape)
+    return np.isfinite(a.astype(float))
+
+
+def _check_finite(res, files):
+    """Refuse to write a NaN or an infinity that is not the documented answer (no silent wrong numbers).
+
+    Reached when the inputs pass every range check but the evaluation still leaves double precision
+    (e.g. a record whose steps or samples make the slopes overflow); the message names the output.
+    """
+    for kind, suffix, payload in files:
+        if kind == "csv":
+            checks = []
+            for c in payload:
+                ok = _finite_mask(c.values)
+                if c.singular is not None:
+                    ok = ok | (c.singular & np.array([bool(mpmath.isinf(v) and v > 0) for v in np.asarray(c.values).ravel()]))
+                checks.append((c.name, ok))
+                if c.error is not None:
+                    checks.append((c.name.replace("_dimensionless", "_error_estimate"), _finite_mask(c.error)))
+        else:
+            t, z, x, e, _ = payload
+            checks = [("x", _finite_mask(x).all(axis=1)), ("x_error_estimate", _finite_mask(e).all(axis=1))]
+        for name, ok in checks:
+            if not np.all(ok):
+                k = int(np.argmax(~np.asarray(ok)))
+                where = f" at t = {float(res.t[k])!r}" if res.t is not None and len(ok) == res.t.size else f" (row {k + 1})"
+                raise SpecError(f"{res.name}{suffix}: column {name} is not finite{where} (NaN or inf): the inputs leave "
+                                "double precision in the evaluation; nothing was written")
 
 
 def _sidecar(res, info, files, command_line, source):
@@ -937,22 +1147,29 @@ def _sidecar(res, info, files, command_line, source):
 
 def regenerate(sidecar_path, out):
     """Re-run the spec stored in a sidecar into ``out``; returns (new sidecar, {file: matches})."""
+    where = f"--from-sidecar {str(sidecar_path)!r}"
     try:
-        with open(sidecar_path) as fh:
+        with open(sidecar_path, encoding="utf-8") as fh:
             old = json.load(fh)
     except OSError as exc:
-        raise SpecError(f"--from-sidecar {str(sidecar_path)!r}: cannot read the file ({exc.strerror})") from None
+        raise SpecError(f"{where}: cannot read the file ({exc.strerror})") from None
     except json.JSONDecodeError as exc:
-        raise SpecError(f"--from-sidecar {str(sidecar_path)!r}: invalid JSON: {exc.msg} (line {exc.lineno})") from None
-    if not isinstance(old, dict) or "spec" not in old or "files" not in old:
-        raise SpecError(f"--from-sidecar {str(sidecar_path)!r}: not an fsilib reference sidecar (no spec/files)")
+        raise SpecError(f"{where}: invalid JSON: {exc.msg} (line {exc.lineno})") from None
+    except UnicodeDecodeError as exc:
+        raise SpecError(f"{where}: invalid JSON: not UTF-8 text (byte {exc.start}: {exc.reason})") from None
+    except RecursionError:
+        raise SpecError(f"{where}: invalid JSON: nested too deeply") from None
+    if not isinstance(old, dict) or not isinstance(old.get("spec"), dict) or not isinstance(old.get("files"), dict) \
+            or not all(isinstance(m, dict) for m in old["files"].values()):
+        raise SpecError(f"{where}: not an fsilib reference sidecar (it needs a table 'spec' and a table 'files' of tables)")
     ex = old["spec"].get("excitation") or {}
-    if ex.get("kind") == "record":
-        want = (old.get("excitation") or {}).get("sha256")
-        if not os.path.exists(ex.get("file", "")):
-            raise SpecError(f"excitation.file {ex.get('file')!r} (from the sidecar) does not exist")
-        if want and _sha256(ex["file"]) != want:
-            raise SpecError(f"excitation.file {ex['file']!r} has changed since the sidecar was written (sha256 differs)")
+    if isinstance(ex, dict) and ex.get("kind") == "record":
+        want = old.get("excitation").get("sha256") if isinstance(old.get("excitation"), dict) else None
+        file = ex.get("file")
+        if not isinstance(file, str) or not os.path.isfile(file):
+            raise SpecError(f"excitation.file {file!r} (from the sidecar) does not exist")
+        if want and _sha256(file) != want:
+            raise SpecError(f"excitation.file {file!r} has changed since the sidecar was written (sha256 differs)")
     cmd = ["python", "-m", "fsilib", "reference", "--from-sidecar", str(sidecar_path), "--out", str(out)]
     new = generate(old["spec"], out, command_line=cmd, source={"from_sidecar": str(sidecar_path), "original": old.get("source")})
     same = {f: new["files"].get(f, {}).get("sha256") == m.get("sha256") for f, m in old["files"].items()}
