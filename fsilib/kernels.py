@@ -327,6 +327,9 @@ def acoustic_fronts(fluid, name, t_max, m=None, n=None, order=None, digits=None)
             # derivations.acoustic step 7: T_k(s) = Σ_ν c_ν (Ωs)^{−ν} from f_{k,p}, the regularised
             # moments D_j of w_q = Δ_q φ_m^q φ_n^q and its large-q terms r_i q^{−4i}
             D, r = weight_moments(m, n, digits)
+            # D_0 = δ_mn exactly (Parseval; the sum agrees to 1e-45): no jump of C_m^n, m ≠ n, at any
+            # front and C_m^n(0+) = δ_mn/Ω exactly
+            D = (float(m == n) if digits is None else mpmath.mpf(int(m == n)),) + tuple(D[1:])
             pg = (mpmath.pi if digits else math.pi) * gam
             backend = "mp" if digits else "np"
             nf = len(D)
