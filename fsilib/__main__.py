@@ -1,8 +1,19 @@
-"""Command line: ``python -m fsilib {solve,response,kernel,sweep,reproduce} ...``.
+"""Command line: ``python -m fsilib {solve,response,kernel,sweep,reproduce,reference} ...``.
 
 Every command validates its arguments; a bad argument ends with exit code 2 and one line on stderr
 naming the argument (never a traceback). ``--json`` prints one JSON object on stdout. With
 ``--digits D`` numbers are computed with mpmath at D digits and printed as strings carrying them.
+
+``solve`` chooses the number of beam modes N itself unless ``--modes N`` fixes it: modes are added
+(:func:`fsilib.convergence.converged_shock`) until both design quantities change by less than
+``--tol`` (relative, default :data:`DEFAULT_TOL`) for two consecutive increments and the solution's
+error estimate is below ``--tol``, up to ``--max-modes`` (default 20); the JSON then carries the
+chosen N in ``modes`` and the history in ``convergence``. ``response``, ``kernel`` and ``sweep``
+keep a fixed N (``--modes``, default 6).
+
+Exit codes: 0 success; 1 ``reference --from-sidecar`` found a data file that differs; 2 a bad
+argument (one line on stderr); 3 a requested tolerance was not reached (``ConvergenceError``: one
+line on stderr saying what was reached, nothing on stdout).
 """
 from __future__ import annotations
 
@@ -13,6 +24,14 @@ import sys
 __all__ = ["main"]
 
 FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
+#: default relative tolerance of solve's automatic N. Measured (fsilib.convergence, W = 0.3, M = 1/8,
+#: alpha = 2, gamma = 0.2): the tip acceleration changes by 1e-4..1e-3 per added mode up to N ~ 7 and
+#: by 1e-5..1e-4 up to N = 20, so 1e-3 is met at N = 5-7 for every fluid (in vacuo 6, potential 7,
+#: viscous beta = 1000 7, acoustic Omega = 1 5; their N = 7 differs from N = 20 by 9e-5 for potential
+#: flow), while 1e-4 needs N = 10-13 (2-4x the cost) and 1e-5 is not reached by N = 20
+DEFAULT_TOL = 1e-3
+#: exit code of a tolerance that was not reached (ConvergenceError)
+EXIT_NOT_CONVERGED = 3
 
 
 class UsageError(Exception):
@@ -56,7 +75,7 @@ def _fluid(args):
     return fluids.Acoustic(args.alpha, args.gamma, args.Omega)
 
 
-def _model_arguments(p, with_W=True):
+def _model_arguments(p, with_W=True, auto_modes=False):
     p.add_argument("--fluid", required=True, choices=FLUIDS, help="fluid model")
     if with_W:
         p.add_argument("--W", type=float, required=True, help="dimensionless frequency (Eq. 3), > 0")
@@ -65,20 +84,51 @@ def _model_arguments(p, with_W=True):
     p.add_argument("--gamma", type=float, default=0.2, help="aspect ratio R1/L (> 0)")
     p.add_argument("--beta", type=float, help="Stokes number (viscous model), > 0")
     p.add_argument("--Omega", type=float, help="compressibility number (acoustic model), > 0")
-    p.add_argument("--modes", type=int, default=6, help="number of beam modes N (default 6)")
+    if auto_modes:
+        p.add_argument("--modes", type=int, default=None,
+                       help="fixed number of beam modes N (default: N chosen to --tol by adding modes)")
+        p.add_argument("--tol", type=float, default=None,
+                       help=f"relative tolerance of the automatic N (default {DEFAULT_TOL:g}): both maxima change by "
+                            "less for two added modes, and their error estimates are below it")
+        p.add_argument("--max-modes", dest="max_modes", type=int, default=None,
+                       help="largest N tried by the automatic N (default 20); not reached: exit 3")
+    else:
+        p.add_argument("--modes", type=int, default=6, help="number of beam modes N (default 6)")
     p.add_argument("--fluid-modes", type=int, default=None, help="vertical fluid modes Q (default: automatic)")
     p.add_argument("--digits", type=int, default=None, help="mpmath precision in digits (default: double)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
 def _cmd_solve(args):
+    from .convergence import N_MAX_DEFAULT, converged_shock
     from .responses import solve_shock
 
+    if args.modes is not None:
+        for opt, value in (("--tol", args.tol), ("--max-modes", args.max_modes)):
+            if value is not None:
+                raise UsageError(f"{opt} = {value} applies to the automatic N only: give --modes or {opt}, not both")
     fluid = _fluid(args)
     if args.history and not fluid.instantaneous:
         raise UsageError(f"--history is available for --fluid vacuo and potential only (exact modal solution), "
                          f"not {args.fluid}")
-    res = solve_shock(fluid, args.W, args.M, N=args.modes, t_max=args.t_max, digits=args.digits, Q=args.fluid_modes)
+    convergence = None
+    if args.modes is not None:
+        res = solve_shock(fluid, args.W, args.M, N=args.modes, t_max=args.t_max, digits=args.digits, Q=args.fluid_modes)
+    else:
+        from .validation import MAX_MODES, check_int, check_real
+
+        tol = check_real("--tol", DEFAULT_TOL if args.tol is None else args.tol, lo=0, hi=1, lo_open=True, hi_open=True,
+                         what="relative tolerance of the automatic N")
+        N_max = check_int("--max-modes", N_MAX_DEFAULT if args.max_modes is None else args.max_modes, lo=3, hi=MAX_MODES,
+                          what="largest N of the automatic N")
+        conv = converged_shock(fluid, args.W, args.M, tol=tol, N_max=N_max, digits=args.digits, Q=args.fluid_modes,
+                               t_max=args.t_max)
+        res = conv.result
+        convergence = {"tol": conv.tol, "max_modes": N_max, "quantities": list(conv.quantities),
+                       "criterion": "relative change below tol for 2 consecutive added modes, and relative error "
+                                    "estimate below tol (fsilib.convergence.converged_shock)",
+                       "last_change": {k: float(v) for k, v in conv.last_change.items()},
+                       "history": conv.history}
     d = args.digits
     out = {
         "fluid": args.fluid,
@@ -92,6 +142,7 @@ def _cmd_solve(args):
         "method": res.method,
         "digits": d,
         "error_estimate": {k: float(v) for k, v in res.error_estimate.items()},
+        "convergence": convergence,
         "parameters": {k: getattr(args, k) for k in ("W", "M", "alpha", "gamma", "beta", "Omega")},
     }
     if args.history:
@@ -109,16 +160,21 @@ def _write_history(args, fluid, res):
     from .modal import ModalSolution
 
     t = np.linspace(0.0, float(res.t_max), 2001)
-    sol = ModalSolution(fluid, args.modes, args.W, args.M, Q=args.fluid_modes)
+    sol = ModalSolution(fluid, res.modes, args.W, args.M, Q=args.fluid_modes)  # the N of the result
     exc = SineShock()
     x = sol.tip(sol.modal_response(exc, t, 0))
     a = sol.tip(sol.modal_response(exc, t, 2)) + exc.acceleration(t)
     directory = os.path.dirname(os.path.abspath(args.history))
-    with tempfile.NamedTemporaryFile("w", dir=directory, delete=False, suffix=".tmp") as fh:
-        fh.write("t_dimensionless,tip_displacement_dimensionless,tip_absolute_acceleration_dimensionless\n")
-        for row in zip(t, x, a):
-            fh.write(",".join(repr(float(v)) for v in row) + "\n")
-    os.replace(fh.name, args.history)
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".history.", suffix=".tmp")
+    try:  # written under a temporary name, renamed when complete; removed on any failure
+        with os.fdopen(fd, "w") as fh:
+            fh.write("t_dimensionless,tip_displacement_dimensionless,tip_absolute_acceleration_dimensionless\n")
+            for row in zip(t, x, a):
+                fh.write(",".join(repr(float(v)) for v in row) + "\n")
+        os.replace(tmp, args.history)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
 
 
 def _cmd_response(args):
@@ -179,8 +235,12 @@ def _cmd_sweep(args):
 
         fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(args.out)), suffix=".tmp")
         os.close(fd)
-        curve.to_netcdf(tmp)
-        os.replace(tmp, args.out)
+        try:  # renamed when complete; removed on any failure
+            curve.to_netcdf(tmp)
+            os.replace(tmp, args.out)
+        finally:
+            if os.path.exists(tmp):
+                os.remove(tmp)
     _emit({"param": args.param, "values": [float(v) for v in values], "quantity": args.quantity,
            "results": [float(v) for v in curve.values], "attrs": {k: str(v) for k, v in curve.attrs.items()}}, args.json)
 
@@ -212,7 +272,7 @@ def build_parser():
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("solve", help="sine-wave shock (Eqs. 63-64): tip maxima")
-    _model_arguments(p)
+    _model_arguments(p, auto_modes=True)
     p.add_argument("--t-max", type=float, default=None, help="end of the window (default 2pi + 3 periods of mode 1)")
     p.add_argument("--history", default=None, help="write the tip history to this CSV file")
     p.set_defaults(run=_cmd_solve)
@@ -265,8 +325,11 @@ def build_parser():
 def main(argv=None) -> int:
     import warnings
 
-    # warnings (ValidityWarning, ...) are printed as one line each after a successful run; on a bad
-    # argument only the error line is printed (exit 2, one line, no traceback)
+    from .errors import ConvergenceError
+
+    # warnings (ValidityWarning, ...) are printed as one line each (once per distinct message: the
+    # automatic N repeats the solve) after a successful run; on a bad argument only the error line
+    # is printed (exit 2, one line, no traceback)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -281,8 +344,16 @@ def main(argv=None) -> int:
         except OSError as exc:  # an output path that cannot be written
             print(f"python -m fsilib: cannot write {exc.filename!r}: {exc.strerror or exc}", file=sys.stderr)
             return 2
+        except ConvergenceError as exc:  # a tolerance not reached: what was reached, never a silent result
+            print(f"python -m fsilib: ConvergenceError: {str(exc).splitlines()[0]} "
+                  "(command line: --max-modes, --tol, or a fixed --modes)", file=sys.stderr)
+            return EXIT_NOT_CONVERGED
+    seen = set()
     for w in caught:
-        print(f"python -m fsilib: {w.category.__name__}: {str(w.message).splitlines()[0]}", file=sys.stderr)
+        line = f"python -m fsilib: {w.category.__name__}: {str(w.message).splitlines()[0]}"
+        if line not in seen:
+            seen.add(line)
+            print(line, file=sys.stderr)
     return 0
 
 

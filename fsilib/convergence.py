@@ -19,13 +19,17 @@ converges fast (relative changes ~1e-9 by N ≈ 10 for W = 0.3 and 1), the tip a
 its changes stay at 1e-5–1e-4 up to N = 20, because every mode answers the slope jumps of ẍ_i at
 t = 0 and 2π with a free vibration whose acceleration at the tip decays only algebraically in n.
 Ask for the acceleration with a loose tolerance (1e-3), or for the displacement alone.
+
+``python -m fsilib solve`` uses it by default (``--tol``, default 1e-3: met at N = 6 in vacuo, 7 for
+potential and viscous flow, 5 for the acoustic model, W = 0.3, M = 1/8, alpha = 2, gamma = 0.2,
+beta = 1000, Omega = 1; a ConvergenceError is exit code 3 there).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 from .errors import ConvergenceError
-from .validation import check_int, check_real
+from .validation import MAX_MODES, check_int, check_real
 
 __all__ = ["converged_shock", "ConvergedShock", "DESIGN_QUANTITIES", "N_MAX_DEFAULT"]
 
@@ -119,7 +123,7 @@ def converged_shock(fluid, W, M, tol=1e-8, N_max=N_MAX_DEFAULT, digits=None, *, 
     tol = check_real("tol", tol, lo=0, hi=1, lo_open=True, hi_open=True, what="relative tolerance")
     N_start = check_int("N_start", N_start, lo=1, what="first number of beam modes")
     confirm = check_int("confirm", confirm, lo=1, what="consecutive increments of N below tol")
-    N_max = check_int("N_max", N_max, lo=N_start + confirm,
+    N_max = check_int("N_max", N_max, lo=N_start + confirm, hi=MAX_MODES,
                       what=f"largest number of beam modes, at least N_start + confirm = {N_start + confirm}")
     if isinstance(quantities, str):
         quantities = (quantities,)

@@ -95,6 +95,14 @@ BAD = [  # (argument line, a word the one stderr line must contain)
     (SOLVE + " --digits 5", "digits = 5"), (SOLVE + " --digits 100000", "digits = 100000"),
     (SOLVE + " --t-max 0", "t_max = 0.0"), (SOLVE + " --t-max nan", "t_max = nan"),
     (SOLVE + " --history /nonexistent-dir/h.csv", "cannot write"),
+    (SOLVE + " --tol 1e-3", "--tol = 0.001 applies to the automatic N only"),
+    (SOLVE + " --max-modes 10", "--max-modes = 10 applies to the automatic N only"),
+    (SOLVE.replace(" --modes 2", "") + " --tol 0", "--tol = 0.0 is out of range"),
+    (SOLVE.replace(" --modes 2", "") + " --tol 1", "--tol = 1.0 is out of range"),
+    (SOLVE.replace(" --modes 2", "") + " --tol nan", "--tol = nan is not finite"),
+    (SOLVE.replace(" --modes 2", "") + " --tol abc", "--tol"),
+    (SOLVE.replace(" --modes 2", "") + " --max-modes 2", "--max-modes = 2 is out of range"),
+    (SOLVE.replace(" --modes 2", "") + " --max-modes 201", "--max-modes = 201 is out of range"),
     (SOLVE.replace("potential", "viscous"), "--beta"), (SOLVE.replace("potential", "viscous") + " --beta 0", "beta = 0.0"),
     (SOLVE.replace("potential", "viscous") + " --beta nan", "beta = nan"),
     (SOLVE.replace("potential", "viscous") + " --beta 1000 --history /tmp/x.csv", "--history"),
@@ -171,6 +179,7 @@ COMMON = {
 WM = {"--W": (["0.5", "1", "2.5"], BAD_FLOATS + ["1e5"]), "--M": (["0", "0.125", "1"], BAD_FLOATS)}
 COMMANDS = {
     "solve": dict(WM, **{"--t-max": (["20", "50"], BAD_FLOATS), "--digits": ([], BAD_INTS + ["14", "100000"]),
+                         "--tol": ([], BAD_FLOATS + ["1", "1e-3"]), "--max-modes": ([], BAD_INTS + ["2", "201"]),
                          "--history": ([], ["/nonexistent-dir/h.csv", "/proc/forbidden/h.csv"])}),
     "response": dict(WM, **{"--n": (["1", "2"], BAD_INTS + ["7"]), "--t": (["0,1", "0.5", "0,2.5,5"], BAD_TIMES),
                             "--digits": (["20"], BAD_INTS)}),
@@ -185,7 +194,8 @@ FLAGS = {"sweep": ["--log", "--json"], "solve": ["--json"], "response": ["--json
 FLUIDS_CHEAP, FLUIDS_COSTLY = ["vacuo", "potential"], ["viscous", "acoustic"]
 
 
-REQUIRED = {"solve": ["--W", "--M"], "response": ["--W", "--M", "--n", "--t"], "kernel": ["--name", "--m", "--n", "--t"],
+# (solve with --modes: a fixed N keeps the valid solve runs cheap; the automatic N is tested in test_convergence)
+REQUIRED = {"solve": ["--W", "--M", "--modes"], "response": ["--W", "--M", "--n", "--t"], "kernel": ["--name", "--m", "--n", "--t"],
             "sweep": ["--M", "--param", "--from", "--to", "--points"]}
 
 

@@ -12,6 +12,7 @@ whose truncation error decays two powers of λ_N faster than that of Σ x_n φ_n
 quasi-static part of every omitted mode is summed in closed form). With N = 30 it is a reference
 that the direct series of converged_shock does not share.
 """
+import json
 import math
 
 import numpy as np
@@ -122,3 +123,101 @@ def test_window_is_the_same_for_every_N():
     res = converged_shock(fluids.InVacuo(), 1.0, 0.125, tol=1e-3, quantities="max_tip_displacement")
     t_max = 2 * math.pi + 3 * 2 * math.pi / (1.0 * beam.eigenvalue(1) ** 2)
     assert float(res.result.t_max) == pytest.approx(t_max)
+
+
+# ----------------------------------------------------------------------------------------------
+# the command line: solve chooses N to --tol unless --modes fixes it (issue 6)
+# ----------------------------------------------------------------------------------------------
+def _cli(argv):
+    """(exit code, stdout, stderr lines) of ``python -m fsilib`` run in this process."""
+    import contextlib
+    import io
+
+    from fsilib.__main__ import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = main([str(a) for a in argv])
+    return rc, out.getvalue(), err.getvalue().splitlines()
+
+
+SOLVE_W1 = ["solve", "--fluid", "potential", "--W", "1", "--M", "0.125", "--alpha", "2", "--gamma", "0.2", "--json"]
+
+
+def test_cli_solve_chooses_N_to_the_default_tolerance():
+
+    from fsilib.__main__ import DEFAULT_TOL
+
+    rc, out, err = _cli(SOLVE_W1)
+    assert rc == 0 and err == [], err
+    d = json.loads(out)
+    conv, N = d["convergence"], d["modes"]
+    assert conv["tol"] == DEFAULT_TOL == 1e-3 and conv["max_modes"] == 20
+    assert [h["N"] for h in conv["history"]] == list(range(1, N + 1))
+    # the criterion recomputed from the reported history: both maxima changed by less than tol at the
+    # last two increments, and N is the first N where that holds
+    def changes(q):
+        v = [h[q] for h in conv["history"]]
+        return [abs(b - a) / abs(b) for a, b in zip(v[:-1], v[1:])]
+    worst = [max(c) for c in zip(*(changes(q) for q in DESIGN_QUANTITIES))]  # per increment N-1 -> N
+    assert max(worst[-2:]) < 1e-3 and not any(max(pair) < 1e-3 for pair in zip(worst[:-2], worst[1:-1]))
+    assert conv["last_change"]["max_tip_acceleration_ratio"] == pytest.approx(changes("max_tip_acceleration_ratio")[-1])
+    # the numbers are those of a fixed-N solve at the chosen N (same window), which reports no convergence
+    rc, out2, _ = _cli(SOLVE_W1 + ["--modes", N])
+    fixed = json.loads(out2)
+    assert fixed["convergence"] is None
+    for q in DESIGN_QUANTITIES + ("t_max",):
+        assert fixed[q] == d[q], q
+    # and tol is an accuracy, not only a change: against N = 12 (which differs from N = 20 by 6e-5
+    # relative in the acceleration ratio, 3e-8 in the displacement; measured) the error is below tol
+    rc, out12, _ = _cli(SOLVE_W1 + ["--modes", 12])
+    ref = json.loads(out12)
+    for q in DESIGN_QUANTITIES:
+        assert abs(d[q] - ref[q]) / ref[q] < 1e-3, q
+
+
+def test_cli_solve_not_converged_exits_3_saying_what_was_reached():
+    rc, out, err = _cli(SOLVE_W1 + ["--tol", "1e-8", "--max-modes", "4"])
+    assert rc == 3 and out == ""  # never a silent, unconverged number on stdout
+    assert len(err) == 1 and err[0].startswith("python -m fsilib: ConvergenceError: not converged in N: N_max = 4")
+    assert "max_tip_acceleration_ratio" in err[0] and "tol = 1e-08" in err[0] and "--max-modes" in err[0]
+
+
+def test_cli_auto_N_history_file_uses_the_chosen_N(tmp_path):
+
+    path = tmp_path / "h.csv"
+    rc, out, err = _cli(SOLVE_W1 + ["--history", path])
+    assert rc == 0 and err == []
+    d = json.loads(out)
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    assert data.size == 2001 and not [p for p in tmp_path.iterdir() if p.name != "h.csv"]  # no temporary left
+    # the sampled history peaks just below the refined maximum: a smooth peak sampled with step
+    # dt = t_max/2000 is missed by at most ~(omega dt)^2/8 relative (omega ~ 3.5 here: 3e-5)
+    sampled = np.max(np.abs(data["tip_displacement_dimensionless"]))
+    assert 0 <= d["max_tip_displacement"] - sampled <= 1e-4 * d["max_tip_displacement"]
+
+
+def test_cli_repeated_warnings_are_printed_once(monkeypatch):
+    # the automatic N solves once per N: a warning of the model (here injected into every solve)
+    # is printed once, not N times
+    import warnings
+
+    import fsilib.responses
+    from fsilib.warnings import ValidityWarning
+
+    real = fsilib.responses.solve_shock
+
+    def warning_solve(*args, **kwargs):
+        warnings.warn("outside the domain", ValidityWarning)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(fsilib.responses, "solve_shock", warning_solve)
+    rc, out, err = _cli(SOLVE_W1)
+    assert rc == 0 and len(json.loads(out)["convergence"]["history"]) > 2
+    assert err == ["python -m fsilib: ValidityWarning: outside the domain"]
+
+
+def test_N_max_beyond_the_mode_limit_is_refused():
+    # validation.MAX_MODES = 200: refused before any solve, not after 200 of them
+    with pytest.raises(ValueError, match=r"N_max = 201 is out of range: N_max must be an integer >= 3 and <= 200"):
+        converged_shock(P, 1.0, 0.125, N_max=201)
