@@ -167,9 +167,10 @@ def check_fluid(fluid, N=None, digits=None):
 def check_kernels(fluid, kernels):
     """The fluid kernels a model returned are finite (a NaN or inf would propagate silently).
 
-    Raises ValueError naming the model's parameters: the model cannot evaluate its kernels there
-    (e.g. the potential q-series in double precision for q pi gamma (alpha - 1) beyond ~700:
-    measured NaN for alpha gamma >~ 1e7). Returns ``kernels``.
+    Raises ValueError naming the model's parameters: the model cannot evaluate its kernels there.
+    (Found by fuzzing: the potential q-series in double precision was NaN for alpha gamma >~ 1e7,
+    where scipy's AMOS Bessel functions give up; since the Hankel branch of fsilib._special it is
+    finite and right there, e.g. alpha = gamma = 1e5. The check stays as the guard.) Returns ``kernels``.
     """
     def finite(a):
         a = np.asarray(a)
@@ -180,6 +181,5 @@ def check_kernels(fluid, kernels):
     if not (finite(kernels.C) and finite(kernels.C_i)):
         params = ", ".join(f"{k} = {v!r}" for k, v in fluid.parameters().items())
         raise ValueError(f"{params}: the fluid kernels of {type(fluid).__name__} are not finite (NaN or inf) for these "
-                         "parameters; the model cannot be evaluated there (double precision: reduce alpha * gamma "
-                         "below ~1e7, or use digits)")
+                         "parameters; the model cannot be evaluated there in double precision (try digits)")
     return kernels

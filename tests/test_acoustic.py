@@ -188,3 +188,56 @@ def test_bad_arguments():
         fl.c_i(0.5, 1.0)
     with pytest.raises(ValueError, match="q"):
         fl.c_q(1.0, 1.0, -2)
+
+
+@pytest.mark.parametrize("alpha", [1.05, 1.5, 2.0, 4.0])
+def test_double_hankel_form_against_30_digits(alpha):
+    """ĉ_q(1, s) by the Hankel form (fluids/_acoustic_hankel.py, |κ| ≥ 22.6) vs the generated kernel
+    at 30 digits, over propagating (Re κ small: the reflection term E = e^{-2κ(α-1)} of modulus ~1)
+    and evanescent modes, |κ| ≤ 3e3.
+
+    Tolerance from first-order error analysis: the denominator p₂(u) − E p₂(−u) cancels near a pole
+    (propagating modes), with condition number cond = (|p₂(u)| + |E p₂(−u)|) / |p₂(u) − E p₂(−u)|,
+    and the rounding of κ² = (Ωs)² + (qπγ)² (relative ε·m, m = (|Ωs|² + (qπγ)²)/|κ|², the
+    cancellation of the two squares) moves E by 2(α−1)|κ|·εm: relative error
+    ≤ 8ε·cond·(1 + 2(α−1)|κ| m) plus 4e-15 for the series. The generated double kernel (AMOS) is held to the same bound: both
+    routes lose digits alike there (measured: 1e-13 at |κ| ~ 1e3 for both); elsewhere ~1e-15.
+    """
+    import mpmath
+    from fsilib.fluids import _acoustic_hankel as H
+
+    rng = np.random.default_rng(int(alpha * 100))
+    s = np.concatenate([rng.uniform(0.05, 1.0, 12) + 1j * rng.uniform(-3e3, 3e3, 12), [30.0 + 0j, 0.5 + 200j]])
+    q = rng.integers(0, 4000, s.size)
+    kappa = np.sqrt(s**2 + np.pi**2 * 0.04 * q**2)
+    keep = np.abs(kappa) >= H.radius(alpha)
+    assert keep.sum() >= 10
+    val = H.cq1(kappa[keep], q[keep], alpha)
+    gen = G.cq1_np(s[keep], q[keep], alpha, 0.2, 1.0)
+    p1, p2, _ = H._series(alpha)
+    u = 1 / kappa[keep]
+    E = np.exp(-2 * (alpha - 1) * kappa[keep])
+    P2p, P2m = H._horner(p2[:26], u), H._horner(p2[:26], -u)
+    cond = (np.abs(P2p) + np.abs(E * P2m)) / np.abs(P2p - E * P2m)
+    eps = 2.2e-16
+    with mpmath.workdps(30):
+        for v, g, sv, qv, kv, c in zip(val, gen, s[keep], q[keep], kappa[keep], cond):
+            ref = complex(G.cq1_mp(mpmath.mpc(sv), int(qv), mpmath.mpf(alpha), mpmath.mpf("0.2"), mpmath.mpf(1)))
+            m = (abs(sv) ** 2 + (np.pi * 0.2 * qv) ** 2) / abs(kv) ** 2
+            tol = 4e-15 + 8 * eps * c * (1 + 2 * (alpha - 1) * abs(kv) * m)
+            assert abs(v - ref) <= tol * abs(ref), (sv, qv, abs(v - ref) / abs(ref), tol)
+            assert abs(g - ref) <= tol * abs(ref), (sv, qv, abs(g - ref) / abs(ref), tol)
+
+
+def test_double_kernels_hankel_path_equals_generated_kernel_sum():
+    """Ĉ(s) with the Hankel form vs the same q-sum with the generated kernel alone (≤ 1e-14 of max|C|)."""
+    from fsilib._generated import acoustic as G
+
+    f = Acoustic(2.0, 0.2, 1.0)
+    s = np.array([0.4 + 3j, 0.4 + 80j, 0.6 + 400j, 2.0 + 0.1j])
+    got = f._direct_np(s, 4, 300)
+    P = beam.projections(4, 299)
+    q = np.arange(300)
+    c = G.cq1_np(s[:, None], q[None, :], 2.0, 0.2, 1.0)
+    ref = np.einsum("sq,mq,nq->smn", c, P, P)
+    assert np.max(np.abs(got - ref)) <= 1e-14 * np.max(np.abs(ref))

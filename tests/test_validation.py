@@ -207,13 +207,26 @@ def test_viscous_construction_warns_below_threshold():
         fluids.Viscous(2.0, 0.2, 10.0)
 
 
-def test_non_finite_kernels_are_refused_naming_the_parameters():
-    # found by the API fuzz of test_properties: Potential(6911, 7065).added_mass is NaN in double
-    # precision (q pi gamma (alpha - 1) ~ 1e8): the solvers refuse instead of propagating it
+def test_large_alpha_gamma_potential_kernels_are_right_in_double():
+    # found by the API fuzz of test_properties: Potential(6911, 7065).added_mass was NaN in double
+    # precision (q pi gamma (alpha - 1) ~ 1e8 beyond scipy's AMOS range); since the Hankel branch of
+    # _special.ive_np/kve_np (|z| >= 22) it is finite and equals the 30-digit value
     model = fluids.Potential(6911.0, 7065.0)
-    with pytest.raises(ValueError, match=r"^alpha = 6911.0, gamma = 7065.0: the fluid kernels of Potential are not finite"):
-        responses.solve_shock(model, 1.0, 0.125, N=1)
-    with pytest.raises(ValueError, match=r"^alpha = 6911.0, gamma = 7065.0"):
+    A = model.added_mass(1)
+    A30 = model.added_mass(1, digits=30)
+    assert abs(A[0, 0] - float(A30[0, 0])) <= 1e-13 * abs(float(A30[0, 0]))
+
+
+def test_non_finite_kernels_are_refused_naming_the_parameters(monkeypatch):
+    # a model whose kernels come out non-finite: the solvers refuse instead of propagating NaN
+    model = fluids.Potential(2.0, 0.2)
+    real = type(model).kernels
+
+    def broken(self, s, N, Q=None, digits=None):
+        k = real(self, s, N, Q=Q, digits=digits)
+        return type(k)(C_i=k.C_i, C=k.C * np.nan, Q=k.Q, tail_estimate=k.tail_estimate, settings=k.settings)
+    monkeypatch.setattr(type(model), "kernels", broken)
+    with pytest.raises(ValueError, match=r"^alpha = 2.0, gamma = 0.2: the fluid kernels of Potential are not finite"):
         coupling.ModalSystem(model, 1, 1.0, 0.125).kernels(np.array([1j]))
 
 

@@ -24,6 +24,7 @@ from .. import _arb, beam
 from .._generated import acoustic as _g
 from .._generated import potential as _gp
 from ..validation import check_array, check_digits, check_int, check_real
+from . import _acoustic_hankel as _hankel
 from .base import FluidKernels, FluidModel
 from .potential import Potential, _g_coefficients, closed_form_tail, hurwitz_tables
 
@@ -295,12 +296,29 @@ class Acoustic(FluidModel):
             q = np.arange(q0, min(Q, q0 + _CHUNK))
             self._check_poles(s, q, None)
             ss = np.where(zero, 1.0, s)
-            c = _g.cq1_np(ss[:, None], q[None, :], a, g, Om)
+            c = self._cq1_np(ss, q)
             if np.any(zero):   # s = 0: the potential limit c_q(1)
                 c[zero, :] = np.where(q == 0, _gp.c0_np(1.0, a), _gp.cq1_np(np.maximum(q, 1), a, g))[None, :]
             Pq = P[:, q]
-            C += np.einsum("sq,mq,nq->smn", c, Pq, Pq, optimize=True)
+            # Σ_q c_sq φ_m^q φ_n^q as two real matrix products (BLAS) with the table φ_m^q φ_n^q
+            PP = (Pq[:, None, :] * Pq[None, :, :]).reshape(N * N, q.size).T
+            C += (c.real @ PP + 1j * (c.imag @ PP)).reshape(s.size, N, N)
         return C
+
+    def _cq1_np(self, s, q):
+        """ĉ_q(1, s) on the grid s × q (double): the Hankel form where |κ_q| ≥ 22.6
+        (:mod:`fsilib.fluids._acoustic_hankel`, ~8x cheaper per term), the generated kernel elsewhere."""
+        a, g, Om = float(self.alpha), float(self.gamma), float(self.Omega)
+        S, Qb = np.broadcast_arrays(s[:, None], q[None, :])
+        kappa = np.sqrt(Om**2 * S**2 + math.pi**2 * g**2 * Qb**2)   # as the generated kernel (principal root)
+        big = np.abs(kappa) >= _hankel.radius(a)
+        if big.all():
+            return _hankel.cq1(kappa, Qb, a)
+        c = np.empty(S.shape, dtype=complex)
+        c[big] = _hankel.cq1(kappa[big], Qb[big], a)
+        small = ~big
+        c[small] = _g.cq1_np(S[small], Qb[small], a, g, Om)
+        return c
 
     def _kernels_np(self, s, N, Q):
         a, Om = float(self.alpha), float(self.Omega)

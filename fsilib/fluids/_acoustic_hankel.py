@@ -1,0 +1,100 @@
+r"""ĉ_q(1, s) of Eq. (58) in double precision by the Hankel form, for |κ_q| ≥ ``radius(alpha)``.
+
+The generated kernel (:func:`fsilib._generated.acoustic.cq1_np`) costs 8 scaled Bessel functions
+and ~40 array operations per (s, q). For |κ| large the same value is, exactly up to the truncation
+of asymptotic series (the derivation is in :mod:`fsilib.fluids._acoustic_arb`, where it serves
+the high-precision path; tests/test_high_precision.py checks it against the generated kernel to
+1e-42):
+
+.. math:: \hat c_q(1,s) = \Delta_q\, u\,\frac{p_1(u) + E\,p_1(-u)}{p_2(u) - E\,p_2(-u)},\qquad
+          u = 1/\kappa_q,\quad E = e^{-2\kappa_q(\alpha-1)},
+
+p₁(u) = h₁(u) b(−u/α), p₂(u) = b(u) b(−u/α), h₁(u) = Σ a_k(1) u^k, b(u) = Σ (a_k(0) + a_{k−1}(1)) u^k,
+a_k(ν) the Hankel coefficients (DLMF 10.17.1). Where |E| < 1e-18 (evanescent modes) the value is
+Δ_q u f(u), f = p₁/p₂, one series. Each series is truncated where its first omitted term at the
+group's smallest |κ| is below 1e-18 (the remainder of a Hankel series is at most ~30 times its
+first omitted term at |z| ≥ 20, DLMF 10.40.10–11): the Hankel form agrees with the generated
+kernel to ≤ 2e-15 relative (tests/test_acoustic.py), 2-3x faster per term.
+"""
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from .._special import _hankel_coefficients
+
+__all__ = ["radius", "cq1"]
+
+#: first omitted term of every truncated series, relative
+EPS = 1e-18
+#: numbers of terms tried, largest first (|κ| buckets)
+_TERMS = (26, 20, 16, 12, 10, 8, 6)
+_N = 40
+
+
+@functools.lru_cache(maxsize=32)
+def _series(alpha):
+    """(p₁, p₂, f) coefficient arrays of degree < _N for the confinement ratio α (floats)."""
+    a0, a1 = _hankel_coefficients(0, _N - 1), _hankel_coefficients(1, _N - 1)
+    b = a0.copy()
+    b[1:] += a1[:-1]
+    bm = b * (-1.0 / alpha) ** np.arange(_N)
+    p1 = np.convolve(a1, bm)[:_N]
+    p2 = np.convolve(b, bm)[:_N]
+    f = np.zeros(_N)
+    for k in range(_N):                       # f = p₁ / p₂, p₂[0] = 1
+        f[k] = p1[k] - np.dot(p2[1:k + 1], f[k - 1::-1][:k]) if k else p1[0]
+    return p1, p2, f
+
+
+@functools.lru_cache(maxsize=32)
+def _schedule(alpha):
+    """[(r_K, K)]: K terms of every series suffice (first omitted term ≤ EPS) for |κ| ≥ r_K."""
+    ser = _series(alpha)
+    return tuple((max((abs(c[K]) / EPS) ** (1.0 / K) for c in ser), K) for K in _TERMS)
+
+
+def radius(alpha):
+    """|κ| from which :func:`cq1` applies (≈ 22.6 for every α)."""
+    return _schedule(float(alpha))[0][0]
+
+
+def _horner(c, x):
+    out = np.full(x.shape, c[-1], dtype=complex)
+    for v in c[-2::-1]:
+        out *= x
+        out += v
+    return out
+
+
+def cq1(kappa, q, alpha):
+    """ĉ_q(1, s) for κ_q (complex array, Re κ ≥ 0, |κ| ≥ radius(α)) and q (same shape, integers)."""
+    alpha = float(alpha)
+    p1, p2, f = _series(alpha)
+    sched = _schedule(alpha)
+    kappa = np.asarray(kappa, dtype=complex)
+    r = np.abs(kappa)
+    out = np.empty(kappa.shape, dtype=complex)
+    uppers = [b for b, _ in sched[1:]] + [np.inf]
+    for (lo, K), hi in zip(sched, uppers):
+        sel = r < hi if lo == sched[0][0] else (r >= lo) & (r < hi)
+        if not sel.any():
+            continue
+        k = kappa[sel]
+        u = 1.0 / k
+        E = np.exp(-2.0 * (alpha - 1.0) * k)
+        val = np.empty(k.shape, dtype=complex)
+        ev = np.abs(E) < EPS
+        if ev.any():
+            ue = u[ev]
+            val[ev] = ue * _horner(f[:K], ue)
+        pr = ~ev
+        if pr.any():
+            up, Ep = u[pr], E[pr]
+            w = up * up
+            e1, o1 = _horner(p1[0:K:2], w), up * _horner(p1[1:K:2], w)
+            e2, o2 = _horner(p2[0:K:2], w), up * _horner(p2[1:K:2], w)
+            val[pr] = up * ((e1 + o1) + Ep * (e1 - o1)) / ((e2 + o2) - Ep * (e2 - o2))
+        out[sel] = val
+    return np.where(np.asarray(q) == 0, 1.0, 2.0) * out
