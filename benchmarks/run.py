@@ -136,6 +136,20 @@ def part_b(n=400):
     agree = max(np.max(np.abs(iv - im) / np.abs(im)), np.max(np.abs(kv - km) / np.abs(km)))
     row("b", "scipy ive/kve", f"{w_s / n * 1e6:.2f} us/sample", "mpmath besseli/besselk (15 digits)",
         f"{w_m / n * 1e6:.0f} us/sample", f"ratio {w_m / w_s:.0f}x", f"rel. agreement {agree:.1e}", f"load {load()}")
+    # the acoustic q-terms ĉ_q(1, s) in double: generated kernel (8 AMOS Bessel calls) vs the Hankel form
+    from fsilib._generated import acoustic as G
+    from fsilib.fluids import _acoustic_hankel as H
+
+    rng = np.random.default_rng(0)
+    S = (rng.uniform(0.05, 1.0, 300) + 1j * rng.uniform(-3e3, 3e3, 300))[:, None] * np.ones((1, 1024))
+    Qg = np.arange(1024)[None, :] * np.ones((300, 1), dtype=int)
+    kap = np.sqrt(S**2 + np.pi**2 * 0.04 * Qg**2)
+    big = np.abs(kap) >= H.radius(2.0)
+    g_val, w_g, c_g = timed(lambda: G.cq1_np(S[big], Qg[big], 2.0, 0.2, 1.0))
+    h_val, w_h, c_h = timed(lambda: H.cq1(kap[big], Qg[big], 2.0))
+    row("b", f"acoustic q-terms (|kappa| >= 22.6, {big.sum()} terms)", f"generated kernel (AMOS) {c_g / big.sum() * 1e6:.2f} us/term cpu",
+        f"Hankel form {c_h / big.sum() * 1e6:.2f} us/term cpu", f"ratio {c_g / c_h:.1f}x",
+        f"max rel. difference {np.max(np.abs(g_val - h_val) / np.abs(g_val)):.1e}", f"load {load()}")
     try:
         import flint
     except ImportError:
@@ -175,8 +189,14 @@ def part_c(points=200, N=6, beta=1000.0, acoustic=False):
         _, w1, c1 = timed(lambda: solve_shock(fluid, 0.3, 0.125, N=N))
         _, w_ser, c_ser = timed(lambda: sweep(name, "W", W, M=0.125, N=N, executor="serial", **kw))
         _, w_par, _ = timed(lambda: sweep(name, "W", W, M=0.125, N=N, **kw))
+        # the naive sweep: every W solved on its own s-grid (kernels recomputed per point), timed on
+        # every 10th W and scaled
+        sub = W[::10]
+        _, _, c_sub = timed(lambda: [solve_shock(fluid, float(x), 0.125, N=N) for x in sub])
+        c_naive = c_sub * len(W) / len(sub)
         row("c", name, f"one W (0.3): {w1:.3f} s wall / {c1:.3f} s cpu",
-            f"sweep serial {w_ser:.1f} s wall / {c_ser:.1f} s cpu ({c_ser / c1:.0f}x one W)",
+            f"sweep serial {w_ser:.1f} s wall / {c_ser:.1f} s cpu ({c_ser / c1:.0f}x one W at 0.3)",
+            f"independent solves (every 10th W timed, scaled) {c_naive:.1f} s cpu: sweep/independent = {c_ser / c_naive:.2f}",
             f"sweep process pool ({os.cpu_count()} workers) {w_par:.1f} s wall ({w_par / w1:.0f}x)", f"load {load()}")
 
 

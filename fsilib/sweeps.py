@@ -4,7 +4,8 @@
   once and ships the same arrays to every point. For fluids with memory (Laplace inversion) the
   s-grid depends on the window t_max(W) and the frequency coverage max(ω_N(W), 1): the W values
   are grouped into chunks sharing one s-grid (:func:`chunk_W`: the chunk's largest window and
-  highest frequency, its sample count within ``ratio`` = 2× of every member's own), and the
+  highest frequency, its sample count within ``ratio`` of every member's own; ``CHUNK_RATIO``:
+  2 for the acoustic model, 1 — no sharing — for the viscous one, whose kernels are cheap), and the
   kernels are computed once per chunk (:class:`fsilib.responses.SharedKernels`), in the worker
   that solves the chunk's points (one task per chunk; kernels are never pickled).
 * Each worker process keeps one fluid instance per parameter set (the potential added mass, ~1 s
@@ -39,6 +40,13 @@ __all__ = ["sweep", "design_curve_W", "chunk_W", "inversion_samples", "stokes_nu
            "compressibility_number", "QUANTITIES"]
 
 QUANTITIES = ("max_tip_acceleration_ratio", "max_tip_displacement")
+#: chunk ratio of :func:`chunk_W` per fluid with memory: sharing one s-grid pays only where the fluid
+#: kernels cost more than the coupled solves. Measured (benchmarks/run.py part c, 200 W in
+#: [0.02, 10], N = 6, CPU): acoustic (Ω = 1) chunked sweep = 0.19 × the independent solves
+#: (160.6 s vs 841.3 s); viscous (β = 1000) chunked at ratio 2 = 1.40 × the independent solves
+#: (58.8 s vs 42.0 s: its kernels are cheap, the 1.57× larger shared grids cost more in solves),
+#: hence ratio 1 (every W on its own grid) for the viscous model
+CHUNK_RATIO = {"viscous": 1.0, "acoustic": 2.0}
 #: largest number of points of one sweep
 MAX_POINTS = 10**5
 
@@ -152,9 +160,10 @@ def _points(fluid_name, params, W_list, M, N, quantity, kernels):
     return [_point(fluid_name, p, W, M, N, quantity, kernels) for p, W in zip(params, W_list)]
 
 
-def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio", ratio=2.0, progress=None):
+def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio", ratio=None, progress=None):
     """A W design curve for one fluid instance, in this process (chunked s-grids for fluids with memory).
 
+    ``ratio`` — the chunk ratio of :func:`chunk_W` (None: ``CHUNK_RATIO`` of the fluid);
     ``progress`` — anything with ``update(n)`` (a tqdm bar), or None.
     """
     from .modal import instantaneous_kernels
@@ -169,6 +178,8 @@ def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio
             if progress is not None:
                 progress.update(1)
         return out
+    if ratio is None:
+        ratio = CHUNK_RATIO.get(getattr(fluid, "name", ""), 2.0)
     for idx, t_max, wmax in chunk_W(W_values, N, ratio):
         shared = SharedKernels(fluid, N, t_max, wmax)
         for i in idx:
@@ -235,7 +246,7 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     tasks = []  # (function, arguments, indices of the values it computes)
     if param == "W" and not _cached_fluid(fluid, fixed).instantaneous:
         # fluids with memory: one task per chunk of W sharing an s-grid (kernels once per chunk)
-        for idx, t_max, wmax in chunk_W(values, N):
+        for idx, t_max, wmax in chunk_W(values, N, CHUNK_RATIO.get(fluid, 2.0)):
             tasks.append((_chunk, (fluid, fixed, [float(values[i]) for i in idx], M, N, quantity, t_max, wmax), idx))
     else:
         shared_kernels = None

@@ -43,3 +43,34 @@ def test_bad_sweeps_are_named():
         sweep("vacuo", "W", W, M=0.1, quantity="nope")
     with pytest.raises(ValueError, match="W"):
         sweep("vacuo", "W", [0.3, -1.0], M=0.1, executor="serial")
+
+
+def test_viscous_sweep_is_the_pointwise_solves():
+    """Viscous W sweeps run every W on its own s-grid (CHUNK_RATIO 1): bit-identical to solve_shock;
+    the acoustic model shares one s-grid per chunk."""
+    from fsilib.fluids import Viscous
+    from fsilib.sweeps import CHUNK_RATIO, chunk_W
+
+    Ws = [0.25, 0.3]
+    direct = [solve_shock(Viscous(2.0, 0.2, 1000.0), w, 0.125, N=3).max_tip_displacement for w in Ws]
+    curve = sweep("viscous", "W", Ws, M=0.125, N=3, beta=1000.0, quantity="max_tip_displacement", executor="serial")
+    assert np.array_equal(curve.values, np.array(direct))
+    assert len(chunk_W(Ws, 3, CHUNK_RATIO["viscous"])) == 2 and len(chunk_W(Ws, 3, CHUNK_RATIO["acoustic"])) == 1
+
+
+@pytest.mark.xfail(strict=True, reason="known defect (found 2026-12-12, open): acoustic error estimate optimistic "
+                   "on a window longer than the default with the default frequency coverage max(omega_N, 1)")
+def test_acoustic_error_estimate_covers_the_error_on_a_chunk_grid():
+    """The shared s-grid of a chunk (window 27.73, coverage ω_3 = 18.5) for W = 0.3, N = 3: the error
+    of max|x(1,t)| against a converged reference (window 60, coverage 100, which agrees with
+    window 40, coverage 60 to 7e-11) is 4.2e-8, its own estimate 1.0e-8 (on the default window
+    24.15 the error is 6.3e-9 with estimate 1.2e-8; with coverage 40: 1.5e-9 within 7.9e-9).
+    The estimate must bound the error; it does not here (strict xfail: fixing it makes this XPASS)."""
+    from fsilib.fluids import Acoustic
+    from fsilib.responses import SharedKernels
+
+    f = Acoustic(2.0, 0.2, 1.0)
+    ref = solve_shock(f, 0.3, 0.125, N=3, kernels=SharedKernels(f, 3, 60.0, 100.0))
+    got = solve_shock(f, 0.3, 0.125, N=3, kernels=SharedKernels(f, 3, 27.72741063852126, 18.50916432406473))
+    err = abs(got.max_tip_displacement - ref.max_tip_displacement)
+    assert err <= got.error_estimate["max_tip_displacement"] + ref.error_estimate["max_tip_displacement"]
