@@ -296,18 +296,24 @@ def _claims_fig7b(report, data):
 
 
 def _claims_fig8(report, data):
+    """Fig. 8 claims on the peaks of each beam mode (:func:`mode_peaks`; local maxima of the curves
+    are not used: at large W the curves carry small wiggles whose local maxima are ~1.05)."""
     W = data["W_dimensionless"]
-    vac = figures.peaks(W, data["max_acc_ratio_vacuo_dimensionless"], 3)
-    pot = figures.peaks(W, data["max_acc_ratio_potential_dimensionless"], 3)
-    a1 = figures.peaks(W, next(v for k, v in data.items() if "Omega1_" in k), 3)
-    a04 = figures.peaks(W, next(v for k, v in data.items() if "Omega0.4_" in k), 3)
-    if vac and a1:
-        report.claim("§5.2, Fig. 8(a)", "Ω = 1: peaks higher than in vacuo", f"highest peak {max(v for _, v in a1):.4f} vs "
-                     f"{max(v for _, v in vac):.4f}", "PASS" if max(v for _, v in a1) > max(v for _, v in vac) else "DIFFERS",
-                     "highest peaks compared (the acoustic peaks shift in W)")
+    vac = mode_peaks(W, data["max_acc_ratio_vacuo_dimensionless"])
+    pot = mode_peaks(W, data["max_acc_ratio_potential_dimensionless"])
+    a1 = mode_peaks(W, next(v for k, v in data.items() if "Omega1_" in k))
+    a04 = mode_peaks(W, next(v for k, v in data.items() if "Omega0.4_" in k))
+    n = min(len(vac), len(a1))
+    if n:
+        higher = all(a1[k][1] > vac[k][1] for k in range(n))
+        report.claim("§5.2, Fig. 8(a)", "Ω = 1: peaks higher than in vacuo",
+                     "; ".join(f"mode {k + 1}: {a1[k][1]:.4f} vs {vac[k][1]:.4f}" for k in range(n)),
+                     "PASS" if higher else "DIFFERS",
+                     f"tested: the peak of each of the {n} beam modes in the W range (max around W_n = 1/λ_n²) above in vacuo")
     if pot and a04:
-        report.claim("§5.2, Fig. 8(b)", "Ω = 0.4: lower first peak than potential", f"{a04[0][1]:.4f} vs {pot[0][1]:.4f}",
-                     "PASS" if a04[0][1] < pot[0][1] else "DIFFERS", "first peak = the one at the largest W")
+        report.claim("§5.2, Fig. 8(b)", "Ω = 0.4: lower first peak than potential",
+                     f"{a04[0][1]:.4f} (W = {a04[0][0]:.3f}) vs {pot[0][1]:.4f} (W = {pot[0][0]:.3f})",
+                     "PASS" if a04[0][1] < pot[0][1] else "DIFFERS", "tested: the mode-1 peaks (max around W_1 = 1/λ_1²)")
 
 
 def _claims_fig9(report, data_a, data_b):

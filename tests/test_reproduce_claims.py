@@ -37,3 +37,25 @@ def test_fig7b_claims_follow_the_data():
     _claims_fig7b(rep, {"W_dimensionless": W, "max_acc_ratio_potential_dimensionless": pot,
                         "max_acc_ratio_viscous_beta1000_dimensionless": raised})
     assert "**DIFFERS**" in rep.lines[0]
+
+
+def test_fig8_claims_use_mode_peaks_not_wiggles():
+    """The full-run Fig. 8 data carry wiggles at large W (local maxima ~1.05): the claims must compare
+    the mode peaks (found in the first full run: the local-maximum checker reported 1.0614 vs 1.0885)."""
+    from fsilib.reproduce import _claims_fig8
+
+    W = np.geomspace(0.003, 10, 400)
+    wiggle = 1 + 0.05 * np.sin(40 * np.log(W)) * (W > 2)
+    vac = _curve(W, [5.2, 3.5, 3.0, 2.6, 2.3]) * wiggle
+    pot = _curve(W, [3.9, 2.6, 2.3, 2.0, 1.8]) * wiggle
+    a1 = _curve(W, [5.4, 4.3, 5.1, 4.9, 4.8]) * (1 + 0.02 * np.sin(40 * np.log(W)) * (W > 2))
+    a04 = _curve(W, [3.7, 2.6, 2.7, 2.7, 2.6]) * wiggle
+    data = {"W_dimensionless": W, "max_acc_ratio_vacuo_dimensionless": vac, "max_acc_ratio_potential_dimensionless": pot,
+            "max_acc_ratio_acoustic_Omega1_dimensionless": a1, "max_acc_ratio_acoustic_Omega0.4_dimensionless": a04}
+    rep = _Report()
+    _claims_fig8(rep, data)
+    assert [line.count("**PASS**") for line in rep.lines] == [1, 1]
+    data["max_acc_ratio_acoustic_Omega0.4_dimensionless"] = _curve(W, [4.0, 2.6, 2.7, 2.7, 2.6])  # first peak above
+    rep = _Report()
+    _claims_fig8(rep, data)
+    assert "**DIFFERS**" in rep.lines[1]
