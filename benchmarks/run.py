@@ -3,7 +3,7 @@
     python benchmarks/run.py [--full] [--skip-reproduce] [--acoustic-sweep]
 
 (a) one sine-shock tip history (1000 time points, N = 9, W = 0.3, M = 1/8, α = 2, γ = 0.2) per fluid
-    model: the naive route (one ``mpmath.invertlaplace`` call per time point and piece, at 15 digits,
+    model: the naive route (one ``mpmath.invertlaplace(method="dehoog")`` call per time point and piece, at 30 digits,
     F evaluated by the library at the working precision) timed on a few points and extrapolated to
     1000 (marked "extrap."), against ours (modal for vacuo/potential, prepared de Hoog for
     viscous/acoustic); the agreement of the two at the timed points is printed;
@@ -44,6 +44,11 @@ except ImportError:  # pragma: no cover
     Acoustic = None
 
 ROWS = []
+#: working precision of the naive per-point route: mpmath's de Hoog per point reaches only ~6e-6 of
+#: the peak at 30 digits (1e-3 at 15; 45 digits: no better) on the in vacuo history, whose exact value
+#: is known (measured at t = 9.7) — the naive route cannot be brought to our 1e-10: its time per point
+#: at 30 digits is a lower bound of its cost at equal accuracy
+NAIVE_DPS = 30
 
 
 def load():
@@ -62,7 +67,9 @@ def timed(fn):
 
 
 def naive_tip(fluid, N, W, M, t_points, dps=15):
-    """x(1, t) by one mpmath.invertlaplace (Talbot) call per t and per sine-shock piece."""
+    """x(1, t) by one mpmath.invertlaplace call per t and per sine-shock piece (de Hoog: mpmath's Talbot
+    is invalid here, its contour does not enclose the poles on the imaginary axis — measured: off by
+    1.9-12x the peak)."""
     tip = [beam.mode_shape(n, 1.0) for n in range(1, N + 1)]
     systems = {}
     out = []
@@ -81,7 +88,7 @@ def naive_tip(fluid, N, W, M, t_points, dps=15):
                 return sum(h * mpmath.mpf(x) for h, x in zip(H, tip)) * piece.amplitude / (p * p + 1)
 
             with mpmath.workdps(dps):
-                total += mpmath.invertlaplace(F, t - tau, method="talbot")
+                total += mpmath.invertlaplace(F, t - tau, method="dehoog")
         out.append(float(total))
     return np.array(out)
 
@@ -108,7 +115,7 @@ def part_a(N=9, W=0.3, M=0.125, naive_points=2):
                 return sol.tip_displacement(t).values
             how = "prepared de Hoog"
         x, w_ours, c_ours = timed(ours)
-        ref, w_n, c_n = timed(lambda: naive_tip(fluid, N, W, M, pick))
+        ref, w_n, c_n = timed(lambda: naive_tip(fluid, N, W, M, pick, dps=NAIVE_DPS))
         agree = np.max(np.abs(ours_at(fluid, N, W, M, t_max, pick) - ref)) / np.abs(x).max()
         per = w_n / len(pick)
         row("a", name, how, f"ours {w_ours:.3f} s wall / {c_ours:.3f} s cpu",
