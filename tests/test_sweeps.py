@@ -74,3 +74,22 @@ def test_acoustic_error_estimate_covers_the_error_on_a_chunk_grid():
     got = solve_shock(f, 0.3, 0.125, N=3, kernels=SharedKernels(f, 3, 27.72741063852126, 18.50916432406473))
     err = abs(got.max_tip_displacement - ref.max_tip_displacement)
     assert err <= got.error_estimate["max_tip_displacement"] + ref.error_estimate["max_tip_displacement"]
+
+
+@pytest.mark.xfail(strict=True, reason="known defect (found 2026-12-12, open): acoustic error estimate optimistic "
+                   "at the default settings (undamped acoustic poles beyond the coverage max(omega_N, 1))")
+def test_acoustic_error_estimate_covers_the_error_at_default_settings():
+    """solve_shock's defaults, W = 0.1, N = 3, Ω = 1: max|x(1,t)| is off by 1.4e-6 against a
+    converged reference (window 60, coverage 100; a second reference, window 80, coverage 150, agrees
+    to 4.3e-11) while its estimate says 1.6e-7. Measured also: coverage 4·ω_N: error 2.8e-8,
+    estimate 6.0e-12; N = 6 (defaults): displacement within its estimate, acceleration ratio error
+    8.7e-5 vs estimate 9.7e-6. Both de Hoog settings of the estimate share the frequency coverage,
+    so both miss the acoustic resonances above it alike."""
+    from fsilib.fluids import Acoustic
+    from fsilib.responses import SharedKernels
+
+    f = Acoustic(2.0, 0.2, 1.0)
+    ref = solve_shock(f, 0.1, 0.125, N=3, kernels=SharedKernels(f, 3, 60.0, 100.0))
+    got = solve_shock(f, 0.1, 0.125, N=3)
+    err = abs(got.max_tip_displacement - ref.max_tip_displacement)
+    assert err <= got.error_estimate["max_tip_displacement"] + ref.error_estimate["max_tip_displacement"]
