@@ -53,8 +53,10 @@ def fig7b(points=200, N=6, W_range=(0.003, 10.0), beta=1000.0, executor=None, pr
 def peaks(W, values, count=6):
     """The local maxima of a design curve, ordered from the largest W down: [(W, value), ...].
 
-    Pseudo-resonance of mode n sits near W_n ≈ 1/λ_n² (in vacuo), so the k-th peak from the large-W
-    end is the k-th mode's.
+    On a coarse grid the k-th of them from the large-W end is the pseudo-resonance of mode k
+    (near W_k ≈ 1/λ_k²); on a fine grid (200 points over [0.003, 10]) the curves' small wiggles at
+    large W are local maxima too (values ~1.05) and come first. To find mode peaks use
+    :func:`fsilib.reproduce.mode_peaks` (the maximum around each W_n), as the claim checkers do.
     """
     W, v = np.asarray(W), np.asarray(values)
     idx = [i for i in range(1, len(v) - 1) if v[i] >= v[i - 1] and v[i] > v[i + 1]]
