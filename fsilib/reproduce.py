@@ -213,6 +213,8 @@ def reproduce(out="out", quick=False, executor=None):
               "nu = 1e-6 m^2/s, c_f = 1500 m/s, gamma = 0.2, M = 1/8, W = 0.3; viscous and acoustic models on the whole range.")
         _claims_fig10(report, data)
 
+    _timed(report, "convergence", lambda: _convergence(report))
+
     # §4.3: the viscous coefficient of Eqs. (55)-(56), against matched asymptotics with both walls
     a = 2.0
     c0 = (a * a + 1) / (a * a - 1)
@@ -229,13 +231,58 @@ def reproduce(out="out", quick=False, executor=None):
         "\"max over t\" is taken over 0 ≤ t ≤ 2π + 3·(2π/ω₁), ω₁ = W λ₁² (the shock plus three periods of the first "
         "in vacuo mode), as the maximum of the continuous history (sampled at ≥ 24 points per period of the highest "
         "mode, then refined around the largest sampled maxima). N = 6 beam modes; vertical fluid modes chosen by each "
-        "model to double precision (closed-form tail of the q-series). "
+        "model to double precision (closed-form tail of the q-series). The `convergence` lines re-solve one point "
+        "per family of claims with N = 9, twice the fluid modes, 48 samples per period and a 20 % longer window. "
         f"{f'Quick mode: coarse grids ({npts} points per swept curve of Figs. 9-10, 40 for Fig. 7(a), {QUICK_FIG7B_POINTS} for Fig. 7(b), {QUICK_FIG8_POINTS} for Fig. 8 over W in [{QUICK_FIG8_W_RANGE[0]:g}, {QUICK_FIG8_W_RANGE[1]:g}]); claims on coarse grids are indicative, not converged.' if quick else 'Full run: 200 points per swept curve.'}\n\n"
     )
     path = out / "REPORT.md"
     _atomic_write(path, lambda p: Path(p).write_text(report.text(header)))
     print(f"wrote {path} and figures into {out}/ in {time.perf_counter() - start:.1f} s")
     return path
+
+
+#: the points whose design quantity is re-solved with every truncation changed (one per family of claims)
+CONVERGENCE_POINTS = (
+    ("Fig. 7(a) peak", "potential", {}, 0.35, "max_tip_acceleration_ratio"),
+    ("Fig. 7(b) peak", "viscous", {"beta": 1000.0}, 0.35, "max_tip_acceleration_ratio"),
+    ("Fig. 8(a) peak", "acoustic", {"Omega": 1.0}, 0.34, "max_tip_acceleration_ratio"),
+    ("Fig. 9(b)", "acoustic", {"Omega": 1.0}, 0.3, "max_tip_displacement"),
+)
+#: relative change below which a value counts as converged: the claims compare values that differ
+#: by ≥ 0.5 % (the tightest: Fig. 9(a)'s 0.5 % band, Fig. 10's hand-over)
+CONVERGENCE_TOL = 1e-3
+
+
+def _convergence(report):
+    """Convergence of the reported values in N, Q, sampling and window (issue 5), one line per point.
+
+    Each point of CONVERGENCE_POINTS (α = 2, γ = 0.2, M = 1/8) is solved as in the figures (N = 6,
+    Q automatic, 24 samples per period of the highest mode, the default window) and again with
+    N = 9 beam modes, twice the vertical fluid modes used (a plain truncated sum), 48 samples per
+    period, and the window 20 % longer (a different quantity: the paper does not state its window).
+    """
+    from .fluids import Acoustic, Potential, Viscous
+    from .responses import default_window, solve_shock
+
+    make = {"potential": lambda p: Potential(2.0, 0.2), "viscous": lambda p: Viscous(2.0, 0.2, p["beta"]),
+            "acoustic": lambda p: Acoustic(2.0, 0.2, p["Omega"])}
+    for name, fluid_name, params, W, quantity in CONVERGENCE_POINTS:
+        fluid = make[fluid_name](params)
+        base = solve_shock(fluid, W, 0.125, N=6)
+        v0 = float(getattr(base, quantity))
+        Q2 = min(2 * int(base.fluid_modes), 4096)
+        variants = {"N = 9": dict(N=9), f"Q = {Q2}": dict(N=6, Q=Q2), "48 samples/period": dict(N=6, samples_per_period=48),
+                    "window × 1.2": dict(N=6, t_max=1.2 * default_window(W))}
+        changes = {k: abs(float(getattr(solve_shock(fluid, W, 0.125, **kw), quantity)) / v0 - 1) for k, kw in variants.items()}
+        truncations = {k: v for k, v in changes.items() if k != "window × 1.2"}
+        ok = all(v < CONVERGENCE_TOL for v in truncations.values())
+        label = "max|ẍ_a(1,t)|/(1/2)" if quantity == "max_tip_acceleration_ratio" else "max|x(1,t)|"
+        report.claim(f"convergence, {name}", f"{label} of the {fluid_name} model at W = {W:g} is converged "
+                     "in N, Q and sampling", f"{v0:.6f} (N = 6, Q = {base.fluid_modes}); relative changes: "
+                     + ", ".join(f"{k}: {v:.1e}" for k, v in changes.items()),
+                     "PASS" if ok else "DIFFERS",
+                     f"tested: every truncation change < {CONVERGENCE_TOL:g} relative (claims compare values ≥ 0.5 % apart); "
+                     "the longer window is shown, not tested (the max over a longer window is another quantity)")
 
 
 def _claims_fig5(report, data):

@@ -73,14 +73,14 @@ def _samples(omega_max, t_max, per_period=24, minimum=2000):
     return int(max(minimum, per_period * float(omega_max) * float(t_max) / (2 * math.pi) + 1))
 
 
-def _modal_tip_maxima(sol, excitation, t_max, digits):
+def _modal_tip_maxima(sol, excitation, t_max, digits, per_period=24):
     """(max |x(1,t)|, t), (max |ẍ_a(1,t)|, t) for a ModalSolution.
 
     At high precision the sampling pass runs in double precision (a double copy of the solution)
     and each candidate is refined as the root of the analytic time derivative.
     """
     Omega = sol.coupled_frequencies
-    n = _samples(max(float(Omega[-1]), 1.0), t_max)
+    n = _samples(max(float(Omega[-1]), 1.0), t_max, per_period)
 
     def quantities(s, exc):
         disp = lambda t: s.tip(s.modal_response(exc, t, 0))
@@ -111,7 +111,7 @@ def _jerk(excitation, t):
     return out
 
 
-def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, kernels=None):
+def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, kernels=None, samples_per_period=24):
     """The sine-wave shock of Eqs. (63)–(64): tip maxima over 0 ≤ t ≤ t_max.
 
     Parameters
@@ -128,12 +128,16 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
         kernels of :func:`fsilib.modal.instantaneous_kernels`; for an inversion method: a
         :class:`SharedKernels`, whose window and frequency coverage the inversion then uses — the
         maxima are still taken over 0 ≤ t ≤ t_max)
+    samples_per_period : points per period of the highest mode of the sampling pass of the maxima
+        (each sampled maximum is then refined; the convergence check of the REPORT doubles it)
 
     Returns
     -------
     ShockResult
     """
     N = check_modes(N)
+    samples_per_period = check_int("samples_per_period", samples_per_period, lo=4, hi=10**4,
+                                   what="points per period of the highest mode in the sampling pass")
     W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
     M = check_real("M", M, lo=0, what="density ratio")
     if digits is not None:
@@ -159,7 +163,7 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
         if kernels is None:
             kernels = instantaneous_kernels(fluid, N, Q=Q, digits=digits)
         sol = ModalSolution(fluid, N, W, M, Q=Q, digits=digits, kernels=kernels)
-        (xd, td), (xa, ta) = _modal_tip_maxima(sol, excitation, t_max, digits)
+        (xd, td), (xa, ta) = _modal_tip_maxima(sol, excitation, t_max, digits, samples_per_period)
         # Error estimate: the solution is exact but for the added-mass matrix, whose q-series error
         # the fluid model bounds (tail_estimate). Second setting: every entry of Ĉ moved by that
         # bound; plus rounding of the modal sums and of the max refinement.
@@ -181,7 +185,7 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
                                      "added_mass_error_bound": float(kernels.tail_estimate)})
     sol = InvertedSolution(fluid, N, W, M, t_max, Q=Q, digits=digits, method=method,
                            kernels=kernels if isinstance(kernels, SharedKernels) else None)
-    (xd, td), (xa, ta) = _inverted_tip_maxima(sol, t_max, digits)
+    (xd, td), (xa, ta) = _inverted_tip_maxima(sol, t_max, digits, samples_per_period)
     err = {"max_tip_displacement": float(np.max(sol.tip_displacement([td]).error_estimate)),
            "max_tip_acceleration_ratio": float(np.max(sol.tip_acceleration([ta]).error_estimate)) / float(excitation.peak)}
     return ShockResult(xd, td, _ratio(xa, excitation.peak, digits), ta, t_max, N, sol.fluid_modes, method, err, digits,
@@ -189,7 +193,7 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
                                  "inversion_window": sol.t_max})
 
 
-def _inverted_tip_maxima(sol, t_max, digits):
+def _inverted_tip_maxima(sol, t_max, digits, per_period=24):
     """(max |x(1,t)|, t), (max |ẍ_a(1,t)|, t) over [0, t_max] for an InvertedSolution.
 
     Sampling pass on a uniform grid whose step divides every band's 2T (heads summed by FFT), no
@@ -198,7 +202,7 @@ def _inverted_tip_maxima(sol, t_max, digits):
     evaluations, see :func:`fsilib.maxima.max_abs`). At high precision the sampling pass runs on a
     double-precision copy and the candidates are refined as roots of the derivative at ``digits``.
     """
-    n = _samples(max(float(sol.omega_max), 1.0), t_max, minimum=1000)
+    n = _samples(max(float(sol.omega_max), 1.0), t_max, per_period, minimum=1000)
     if digits is None:
         coarse_sol = sol
     else:

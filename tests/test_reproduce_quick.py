@@ -62,6 +62,10 @@ def test_report_covers_the_claims_of_issue_5(quick_run):
     text = (quick_run / "REPORT.md").read_text()
     for where in ("§2", "Fig. 7(a)", "Fig. 7(b)", "Fig. 8(a)", "Fig. 8(b)", "Fig. 9(a)", "Fig. 9(b)", "Fig. 10"):
         assert f"{where}" in text, where
+    # converged in beam modes, fluid modes, sampling (and the window shown): one line per family of claims
+    rows = [r for r in _claim_rows(text) if r["where"].startswith("convergence")]
+    assert len(rows) == 4 and all("N = 9" in r["value"] and "Q = " in r["value"] and "samples/period" in r["value"]
+                                  and "window" in r["value"] for r in rows)
     assert text.count("λ_") >= 5
     assert "max over t" in text and "0 ≤ t ≤ 2π + 3·(2π/ω₁)" in text   # how the maximum is taken
 
