@@ -134,10 +134,19 @@ def _hankel_schedule(eps=_HANKEL_EPS_DOUBLE, terms=(26, 22, 18, 15, 12, 10, 8, 7
 
 _HANKEL_SCHEDULE = _hankel_schedule()
 #: |z| from which ive_np/kve_np use the Hankel expansion (26 terms there; fewer further out):
-#: 22.0. Measured against mpmath at 30 digits (tests/test_special.py): ≤ 3e-16 relative over
-#: 22 ≤ |z| ≤ 1e9, |ph z| ≤ π/2; 8-30x faster than AMOS per element (benchmarks/run.py, part b)
+#: 22.0. Measured against mpmath at 30 digits: 2.6-4e-16 relative over 22 ≤ |z| ≤ 1e10,
+#: |ph z| ≤ π/2 (AMOS: 5-10e-16, NaN from |z| ~ 1e10); ~20 % faster than AMOS per element there
 HANKEL_RADIUS_DOUBLE = _HANKEL_SCHEDULE[0][0]
 _HANKEL_A = {nu: _hankel_coefficients(nu, _HANKEL_SCHEDULE[0][1]) for nu in (0, 1)}
+
+
+def horner(c, x):
+    """Σ_k c_k x^k by Horner's rule, complex, in place on one array (c: coefficients, lowest first)."""
+    out = np.full(np.shape(x), c[-1], dtype=complex)
+    for v in c[-2::-1]:
+        out *= x
+        out += v
+    return out
 
 
 def _hankel_mask(nu, z):
@@ -164,24 +173,14 @@ def _hankel_np(nu, z, kind):
     a = _HANKEL_A[nu]
     bounds = [b for b, _ in _HANKEL_SCHEDULE] + [np.inf]
     for j, (lo, K) in enumerate(_HANKEL_SCHEDULE):
-        sel = (r >= lo) & (r < bounds[j + 1])
-        if j == 0:
-            sel = r < bounds[1]
+        sel = (r < bounds[j + 1]) if j == 0 else (r >= lo) & (r < bounds[j + 1])
         if not sel.any():
             continue
         zs = zc[sel]
         w = 1.0 / zs
         u = w * w
-        evens, odds = a[0:K:2], a[1:K:2]
-        E = np.full(zs.shape, evens[-1], dtype=complex)
-        for c in evens[-2::-1]:
-            E *= u
-            E += c
-        O = np.full(zs.shape, odds[-1], dtype=complex)
-        for c in odds[-2::-1]:
-            O *= u
-            O += c
-        O *= w
+        E = horner(a[0:K:2], u)
+        O = w * horner(a[1:K:2], u)
         if kind == "K":
             out[sel] = np.sqrt(np.pi / (2 * zs)) * (E + O)
         else:

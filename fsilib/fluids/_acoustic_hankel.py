@@ -14,7 +14,8 @@ a_k(ν) the Hankel coefficients (DLMF 10.17.1). Where |E| < 1e-18 (evanescent mo
 Δ_q u f(u), f = p₁/p₂, one series. Each series is truncated where its first omitted term at the
 group's smallest |κ| is below 1e-18 (the remainder of a Hankel series is at most ~30 times its
 first omitted term at |z| ≥ 20, DLMF 10.40.10–11): the Hankel form agrees with the generated
-kernel to ≤ 2e-15 relative (tests/test_acoustic.py), 2-3x faster per term.
+kernel within the first-order conditioning bound near the annulus poles, ~1e-15 elsewhere
+(tests/test_acoustic.py); 0.13 against 1.35 µs per term (benchmarks/run.py, part b).
 """
 from __future__ import annotations
 
@@ -23,6 +24,7 @@ import functools
 import numpy as np
 
 from .._special import _hankel_coefficients
+from .._special import horner as _horner
 
 __all__ = ["radius", "cq1"]
 
@@ -58,14 +60,6 @@ def _schedule(alpha):
 def radius(alpha):
     """|κ| from which :func:`cq1` applies (≈ 22.6 for every α)."""
     return _schedule(float(alpha))[0][0]
-
-
-def _horner(c, x):
-    out = np.full(x.shape, c[-1], dtype=complex)
-    for v in c[-2::-1]:
-        out *= x
-        out += v
-    return out
 
 
 def cq1(kappa, q, alpha):
