@@ -153,20 +153,33 @@ def test_time_shift_invariance(sol, kind, tau, t, derivative):
 @given(fluid=st.sampled_from(["vacuo", "potential"]), alpha=alphas, gamma=gammas, W=Ws, M=Ms, N=small_N,
        t=st.lists(st.floats(2 * math.pi, 60.0), min_size=2, max_size=8))
 @example(fluid="potential", alpha=2.0, gamma=1.0, W=1.0, M=1.0, N=1, t=[7.0, 8.0])
+# omega_1 = 11.0013 is nearly an odd integer: the two sine pieces nearly cancel (found by hypothesis in
+# a CI run: relative ptp 1.2e-11; the 30-digit solution is constant to 2.8e-27, the double one is off
+# it by 1.4e-11 — rounding amplified by the cancellation, whence the bound below)
+@example(fluid="vacuo", alpha=2.0, gamma=1.0, W=3.12890625, M=0.0, N=1, t=[7.0, 48.0])
 def test_energy_constant_after_the_shock(fluid, alpha, gamma, W, M, N, t):
     model = fluids.InVacuo() if fluid == "vacuo" else fluids.Potential(alpha, gamma)
     kern = instantaneous_kernels(model, N)
     sol = ModalSolution(model, N, W, M, kernels=kern)
     exc = SineShock()
-    x, v = sol.modal_response(exc, t, 0), sol.modal_response(exc, t, 1)
     mass = np.eye(N) + M * np.real(kern.C[0])
     stiff = beam.frequencies(N, W) ** 2
-    E = 0.5 * np.einsum("ti,ij,tj->t", v, mass, v) + 0.5 * np.einsum("ti,i,ti->t", x, stiff, x)
+
+    def energy(excitation):
+        x, v = sol.modal_response(excitation, t, 0), sol.modal_response(excitation, t, 1)
+        return 0.5 * np.einsum("ti,ij,tj->t", v, mass, v) + 0.5 * np.einsum("ti,i,ti->t", x, stiff, x)
+
+    E = energy(exc)
     if fluid == "potential" and M == 1.0:  # b = (M - 1) phi^0 = 0: the shock does not move the beam
         assert np.all(E == 0)
         return
     assert np.all(E > 0)
-    assert np.ptp(E) <= 1e-11 * E.max()
+    # after the shock the two pieces' responses cancel in part (fully for omega_n at an odd integer):
+    # rounding is relative to the pieces, so the bound carries the cancellation factor
+    # sqrt(E_piece / E) >= 1 (1 for a well-conditioned case: the bound is then 1e-11 relative)
+    E_piece = max(energy(Excitation((p,))).max() for p in exc.pieces)
+    cancellation = max(1.0, math.sqrt(E_piece / E.max()))
+    assert np.ptp(E) <= 1e-11 * E.max() * cancellation
 
 
 # ---------------------------------------------------------------------------------------------- passivity
