@@ -10,7 +10,9 @@ the design quantities (§5.2–5.3)
 
 change by less than ``tol`` (relative to their size) for ``confirm`` consecutive increments of N,
 and then checks that the solution's own error estimate (inversion error, truncation of the
-vertical fluid-mode series; :class:`fsilib.responses.ShockResult`) is below ``tol`` too. When either
+vertical fluid-mode series; :class:`fsilib.responses.ShockResult`) is below ``tol`` too — for a
+Laplace inversion after doubling its frequency coverage up to ``COVERAGE_DOUBLINGS`` times if
+needed (the acoustic model at small W: ``solve_shock(max_frequency=)``). When either
 fails within ``N_max`` modes a :class:`fsilib.errors.ConvergenceError` says what was reached (N, the
 last changes, the error estimate) — the function never returns an unconverged result.
 
@@ -37,6 +39,11 @@ __all__ = ["converged_shock", "ConvergedShock", "DESIGN_QUANTITIES", "N_MAX_DEFA
 DESIGN_QUANTITIES = ("max_tip_displacement", "max_tip_acceleration_ratio")
 #: default largest number of beam modes tried (cost grows like N^3 per solve; N = 20 ≈ 7 s modal)
 N_MAX_DEFAULT = 20
+#: when N is converged but the inversion's error estimate is not below tol, the frequency coverage
+#: (``solve_shock(max_frequency=)``, default max(ω_N, 1)) is doubled up to this many times: the
+#: acoustic model's undamped poles at every frequency make its inversion error fall like
+#: coverage^-3 (acceleration) to ^-5 (displacement), measured at W = 0.1, 0.3, N = 3
+COVERAGE_DOUBLINGS = 4
 
 
 @dataclass(frozen=True)
@@ -54,7 +61,8 @@ class ConvergedShock:
     last_change : dict
         Relative change of each monitored quantity at the last increment N−1 → N.
     history : list of dict
-        One entry per N tried: ``{"N": n, quantity: value, ...}`` (floats).
+        One entry per N tried: ``{"N": n, quantity: value, ...}`` (floats), then one per doubling
+        of the inversion's frequency coverage, if any (with ``"max_frequency"``).
     quantities : tuple of str
         The monitored quantities.
     """
@@ -70,6 +78,23 @@ class ConvergedShock:
         if name in ("result", "__setstate__", "__getstate__"):
             raise AttributeError(name)
         return getattr(self.result, name)
+
+
+def _widen_coverage(result, errors, tol, quantities, history, fluid, W, M, N, t_max, digits, Q, method):
+    """Double the inversion's frequency coverage (≤ COVERAGE_DOUBLINGS times) until the error estimate
+    of every quantity is below tol; the last result is returned either way (the caller raises)."""
+    from .responses import solve_shock
+
+    coverage = float(result.settings["max_frequency"])
+    for _ in range(COVERAGE_DOUBLINGS):
+        coverage *= 2
+        result = solve_shock(fluid, W, M, N=N, t_max=t_max, digits=digits, Q=Q, method=method,
+                             max_frequency=coverage)
+        errors = {q: _relative_error(result, q) for q in quantities}
+        history = history + [dict(N=N, max_frequency=coverage, **{q: float(getattr(result, q)) for q in quantities})]
+        if max(errors.values()) < tol:
+            break
+    return result, errors, history
 
 
 def _relative_error(result, quantity):
@@ -146,12 +171,16 @@ def converged_shock(fluid, W, M, tol=1e-8, N_max=N_MAX_DEFAULT, digits=None, *, 
             below = below + 1 if max(changes.values()) < tol else 0
             if below >= confirm:
                 errors = {q: _relative_error(result, q) for q in quantities}
+                if max(errors.values()) >= tol and result.method != "modal":
+                    result, errors, history = _widen_coverage(result, errors, tol, quantities, history,
+                                                              fluid, W, M, N, t_max, digits, Q, method)
                 if max(errors.values()) >= tol:
                     worst = max(errors, key=errors.get)
                     raise ConvergenceError(
                         f"converged in N (N = {N}, last relative change {changes[worst]:.2e} of {worst}) but the "
                         f"solution's relative error estimate {errors[worst]:.2e} is not below tol = {tol:g} "
-                        f"(method {result.method}, Q = {result.fluid_modes}, digits = {digits}): "
+                        f"(method {result.method}, Q = {result.fluid_modes}, digits = {digits}, frequency "
+                        f"coverage {result.settings.get('max_frequency', float('nan')):.4g}): "
                         "raise digits or Q, or loosen tol",
                         reached=dict(N=N, last_change=changes, error_estimate=errors, tol=tol, history=history),
                         result=result)

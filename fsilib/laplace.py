@@ -84,6 +84,12 @@ measures the error of f_trap; the larger of that and |f_M − f_{M−2}| (a lowe
 the same samples, which sees a failing accelerator) is replaced by its running maximum over ±8
 neighbouring times (the difference crosses zero where the error does not) and doubled. Measured
 on the test pairs: max(estimate)/max(error) = 2–9, estimate ≥ error at ≥ 99 % of the points.
+When F has infinitely many poles on the axis (``singularities="imaginary-axis-infinite"``:
+acoustic kernels), both series at one frequency coverage share the error of the poles beyond it (no
+sign change, unlike aliasing): the second series then covers ``check_coverage`` (default
+``CHECK_COVERAGE_INFINITE`` = 2) times ``max_frequency`` with its own head, so that
+|f_trap − f_mid| also measures the coverage error of f_trap (the value returned); the extra cost is
+the longer head of the second series.
 ``estimate="order"`` uses only the order difference plus a priori rounding and aliasing bounds
 (same samples, cheaper, less reliable). When |a_k| shows a resonance peak inside the accelerated
 tail (a pole above ``max_frequency``; ``singularities="imaginary-axis-infinite"``) no accelerator
@@ -171,6 +177,12 @@ M_DOUBLE = 24
 #: terms: rows past ~60 terms add nothing): c = 12: 2e-11, 14: 4e-10, 16: 5e-9, 20: 2e-7,
 #: 24: 3e-4, 30: 2e-2 of the peak — about 0.6 digits lost per unit of c. Hence the head.
 QD_DOUBLE_MAX_COVERAGE = 10
+#: singularities="imaginary-axis-infinite": the second series of the error estimate covers this many
+#: times max_frequency. Both series at one coverage miss the poles above it alike (measured, acoustic
+#: tip response α = 2, γ = 0.2, Ω = 1, W = 0.1, N = 3: error of max|x| 1.4e-6 against a converged
+#: reference, trapezoid-midpoint estimate 1.6e-7; the error falls like coverage^-3 to ^-5 — 1.4e-6,
+#: 4.4e-7, 2.9e-8, 9e-10 at 1, 2, 4, 8 x ω_N — so one doubling sees it)
+CHECK_COVERAGE_INFINITE = 2.0
 #: Wynn ε order p (2p+1 partial sums) for "fourier" in double precision
 P_DOUBLE = 20  # measured: p = 12 leaves 1.6e-10 at ω = 50, p ≥ 16 reaches the 1e-11 floor
 #: mpmath: QD order M per target digit, and guard digits for the QD table
@@ -313,7 +325,7 @@ def invert_delayed(pieces, t, method="dehoog", digits=None, **settings):
 # settings
 # ---------------------------------------------------------------------------------------------
 _FOURIER_KEYS = {"max_frequency", "poles_bound", "singularities", "delay", "sigma", "t_max", "scale",
-                 "band_ratio", "tol", "M", "p", "head_margin", "estimate"}
+                 "band_ratio", "tol", "M", "p", "head_margin", "estimate", "check_coverage"}
 _TALBOT_KEYS = {"max_frequency", "poles_bound", "singularities", "delay", "degree"}
 
 
@@ -535,9 +547,18 @@ def _fourier_config(method, digits, common, settings, t_max):
         c["n_acc"], c["n_low"] = 2 * c["p"] + 1, 2 * c["p"] - 1
     c["ln_tol"] = float(mpmath.log(tol))
     c["shifts"] = (0.0, 0.5) if estimate == "midpoint" else (0.0,)
+    # infinitely many poles on the axis: the second series also covers twice the frequencies
+    # (CHECK_COVERAGE_INFINITE), or it shares the truncation error of the first (see "Error estimate")
+    default_check = CHECK_COVERAGE_INFINITE if common["singularities"] == "imaginary-axis-infinite" else 1.0
+    c["check_coverage"] = float(check_real("check_coverage", settings.get("check_coverage", default_check), lo=1,
+                                           hi=1e3, what="frequency coverage of the second series over max_frequency"))
+    if c["check_coverage"] != 1.0 and estimate != "midpoint":
+        raise ValueError(f"check_coverage = {c['check_coverage']!r} needs estimate = 'midpoint' (the second series "
+                         f"it widens); estimate = {estimate!r} has none: check_coverage must be 1")
     used = {"max_frequency": wmax, "singularities": common["singularities"], "delay": common["delay"],
             "sigma": c["sigma"], "t_max": c["t_max"], "scale": c["scale"], "band_ratio": c["ratio"],
-            "tol": float(tol), "head_margin": c["margin"], "estimate": estimate}
+            "tol": float(tol), "head_margin": c["margin"], "estimate": estimate,
+            "check_coverage": c["check_coverage"]}
     if method == "dehoog":
         used["M"] = c["M"]
     else:
@@ -637,8 +658,14 @@ class PreparedInversion:
         # 3e-13 instead of 1.4e-11 from S_0..S_40); "dehoog" with max_frequency = 0 is the
         # published algorithm (K0 = 0)
         wmax = c["wmax"]
-        b["K0"] = int(math.ceil(wmax * b["T"] / math.pi)) + c["margin"] if (wmax > 0 or c["method"] == "fourier") else 0
+        head = wmax > 0 or c["method"] == "fourier"
+        b["K0"] = int(math.ceil(wmax * b["T"] / math.pi)) + c["margin"] if head else 0
         b["n_terms"] = b["K0"] + c["n_acc"]
+        # the second series of the error estimate (midpoint frequencies): its own head, which covers
+        # check_coverage·max_frequency (= K0 unless check_coverage > 1)
+        b["K0_check"] = (int(math.ceil(c["check_coverage"] * wmax * b["T"] / math.pi)) + c["margin"]
+                         if head else 0)
+        b["n_terms_check"] = b["K0_check"] + c["n_acc"]
         b["uniform"] = uni is not None
         return b
 
@@ -659,7 +686,8 @@ class PreparedInversion:
                     b["_a_mp"] = a = mpmath.mpf(c["sigma"]) - mpmath.log(c["tol"]) / (2 * T)
                     b["_s"] = []
                     for sh in c["shifts"]:
-                        sk = np.array([mpmath.mpc(a, (k + sh) * mpmath.pi / T) for k in range(b["n_terms"])], dtype=object)
+                        n = b["n_terms"] if sh == 0 else b["n_terms_check"]
+                        sk = np.array([mpmath.mpc(a, (k + sh) * mpmath.pi / T) for k in range(n)], dtype=object)
                         b["_s"].append(sk)
                         s_all.extend(sk)
                 if ivt:
@@ -670,7 +698,8 @@ class PreparedInversion:
         else:
             parts = []
             for _, b in new:
-                b["_s"] = [b["a"] + 1j * (np.pi / b["T"]) * (np.arange(b["n_terms"]) + sh) for sh in c["shifts"]]
+                b["_s"] = [b["a"] + 1j * (np.pi / b["T"]) * (np.arange(b["n_terms"] if sh == 0 else b["n_terms_check"]) + sh)
+                           for sh in c["shifts"]]
                 parts.extend(b["_s"])
             if ivt:
                 s_ivt = _ivt_nodes(c["wmax"], c["sigma"], None)
@@ -689,9 +718,9 @@ class PreparedInversion:
         pos = 0
         for j, b in new:
             b["_raw"] = []
-            for _ in c["shifts"]:
-                b["_raw"].append(Fs[pos:pos + b["n_terms"]])
-                pos += b["n_terms"]
+            for sk in b["_s"]:
+                b["_raw"].append(Fs[pos:pos + len(sk)])
+                pos += len(sk)
             b["_series"] = {}
             self._bands[j] = b
         if ivt:
@@ -784,7 +813,7 @@ class PreparedInversion:
             ser = self._series(b, derivative)
             sel = np.nonzero(js == j)[0]
             tb = t[sel]
-            K0 = b["K0"]
+            K0s = (b["K0"], b["K0_check"])  # head of each series (shift 0, shift 1/2)
             results = []
             shifts = c["shifts"] if estimate else (0.0,)
             if mp:
@@ -792,11 +821,11 @@ class PreparedInversion:
                     T, a = b["_T_mp"], b["_a_mp"]
                     tex = [mpmath.mpf(t_exact[i]) if t_exact is not None else mpmath.mpf(float(t[i])) for i in sel]
                     z = np.array([mpmath.expjpi(x / T) for x in tex], dtype=object)
-                    zK = np.array([mpmath.expjpi(K0 * x / T) for x in tex], dtype=object)[:, None]
                     pref = np.array([mpmath.exp(a * x) / T for x in tex], dtype=object)[:, None]
                     half = np.array([mpmath.expjpi(x / (2 * T)) for x in tex], dtype=object)[:, None]
                     for i, sh in enumerate(shifts):
-                        ak = ser["ak"][i]
+                        ak, K0 = ser["ak"][i], K0s[i]
+                        zK = np.array([mpmath.expjpi(K0 * x / T) for x in tex], dtype=object)[:, None]
                         head = _head_mp(ak[:K0], z)
                         S = self._tail_mp(ser, i, n_main, z, zK, head, ak, K0)
                         if sh:
@@ -819,7 +848,7 @@ class PreparedInversion:
                     if abs(L - round(L)) > 1e-9 * L:
                         uni = None  # the band's step does not divide 2T: direct sums
                 for i, sh in enumerate(shifts):
-                    ak = ser["ak"][i]
+                    ak, K0 = ser["ak"][i], K0s[i]
                     head = _head_double(ak[:K0], tb, T, uni)
                     S = self._tail_double(ser, i, n_main, x, head, ak, K0)
                     if sh:

@@ -111,7 +111,8 @@ def _jerk(excitation, t):
     return out
 
 
-def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, kernels=None, samples_per_period=24):
+def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, kernels=None, samples_per_period=24,
+                max_frequency=None):
     """The sine-wave shock of Eqs. (63)–(64): tip maxima over 0 ≤ t ≤ t_max.
 
     Parameters
@@ -130,6 +131,11 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
         maxima are still taken over 0 ≤ t ≤ t_max)
     samples_per_period : points per period of the highest mode of the sampling pass of the maxima
         (each sampled maximum is then refined; the convergence check of the REPORT doubles it)
+    max_frequency : frequency coverage of the Laplace inversion (> 0; default max(ω_N, 1)), raised to
+        at least the default; inversion methods only. The acoustic model has undamped poles at all
+        frequencies: its inversion error falls like coverage^-3 (tip acceleration) to ^-5 (tip
+        displacement), and :func:`fsilib.convergence.converged_shock` doubles it until the error
+        estimate meets the tolerance
 
     Returns
     -------
@@ -159,6 +165,12 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
     excitation = SineShock(digits)
     if method is None:
         method = "modal" if fluid.instantaneous else "dehoog"
+    if max_frequency is not None:
+        max_frequency = check_real("max_frequency", max_frequency, lo=0, lo_open=True, hi=1e9,
+                                   what="frequency coverage of the Laplace inversion")
+        if method == "modal":
+            raise ValueError(f"max_frequency = {max_frequency!r} applies to a Laplace inversion: method = 'modal' "
+                             "(exact, no inversion) has no frequency coverage; leave max_frequency = None")
     if method == "modal":
         if kernels is None:
             kernels = instantaneous_kernels(fluid, N, Q=Q, digits=digits)
@@ -184,7 +196,8 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
                            settings={"coupled_frequencies": [float(w) for w in sol.coupled_frequencies],
                                      "added_mass_error_bound": float(kernels.tail_estimate)})
     sol = InvertedSolution(fluid, N, W, M, t_max, Q=Q, digits=digits, method=method,
-                           kernels=kernels if isinstance(kernels, SharedKernels) else None)
+                           kernels=kernels if isinstance(kernels, SharedKernels) else None,
+                           max_frequency=max_frequency)
     (xd, td), (xa, ta) = _inverted_tip_maxima(sol, t_max, digits, samples_per_period)
     err = {"max_tip_displacement": float(np.max(sol.tip_displacement([td]).error_estimate)),
            "max_tip_acceleration_ratio": float(np.max(sol.tip_acceleration([ta]).error_estimate)) / float(excitation.peak)}

@@ -119,6 +119,43 @@ def test_error_estimate_above_tol_is_refused():
     assert converged_shock(P, 1.0, 0.125, tol=1e-3, quantities="max_tip_displacement").N <= 6
 
 
+def _inflated_estimates(monkeypatch, inflate):
+    """solve_shock whose error estimates are multiplied by inflate(max_frequency) (a logic test of the
+    coverage doubling: the real case, the acoustic model at small W, is measured in test_sweeps)."""
+    import dataclasses
+
+    from fsilib import responses
+
+    real = responses.solve_shock
+
+    def fake(*args, max_frequency=None, **kw):
+        res = real(*args, max_frequency=max_frequency, **kw)
+        k = inflate(max_frequency)
+        return dataclasses.replace(res, error_estimate={q: v * k for q, v in res.error_estimate.items()})
+
+    monkeypatch.setattr(responses, "solve_shock", fake)
+
+
+def test_inversion_error_above_tol_doubles_the_frequency_coverage(monkeypatch):
+    _inflated_estimates(monkeypatch, lambda wmax: 1e13 if wmax is None else 1.0)
+    res = converged_shock(fluids.InVacuo(), 1.0, 0.125, tol=1e-3, method="dehoog")
+    last = res.history[-1]
+    default = max(float(beam.frequencies(res.N, 1.0)[-1]), 1.0)
+    assert last["N"] == res.N and last["max_frequency"] == pytest.approx(2 * default)
+    assert res.result.settings["max_frequency"] == pytest.approx(2 * default)
+    assert all(v < 1e-3 * abs(getattr(res.result, q)) for q, v in res.error_estimate.items())
+
+
+def test_inversion_error_above_tol_at_every_coverage_is_refused(monkeypatch):
+    from fsilib.convergence import COVERAGE_DOUBLINGS
+
+    _inflated_estimates(monkeypatch, lambda wmax: 1e13)
+    with pytest.raises(ConvergenceError, match=r"is not below tol .* frequency coverage") as info:
+        converged_shock(fluids.InVacuo(), 1.0, 0.125, tol=1e-3, method="dehoog")
+    widened = [h for h in info.value.reached["history"] if "max_frequency" in h]
+    assert len(widened) == COVERAGE_DOUBLINGS
+
+
 def test_window_is_the_same_for_every_N():
     res = converged_shock(fluids.InVacuo(), 1.0, 0.125, tol=1e-3, quantities="max_tip_displacement")
     t_max = 2 * math.pi + 3 * 2 * math.pi / (1.0 * beam.eigenvalue(1) ** 2)

@@ -58,38 +58,61 @@ def test_viscous_sweep_is_the_pointwise_solves():
     assert len(chunk_W(Ws, 3, CHUNK_RATIO["viscous"])) == 2 and len(chunk_W(Ws, 3, CHUNK_RATIO["acoustic"])) == 1
 
 
-@pytest.mark.xfail(strict=True, reason="known defect (found 2026-12-12, open): acoustic error estimate optimistic "
-                   "on a window longer than the default with the default frequency coverage max(omega_N, 1)")
+QUANTITIES = ("max_tip_displacement", "max_tip_acceleration_ratio")
+
+
+def _assert_estimate_covers(got, ref):
+    for q in QUANTITIES:
+        err = abs(getattr(got, q) - getattr(ref, q))
+        assert err <= got.error_estimate[q] + ref.error_estimate[q], q
+
+
 def test_acoustic_error_estimate_covers_the_error_on_a_chunk_grid():
-    """The shared s-grid of a chunk (window 27.73, coverage ω_3 = 18.5) for W = 0.3, N = 3: the error
-    of max|x(1,t)| against a converged reference (window 60, coverage 100, which agrees with
-    window 40, coverage 60 to 7e-11) is 4.2e-8, its own estimate 1.0e-8 (on the default window
-    24.15 the error is 6.3e-9 with estimate 1.2e-8; with coverage 40: 1.5e-9 within 7.9e-9).
-    The estimate must bound the error; it does not here (strict xfail: fixing it makes this XPASS)."""
+    """The shared s-grid of a chunk (window 27.73, coverage ω_3 = 18.5) for W = 0.3, N = 3, against
+    a converged reference (window 60, coverage 100, which agrees with window 40, coverage 60 to
+    7e-11). Errors 4.2e-8 (max|x(1,t)|) and 4.1e-5 (acceleration ratio). Before the second series of
+    the estimate covered twice the frequencies (laplace.CHECK_COVERAGE_INFINITE) the displacement's
+    estimate was 1.0e-8 — this test was a strict xfail; now 8.7e-8 and 8.6e-5."""
     from fsilib.fluids import Acoustic
     from fsilib.responses import SharedKernels
 
     f = Acoustic(2.0, 0.2, 1.0)
     ref = solve_shock(f, 0.3, 0.125, N=3, kernels=SharedKernels(f, 3, 60.0, 100.0))
     got = solve_shock(f, 0.3, 0.125, N=3, kernels=SharedKernels(f, 3, 27.72741063852126, 18.50916432406473))
-    err = abs(got.max_tip_displacement - ref.max_tip_displacement)
-    assert err <= got.error_estimate["max_tip_displacement"] + ref.error_estimate["max_tip_displacement"]
+    _assert_estimate_covers(got, ref)
 
 
-@pytest.mark.xfail(strict=True, reason="known defect (found 2026-12-12, open): acoustic error estimate optimistic "
-                   "at the default settings (undamped acoustic poles beyond the coverage max(omega_N, 1))")
-def test_acoustic_error_estimate_covers_the_error_at_default_settings():
-    """solve_shock's defaults, W = 0.1, N = 3, Ω = 1: max|x(1,t)| is off by 1.4e-6 against a
-    converged reference (window 60, coverage 100; a second reference, window 80, coverage 150, agrees
-    to 4.3e-11) while its estimate says 1.6e-7. Measured also: coverage 4·ω_N: error 2.8e-8,
-    estimate 6.0e-12; N = 6 (defaults): displacement within its estimate, acceleration ratio error
-    8.7e-5 vs estimate 9.7e-6. Both de Hoog settings of the estimate share the frequency coverage,
-    so both miss the acoustic resonances above it alike."""
+@pytest.mark.parametrize("N", [3, 6])
+def test_acoustic_error_estimate_covers_the_error_at_default_settings(N):
+    """solve_shock's defaults, W = 0.1, Ω = 1, against a converged reference (window 60, coverage 100;
+    a second reference, window 80, coverage 150, agrees to 4.3e-11 in max|x|). N = 3: errors 1.4e-6
+    (max|x|) and 7.9e-4 (acceleration ratio; the estimate 1.9e-2 carries the tail-resonance bound);
+    N = 6: 2.4e-8 and 8.7e-5. With both series at one coverage the estimates were 1.6e-7 (N = 3, max|x|)
+    and 9.7e-6 (N = 6, ratio): this test was a strict xfail; now 1.9e-6 and 2.0e-4."""
     from fsilib.fluids import Acoustic
     from fsilib.responses import SharedKernels
 
     f = Acoustic(2.0, 0.2, 1.0)
-    ref = solve_shock(f, 0.1, 0.125, N=3, kernels=SharedKernels(f, 3, 60.0, 100.0))
-    got = solve_shock(f, 0.1, 0.125, N=3)
-    err = abs(got.max_tip_displacement - ref.max_tip_displacement)
-    assert err <= got.error_estimate["max_tip_displacement"] + ref.error_estimate["max_tip_displacement"]
+    ref = solve_shock(f, 0.1, 0.125, N=N, kernels=SharedKernels(f, N, 60.0, 100.0))
+    got = solve_shock(f, 0.1, 0.125, N=N)
+    _assert_estimate_covers(got, ref)
+
+
+def test_acoustic_error_estimate_follows_the_coverage():
+    """W = 0.1, N = 3: the error falls with the coverage (measured 1.4e-6, 4.4e-7, 2.9e-8 for max|x|
+    at 1, 2, 4 x ω_N) and the estimate follows it within a factor 1-20 (not merely large)."""
+    from fsilib.fluids import Acoustic
+    from fsilib.responses import SharedKernels
+
+    f = Acoustic(2.0, 0.2, 1.0)
+    default = solve_shock(f, 0.1, 0.125, N=3)
+    wN, window = default.settings["max_frequency"], default.settings["inversion_window"]
+    ref = solve_shock(f, 0.1, 0.125, N=3, kernels=SharedKernels(f, 3, window, 16 * wN))
+    errors = []
+    for factor in (2, 4):
+        got = solve_shock(f, 0.1, 0.125, N=3, max_frequency=factor * wN)
+        assert got.settings["max_frequency"] == factor * wN
+        err = abs(got.max_tip_displacement - ref.max_tip_displacement)
+        assert err <= got.error_estimate["max_tip_displacement"] <= 20 * err
+        errors.append(err)
+    assert errors[1] < errors[0] / 4

@@ -44,6 +44,7 @@ REAL_PARAMS = [
     ("W", "> 0", lambda v: responses.solve_shock(P, v, 0.125), [0.0, -1.0, NAN, INF, "1", True, None, 1j]),
     ("M", ">= 0", lambda v: responses.solve_shock(P, 1.0, v), [-0.1, NAN, INF, "0.1", None]),
     ("t_max", "> 0", lambda v: responses.solve_shock(P, 1.0, 0.125, t_max=v), [0.0, -1.0, NAN, INF]),
+    ("max_frequency", "> 0", lambda v: responses.solve_shock(P, 1.0, 0.125, max_frequency=v), [0.0, -1.0, NAN, INF, 1e10]),
     ("W", "> 0", lambda v: responses.response_functions(P, v, 0.125, [1.0]), [0.0, NAN]),
     ("M", ">= 0", lambda v: responses.response_functions(P, 1.0, v, [1.0]), [-1.0, INF]),
     ("W", "> 0", lambda v: coupling.ModalSystem(V, 3, v, 0.125), [0.0, NAN]),
@@ -233,3 +234,8 @@ def test_non_finite_kernels_are_refused_naming_the_parameters(monkeypatch):
 def test_default_window_overflow_names_W():
     with pytest.raises(ValueError, match=r"^W = 5e-324 is out of range: the default window"):
         responses.solve_shock(P, 5e-324, 0.125)
+
+
+def test_max_frequency_is_refused_for_the_exact_modal_solution():
+    with pytest.raises(ValueError, match="max_frequency = 30.0 applies to a Laplace inversion"):
+        responses.solve_shock(P, 1.0, 0.125, max_frequency=30.0)
