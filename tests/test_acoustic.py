@@ -241,3 +241,20 @@ def test_double_kernels_hankel_path_equals_generated_kernel_sum():
     c = G.cq1_np(s[:, None], q[None, :], 2.0, 0.2, 1.0)
     ref = np.einsum("sq,mq,nq->smn", c, P, P)
     assert np.max(np.abs(got - ref)) <= 1e-14 * np.max(np.abs(ref))
+
+
+@pytest.mark.parametrize("Q", [None, 40])
+def test_kernels_in_blocks_of_s_equal_one_piece(monkeypatch, Q):
+    """Double-precision kernels are computed in blocks of S_BLOCK samples (memory): the blocks give
+    the values of one piece, and the largest Q and tail estimate over the blocks."""
+    import fsilib.fluids.acoustic as acoustic
+
+    f = Acoustic(2.0, 0.2, 1.0)
+    s = 0.05 + 1j * np.linspace(-400.0, 400.0, 23)
+    whole = f.kernels(s, 3, Q=Q)
+    monkeypatch.setattr(acoustic, "S_BLOCK", 5)
+    blocks = f.kernels(s, 3, Q=Q)
+    # equal but for the rounding of the BLAS products (their summation order depends on the rows)
+    assert np.abs(blocks.C - whole.C).max() <= 1e-15 * np.abs(whole.C).max()
+    assert np.array_equal(blocks.C_i, whole.C_i)
+    assert blocks.Q == whole.Q and blocks.tail_estimate == whole.tail_estimate

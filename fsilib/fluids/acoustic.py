@@ -31,6 +31,9 @@ from .potential import Potential, _g_coefficients, closed_form_tail, hurwitz_tab
 __all__ = ["Acoustic"]
 
 _CHUNK = 256
+#: double precision: kernels are computed for at most this many s at once (memory ~ S_BLOCK x _CHUNK
+#: complex temporaries, ~100 MB)
+S_BLOCK = 4096
 
 
 def _check_s(s, digits):
@@ -282,7 +285,17 @@ class Acoustic(FluidModel):
         if Q is not None:
             Q = check_int("Q", Q, lo=1, what="number of vertical fluid modes q = 0..Q-1")
         if digits is None:
-            return self._kernels_np(s, N, Q)
+            if s.size <= S_BLOCK:
+                return self._kernels_np(s, N, Q)
+            # blocks of s: the (s, q) grids of the direct sum stay ~S_BLOCK x _CHUNK (memory: a
+            # 200 000-sample grid in one piece took 24 GB and was killed)
+            parts = [self._kernels_np(s[i:i + S_BLOCK], N, Q) for i in range(0, s.size, S_BLOCK)]
+            settings = dict(parts[0].settings)
+            if "direct_cap_used" in settings:
+                settings["direct_cap_used"] = any(p.settings["direct_cap_used"] for p in parts)
+            return FluidKernels(C_i=np.concatenate([p.C_i for p in parts]), C=np.concatenate([p.C for p in parts]),
+                                Q=max(p.Q for p in parts), tail_estimate=max(p.tail_estimate for p in parts),
+                                settings=settings)
         with mpmath.workdps(digits):
             return self._kernels_mp(s, N, Q, digits)
 
