@@ -2,7 +2,8 @@
 
 Every function returns ``(fig, data)``: a :class:`matplotlib.figure.Figure` made with the object
 API (no pyplot global state, no rcParams changes) and a dict of column name → 1-D array (names
-carry "dimensionless" or units) ready for CSV.
+carry "dimensionless" or units) ready for CSV — except :func:`fig9`, which returns
+``(fig, data_a, data_b)``: its panels (a) over β and (b) over Ω have different abscissae, one CSV each.
 """
 from ._common import design_curve, new_figure
 from .fig2 import fig2a, fig2b

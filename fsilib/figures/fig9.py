@@ -26,7 +26,7 @@ def normalised_maxima(fluid, param, values, alpha, N=6, executor=None, progress=
 
 
 def fig9(points=200, N=6, beta_range=(1e2, 1e7), Omega_range=(1e-2, 1e2), executor=None, progress=None):
-    """Fig. 9 (a) and (b)."""
+    """Fig. 9 (a) and (b): returns ``(fig, data_a, data_b)``, one dict of columns per panel (abscissae β, Ω)."""
     betas = np.geomspace(*beta_range, points)
     Omegas = np.geomspace(*Omega_range, points)
     fig, (a, b) = new_figure(1, 2, size=(11, 4))
