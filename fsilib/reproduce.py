@@ -23,6 +23,8 @@ from . import beam, cases, figures
 __all__ = ["reproduce"]
 
 #: quick mode (CI): points per swept curve of Figs. 9-10 (each an acoustic solve of ~2-15 s), and the
+#: the paper's "slightly" (Figs. 7(b), 8(b)) read as a relative change below this
+SLIGHTLY = 0.15
 #: Fig. 8 grid (acoustic solves over W)
 QUICK_POINTS = 6
 QUICK_FIG8_POINTS = 6
@@ -335,8 +337,8 @@ def _claims_fig7b(report, data):
     red = [1 - v[1] / p[1] for p, v in zip(pp, vp)]
     report.claim("§5.2, Fig. 7(b)", "viscosity (β = 1000) lowers every peak slightly",
                  "reductions " + ", ".join(f"{100 * r:.2f} %" for r in red),
-                 "PASS" if all(0 < r < 0.15 for r in red) else "DIFFERS",
-                 "peak of mode n = max of the curve around W_n = 1/λ_n²; 'slightly': < 15 %")
+                 "PASS" if all(0 < r < SLIGHTLY for r in red) else "DIFFERS",
+                 f"peak of mode n = max of the curve around W_n = 1/λ_n²; 'slightly': < {100 * SLIGHTLY:g} %")
     report.claim("§5.2, Fig. 7(b)", "the 4th peak is reduced more than the 5th", f"{100 * red[3]:.2f} % vs {100 * red[4]:.2f} %",
                  "PASS" if red[3] > red[4] else "DIFFERS",
                  "tested: relative reduction of the mode-4 peak > that of the mode-5 peak (peaks as above)")
@@ -361,6 +363,17 @@ def _claims_fig8(report, data):
         report.claim("§5.2, Fig. 8(b)", "Ω = 0.4: lower first peak than potential",
                      f"{a04[0][1]:.4f} (W = {a04[0][0]:.3f}) vs {pot[0][1]:.4f} (W = {pot[0][0]:.3f})",
                      "PASS" if a04[0][1] < pot[0][1] else "DIFFERS", "tested: the mode-1 peaks (max around W_1 = 1/λ_1²)")
+    m = min(len(pot), len(a04))
+    if m < 2:
+        report.claim("§5.2, Fig. 8(b)", "Ω = 0.4: the other peaks slightly higher than potential",
+                     f"{m} mode peak(s) in the W range", "DIFFERS", "W range too short for a second mode peak")
+    else:
+        rise = [a04[k][1] / pot[k][1] - 1 for k in range(1, m)]
+        report.claim("§5.2, Fig. 8(b)", "Ω = 0.4: the other peaks slightly higher than potential",
+                     "; ".join(f"mode {k + 2}: {100 * r:+.1f} %" for k, r in enumerate(rise)),
+                     "PASS" if all(0 < r < SLIGHTLY for r in rise) else "DIFFERS",
+                     f"tested: the peaks of modes 2..{m} (as above) above potential by less than {100 * SLIGHTLY:g} % "
+                     "('slightly', as for Fig. 7(b))")
 
 
 def _claims_fig9(report, data_a, data_b):

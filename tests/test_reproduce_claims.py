@@ -54,8 +54,18 @@ def test_fig8_claims_use_mode_peaks_not_wiggles():
             "max_acc_ratio_acoustic_Omega1_dimensionless": a1, "max_acc_ratio_acoustic_Omega0.4_dimensionless": a04}
     rep = _Report()
     _claims_fig8(rep, data)
-    assert [line.count("**PASS**") for line in rep.lines] == [1, 1]
+    # the third claim ("the other peaks slightly higher"): mode 2 equal, modes 3-5 17-44 % higher
+    assert [line.count("**PASS**") for line in rep.lines] == [1, 1, 0]
+    assert "mode 2: +0.0 %" in rep.lines[2] and "**DIFFERS**" in rep.lines[2]
+    data["max_acc_ratio_acoustic_Omega0.4_dimensionless"] = _curve(W, [3.7, 2.65, 2.4, 2.1, 1.9]) * wiggle  # 2-6 % higher
+    rep = _Report()
+    _claims_fig8(rep, data)
+    assert [line.count("**PASS**") for line in rep.lines] == [1, 1, 1]
     data["max_acc_ratio_acoustic_Omega0.4_dimensionless"] = _curve(W, [4.0, 2.6, 2.7, 2.7, 2.6])  # first peak above
     rep = _Report()
     _claims_fig8(rep, data)
     assert "**DIFFERS**" in rep.lines[1]
+    short = {k: v[W > 0.12] for k, v in data.items()}  # mode 1 only: the third claim says so
+    rep = _Report()
+    _claims_fig8(rep, short)
+    assert "1 mode peak(s) in the W range" in rep.lines[-1] and "**DIFFERS**" in rep.lines[-1]
