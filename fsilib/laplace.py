@@ -104,7 +104,9 @@ Prepared inversions
 window [0, t_max] in one call of F and keeps the t-independent work (halved series, QD
 coefficients, resonance checks); the returned :class:`PreparedInversion` evaluates any t in
 [0, t_max] (``estimate=False`` for a sampling pass, ``order`` for a lower accelerator order,
-``derivative=m`` for L⁻¹[s^m F] from the same samples). ``invert(F, t)`` is
+``derivative=m`` for L⁻¹[s^m F] from the same samples; ``lazy_estimate=True`` draws the second
+series of the error estimate per band only when a call first asks for an estimate there — the
+sine-shock maxima ask at two times, which halves the acoustic samples). ``invert(F, t)`` is
 ``prepare(F, max t, grid=t)(t)``; ``prepare_delayed`` / :class:`PreparedDelayed` do the same for
 delayed pieces. Talbot has one contour per t: its prepared form inverts at each call. Bands below
 the pre-drawn ones and the t = 0 initial-value nodes are drawn when first asked for.
@@ -601,8 +603,9 @@ class PreparedInversion:
     At t = 0 the initial-value theorem gives lim s^{m+1} F(s).
     """
 
-    def __init__(self, F, method, digits, common, settings, t_max, grid=None, t_min=None):
+    def __init__(self, F, method, digits, common, settings, t_max, grid=None, t_min=None, lazy_estimate=False):
         self.F, self.method, self.digits = F, method, digits
+        self._lazy = bool(lazy_estimate)
         self._c = _fourier_config(method, digits, common, settings, t_max)
         self.t_max = self._c["t_max"]
         self._tops = [self.t_max]
@@ -629,7 +632,7 @@ class PreparedInversion:
             # the initial-value nodes (real s up to ~1e3·4^5·ω_max) are drawn only when t = 0 is
             # asked for: some kernels cost in proportion to |s| (acoustic q-series: Q ∝ Ω|s|)
             ivt = False
-        self._draw(need, uni, ivt)
+        self._draw(need, uni, ivt, check=not self._lazy)
 
     # -- bands --------------------------------------------------------------------------------
     def _check_window(self, t):
@@ -669,27 +672,34 @@ class PreparedInversion:
         b["uniform"] = uni is not None
         return b
 
-    def _draw(self, js, uni, ivt):
-        """Draw the samples of bands js (and of the initial-value nodes) in one call of F."""
+    def _draw(self, js, uni, ivt, check=True):
+        """Draw in one call of F the samples of the bands js not drawn yet (and of the initial-value
+        nodes): their first series and, with ``check``, the second series of the error estimate,
+        also for drawn bands of js that lack it (a lazy estimate draws it when first asked for)."""
         c = self._c
-        js = [j for j in js if j not in self._bands]
+        check = check and len(c["shifts"]) > 1
+        new = [(j, self._new_band(j, uni.get(j))) for j in js if j not in self._bands]
         ivt = ivt and self._ivt is None
-        if not js and not ivt:
+        todo = [(b, 0) for _, b in new]                     # (band, index of its series)
+        if check:
+            todo += [(b, 1) for _, b in new]
+            todo += [(self._bands[j], 1) for j in js if j in self._bands and len(self._bands[j]["_s"]) < 2]
+        if not todo and not ivt:
             return
-        new = [(j, self._new_band(j, uni.get(j))) for j in js]
+        for _, b in new:
+            b["_s"], b["_raw"], b["_series"] = [], [], {}
         if c["mp"]:
             with mpmath.workdps(c["work"]):
                 s_all = []
-                for _, b in new:
-                    T = mpmath.mpf(b["T"])
-                    b["_T_mp"] = T
-                    b["_a_mp"] = a = mpmath.mpf(c["sigma"]) - mpmath.log(c["tol"]) / (2 * T)
-                    b["_s"] = []
-                    for sh in c["shifts"]:
-                        n = b["n_terms"] if sh == 0 else b["n_terms_check"]
-                        sk = np.array([mpmath.mpc(a, (k + sh) * mpmath.pi / T) for k in range(n)], dtype=object)
-                        b["_s"].append(sk)
-                        s_all.extend(sk)
+                for b, i in todo:
+                    if "_T_mp" not in b:
+                        b["_T_mp"] = mpmath.mpf(b["T"])
+                        b["_a_mp"] = mpmath.mpf(c["sigma"]) - mpmath.log(c["tol"]) / (2 * b["_T_mp"])
+                    T, a, sh = b["_T_mp"], b["_a_mp"], c["shifts"][i]
+                    n = b["n_terms"] if i == 0 else b["n_terms_check"]
+                    sk = np.array([mpmath.mpc(a, (k + sh) * mpmath.pi / T) for k in range(n)], dtype=object)
+                    b["_s"].append(sk)
+                    s_all.extend(sk)
                 if ivt:
                     s_ivt = _ivt_nodes(c["wmax"], c["sigma"], self.digits)
                     s_all.extend(s_ivt)
@@ -697,10 +707,10 @@ class PreparedInversion:
                 Fs = _call_F(self.F, s_all, self.method)
         else:
             parts = []
-            for _, b in new:
-                b["_s"] = [b["a"] + 1j * (np.pi / b["T"]) * (np.arange(b["n_terms"] if sh == 0 else b["n_terms_check"]) + sh)
-                           for sh in c["shifts"]]
-                parts.extend(b["_s"])
+            for b, i in todo:
+                n = b["n_terms"] if i == 0 else b["n_terms_check"]
+                b["_s"].append(b["a"] + 1j * (np.pi / b["T"]) * (np.arange(n) + c["shifts"][i]))
+                parts.append(b["_s"][-1])
             if ivt:
                 s_ivt = _ivt_nodes(c["wmax"], c["sigma"], None)
                 parts.append(s_ivt.astype(complex))
@@ -716,34 +726,38 @@ class PreparedInversion:
         self.P = int(np.prod(out_shape)) if out_shape else 1
         Fs = Fs.reshape(len(s_all), self.P)
         pos = 0
+        for b, i in todo:
+            n = len(b["_s"][i])
+            b["_raw"].append(Fs[pos:pos + n])
+            pos += n
         for j, b in new:
-            b["_raw"] = []
-            for sk in b["_s"]:
-                b["_raw"].append(Fs[pos:pos + len(sk)])
-                pos += len(sk)
-            b["_series"] = {}
             self._bands[j] = b
         if ivt:
             self._ivt = (s_ivt, Fs[pos:pos + len(s_ivt)])
 
+    def _ak(self, b, i, m):
+        """Series i of band b times s_k^m (a_0 of the trapezoid series halved)."""
+        c = self._c
+        raw, sk = b["_raw"][i], b["_s"][i]
+        if c["mp"]:
+            with mpmath.workdps(c["work"]):  # mpmath rounds to the working precision
+                ak = raw * (sk ** m)[:, None] if m else raw.copy()
+                if i == 0:
+                    ak[0] = ak[0] / 2
+        else:
+            ak = raw * (sk ** m)[:, None] if m else raw.copy()
+            if i == 0:
+                ak[0] = ak[0] / 2
+        return ak
+
     def _series(self, b, m):
         """Per band and derivative order m: the series s_k^m a_k (a_0 halved), QD tables, resonance."""
         if m in b["_series"]:
-            return b["_series"][m]
-        c = self._c
-        mp = c["mp"]
-        series = []
-        for sh, raw, sk in zip(c["shifts"], b["_raw"], b["_s"]):
-            if mp:
-                with mpmath.workdps(c["work"]):  # mpmath rounds to the working precision
-                    ak = raw * (sk ** m)[:, None] if m else raw.copy()
-                    if sh == 0:
-                        ak[0] = ak[0] / 2
-            else:
-                ak = raw * (sk ** m)[:, None] if m else raw.copy()
-                if sh == 0:
-                    ak[0] = ak[0] / 2
-            series.append(ak)
+            out = b["_series"][m]
+            while len(out["ak"]) < len(b["_raw"]):  # the estimate's series, drawn since
+                out["ak"].append(self._ak(b, len(out["ak"]), m))
+            return out
+        series = [self._ak(b, i, m) for i in range(len(b["_raw"]))]
         out = {"ak": series}
         K0 = b["K0"]
         k_start = max(K0, 2)  # (a_0 is halved)
@@ -799,8 +813,9 @@ class PreparedInversion:
         t, t_exact = _parse_times(t, self.digits)
         self._check_window(t)
         js = self._band_index(t)
-        missing = sorted(set(js[t > 0].tolist()) - set(self._bands))
-        self._draw(missing, {}, bool(np.any(t == 0)))
+        # bands not drawn yet; a lazy estimate draws the second series of the bands it needs now
+        self._draw(sorted(set(js[t > 0].tolist())), {}, bool(np.any(t == 0)),
+                   check=estimate or not self._lazy)
         P = self.P
         values = np.zeros((t.size, P), dtype=object if mp else float)
         if mp:
@@ -974,7 +989,7 @@ class _PreparedTalbot:
         return float(h)
 
 
-def prepare(F, t_max, method="dehoog", digits=None, grid=None, t_min=None, **settings):
+def prepare(F, t_max, method="dehoog", digits=None, grid=None, t_min=None, lazy_estimate=False, **settings):
     r"""Prepare the inversion of F on the window 0 ≤ t ≤ t_max: draw the samples once.
 
     Parameters
@@ -993,6 +1008,12 @@ def prepare(F, t_max, method="dehoog", digits=None, grid=None, t_min=None, **set
         Without ``grid``: bands down to the one containing t_min are drawn at once (default
         t_max / ratio^DEFAULT_BANDS); smaller t draw their band when first asked for (a further
         call of F), and so does t = 0 (the initial-value nodes, real s ≫ ω_max).
+    lazy_estimate : bool
+        False (default): the second series of the error estimate ("midpoint") is drawn with the
+        first, in the same call of F. True: it is drawn per band when a call first asks for an
+        estimate there (a further call of F) — for callers that evaluate many t without an
+        estimate (sampling passes, max refinement) and want it at a few t only (the results are
+        the same).
 
     Returns
     -------
@@ -1012,7 +1033,8 @@ def prepare(F, t_max, method="dehoog", digits=None, grid=None, t_min=None, **set
         raise ValueError(f"digits = {digits!r} is not supported by method 'fourier' (double precision "
                          "only): use method='dehoog' with digits for high precision")
     settings = {k: v for k, v in settings.items() if k != "t_max"}
-    return PreparedInversion(F, method, digits, common, settings, t_max, grid=grid, t_min=t_min)
+    return PreparedInversion(F, method, digits, common, settings, t_max, grid=grid, t_min=t_min,
+                             lazy_estimate=lazy_estimate)
 
 
 class PreparedDelayed:

@@ -199,6 +199,26 @@ def test_infinite_poles_widen_the_second_series():
         invert(F, t, max_frequency=10, check_coverage=0.5)
 
 
+@pytest.mark.parametrize("digits", [None, 20])
+def test_lazy_estimate_draws_the_second_series_when_asked_and_gives_the_same_result(digits):
+    from fsilib.laplace import prepare
+
+    F = lambda s: 1 / (s * s + 4)
+    t = np.linspace(0.5, 10, 20)
+    eager = prepare(F, 10.0, digits=digits, max_frequency=2, t_min=0.4)
+    lazy = prepare(F, 10.0, digits=digits, max_frequency=2, t_min=0.4, lazy_estimate=True)
+    assert lazy.n_samples < eager.n_samples and lazy.n_calls == eager.n_calls == 1
+    first = lazy(t, estimate=False)
+    assert lazy.n_calls == 1 and np.all(np.isnan(first.error_estimate))   # nothing new drawn
+    got, ref = lazy(t), eager(t)
+    assert lazy.n_calls == 2 and lazy.n_samples == eager.n_samples        # now the second series
+    assert np.array_equal(got.values, ref.values) and np.array_equal(got.error_estimate, ref.error_estimate)
+    assert np.array_equal(first.values, ref.values)
+    late = prepare(F, 10.0, digits=digits, max_frequency=2, t_min=0.4, lazy_estimate=True)
+    late(np.array([9.0]))                                                  # band 0 only
+    assert late.n_samples < eager.n_samples
+
+
 def test_bad_input():
     F = lambda s: 1 / (s + 1)
     with pytest.raises(ValueError, match="method"):
