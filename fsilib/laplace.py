@@ -813,9 +813,13 @@ class PreparedInversion:
         t, t_exact = _parse_times(t, self.digits)
         self._check_window(t)
         js = self._band_index(t)
-        # bands not drawn yet; a lazy estimate draws the second series of the bands it needs now
-        self._draw(sorted(set(js[t > 0].tolist())), {}, bool(np.any(t == 0)),
-                   check=estimate or not self._lazy)
+        need = sorted(set(js[t > 0].tolist()))
+        self._draw(need, {}, bool(np.any(t == 0)), check=not self._lazy)   # bands not drawn yet
+        if estimate and self._lazy:
+            # the second series of each band, one call of F per band: a caller memoising F per
+            # array (a sweep chunk's SharedKernels) then computes each band's series once
+            for j in need:
+                self._draw([j], {}, False, check=True)
         P = self.P
         values = np.zeros((t.size, P), dtype=object if mp else float)
         if mp:
@@ -1011,9 +1015,9 @@ def prepare(F, t_max, method="dehoog", digits=None, grid=None, t_min=None, lazy_
     lazy_estimate : bool
         False (default): the second series of the error estimate ("midpoint") is drawn with the
         first, in the same call of F. True: it is drawn per band when a call first asks for an
-        estimate there (a further call of F) — for callers that evaluate many t without an
-        estimate (sampling passes, max refinement) and want it at a few t only (the results are
-        the same).
+        estimate there (one further call of F per band) — for callers that evaluate many t
+        without an estimate (sampling passes, max refinement) and want it at a few t only (the
+        results are the same).
 
     Returns
     -------

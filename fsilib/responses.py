@@ -457,10 +457,10 @@ class InvertedSolution:
                 g = g[(g > 0) & (g <= self.t_max * (1 + 1e-12))]
                 hint = g if g.size else None
             # lazy estimate: the maxima sample and refine without an estimate and ask for it at two
-            # times only, so the second series is drawn for their bands alone — unless the kernels
-            # are shared (a sweep chunk): then every W draws the same arrays, computed once
+            # times only, so the second series is drawn for their bands alone (one array per band:
+            # the W of a sweep chunk share each through SharedKernels)
             self._prepared[quantity] = prepare(F, self.t_max, method=self.method, digits=self.digits,
-                                               grid=hint, lazy_estimate=self.shared is None, **kw)
+                                               grid=hint, lazy_estimate=True, **kw)
         return self._prepared[quantity]
 
     def _shock_sum(self, quantity, t, estimate, derivative, order=None):

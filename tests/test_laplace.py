@@ -211,7 +211,8 @@ def test_lazy_estimate_draws_the_second_series_when_asked_and_gives_the_same_res
     first = lazy(t, estimate=False)
     assert lazy.n_calls == 1 and np.all(np.isnan(first.error_estimate))   # nothing new drawn
     got, ref = lazy(t), eager(t)
-    assert lazy.n_calls == 2 and lazy.n_samples == eager.n_samples        # now the second series
+    bands = len(set(lazy._band_index(t).tolist()))
+    assert lazy.n_calls == 1 + bands and lazy.n_samples == eager.n_samples  # now the second series, per band
     assert np.array_equal(got.values, ref.values) and np.array_equal(got.error_estimate, ref.error_estimate)
     assert np.array_equal(first.values, ref.values)
     late = prepare(F, 10.0, digits=digits, max_frequency=2, t_min=0.4, lazy_estimate=True)

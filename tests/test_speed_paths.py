@@ -161,6 +161,9 @@ def test_shared_kernels_are_computed_once_and_change_nothing():
     assert len(chunks) == 1
     idx, t_max, wmax = chunks[0]
     shared = SharedKernels(fluid, 6, t_max, wmax)
+    computed = []
+    real = fluid.kernels
+    shared.fluid = type("Counting", (), {"kernels": lambda self, s, *a, **k: computed.append(s.tobytes()) or real(s, *a, **k)})()
     evaluations = []
     for W in Ws:
         r = solve_shock(fluid, W, 0.125, N=6, kernels=shared)
@@ -168,7 +171,10 @@ def test_shared_kernels_are_computed_once_and_change_nothing():
         alone = solve_shock(fluid, W, 0.125, N=6)
         assert abs(r.max_tip_displacement - alone.max_tip_displacement) < 1e-10
         assert abs(r.max_tip_acceleration_ratio - alone.max_tip_acceleration_ratio) < 1e-10
-    assert evaluations[0] > 0 and evaluations[0] == evaluations[1] == evaluations[2]
+    assert len(computed) == len(set(computed))          # every s-array once
+    # the first W draws the window's first series and the second series of the bands of its two
+    # maxima (lazy estimate, one array per band); the others add at most a band they need besides
+    assert evaluations[0] > 0 and evaluations[-1] - evaluations[0] < evaluations[0] / 4
 
 
 def test_chunks_cover_all_W_within_twice_the_own_sample_count():
