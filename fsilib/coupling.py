@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import mpmath
 import numpy as np
 
-from . import beam
+from . import _arb, beam
 from .validation import check_digits, check_int, check_kernels, check_modes, check_real
 
 __all__ = ["ModalSystem"]
@@ -65,10 +65,15 @@ class ModalSystem:
         """The fluid kernels on the s-grid (compute once, reuse for every W and M)."""
         return check_kernels(self.fluid, self.fluid.kernels(s, self.N, Q=self.Q, digits=self.digits))
 
-    def response_functions(self, s, kernels=None):
+    def response_functions(self, s, kernels=None, arb=None):
         """Ĥ(s), array (len(s), N): the transforms of H_n(t) of Eq. (42).
 
         ``kernels`` — the fluid kernels on this s-grid (from :meth:`kernels`), to reuse across W, M.
+        ``arb`` (mpmath precision only): solve each N×N system in Arb (:func:`fsilib._arb.solve`,
+        radius checked) — the default when python-flint is installed: ``mpmath.lu_solve`` costs
+        ~30 ms per sample at 43 digits, N = 9 (450 s over the 15000 samples of a 30-digit acoustic
+        history) — or with ``mpmath.lu_solve`` (``arb=False``); tests/test_high_precision.py
+        compares the two.
         """
         s = np.atleast_1d(np.asarray(s))
         if kernels is None:
@@ -86,14 +91,21 @@ class ModalSystem:
             system = s2 * (np.eye(self.N) + self.M * kernels.C) + np.diag(omega2)[None]
             rhs = self.M * kernels.C_i - phi0[None, :]
             return np.linalg.solve(system, rhs[..., None])[..., 0]
+        if arb is None:
+            arb = _arb.AVAILABLE
+        elif arb and not _arb.AVAILABLE:
+            raise ValueError("arb = True needs python-flint (not importable here): arb must be None or False")
         out = np.empty((s.size, self.N), dtype=object)
+        N = self.N
         with mpmath.workdps(self.digits):
-            eye = mpmath.eye(self.N)
+            M = mpmath.mpf(self.M)
             for k, sk in enumerate(s):
-                C = mpmath.matrix(kernels.C[k].tolist())
-                system = sk * sk * (eye + self.M * C) + mpmath.diag(list(omega2))
-                rhs = mpmath.matrix([self.M * kernels.C_i[k, n] - phi0[n] for n in range(self.N)])
-                out[k] = list(mpmath.lu_solve(system, rhs))
+                s2, C = sk * sk, kernels.C[k]
+                system = [[s2 * ((1 if m == n else 0) + M * C[n, m]) + (omega2[n] if m == n else 0)
+                           for m in range(N)] for n in range(N)]
+                rhs = [M * kernels.C_i[k, n] - phi0[n] for n in range(N)]
+                out[k] = list(_arb.solve(system, rhs)) if arb else list(mpmath.lu_solve(mpmath.matrix(system),
+                                                                                          mpmath.matrix(rhs)))
         return out
 
     def instantaneous_gain(self, kernels_at_infinity):

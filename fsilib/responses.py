@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import mpmath
 import numpy as np
 
-from . import _arb, beam
+from . import beam
 from .excitations import SineShock
 from .maxima import max_abs
 from .modal import ModalSolution, instantaneous_kernels
@@ -400,10 +400,7 @@ class InvertedSolution:
             else:
                 kern = system.kernels(s)
             self.fluid_modes = kern.Q
-            if s.dtype == object and _arb.AVAILABLE:
-                self._memo[key] = np.ascontiguousarray(_response_functions_arb(system, s, kern))
-            else:
-                self._memo[key] = np.ascontiguousarray(system.response_functions(s, kern))
+            self._memo[key] = np.ascontiguousarray(system.response_functions(s, kern))
             self.samples_drawn += s.size
         return self._memo[key]
 
@@ -557,28 +554,6 @@ class InvertedSolution:
                 t_arr = np.array([mpmath.mpf(x) for x in np.asarray(t).ravel()], dtype=object)
                 values = res.values + (self.g_tip + 1) * _excitation_derivative(self.excitation, t_arr, derivative)
         return type(res)(values, res.error_estimate, res.method, res.settings)
-
-
-def _response_functions_arb(system, s, kernels):
-    """Ĥ(s) of :meth:`fsilib.coupling.ModalSystem.response_functions` at mpmath precision, each
-    N×N system [s²(I + M Ĉ) + diag ω²] Ĥ = M Ĉ_i − φ⁰ (Eqs. 37–40, assembled from Eqs. 8 and 36 as
-    there) solved in Arb (:func:`fsilib._arb.solve`, radius checked) instead of ``mpmath.lu_solve``
-    (~30 ms per sample at 43 digits, N = 9: 450 s over the 15000 samples of a 30-digit acoustic
-    history). tests/test_high_precision.py compares the two."""
-    N = system.N
-    phi0 = beam.phi0(N, digits=system.digits)
-    out = np.empty((s.size, N), dtype=object)
-    with mpmath.workdps(system.digits):
-        omega2 = [w * w for w in system.omega]
-        Mf = mpmath.mpf(system.M)
-        for k, sk in enumerate(s):
-            s2 = sk * sk
-            C = kernels.C[k]
-            A = [[s2 * ((1 if m == n else 0) + Mf * C[n, m]) + (omega2[n] if m == n else 0) for m in range(N)]
-                 for n in range(N)]
-            rhs = [Mf * kernels.C_i[k, n] - phi0[n] for n in range(N)]
-            out[k] = list(_arb.solve(A, rhs))
-    return out
 
 
 def _excitation_derivative(excitation, t, m):

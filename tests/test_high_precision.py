@@ -230,17 +230,18 @@ def test_arb_solve_against_mpmath_lu_solve():
 
 
 def test_response_functions_in_arb_equal_coupling():
-    """The Arb solve of the coupled system (responses._response_functions_arb) = ModalSystem's mpmath LU."""
+    """The Arb solve of the coupled system (ModalSystem.response_functions, arb=True) = mpmath's LU."""
     from fsilib.coupling import ModalSystem
-    from fsilib.responses import _response_functions_arb
 
     system = ModalSystem(Acoustic(2.0, 1.0, 1.0), 3, 0.3, 0.125, digits=30)
     with mpmath.workdps(30):
         s = np.array([mpmath.mpc("0.5", "7.25")], dtype=object)
         kern = system.kernels(s)
-        ref = system.response_functions(s, kern)
-        got = _response_functions_arb(system, s, kern)
+        ref = system.response_functions(s, kern, arb=False)
+        got = system.response_functions(s, kern, arb=True)
+        default = system.response_functions(s, kern)
     assert _rel(got, ref) < 10.0 ** -28
+    assert all(a == b for a, b in zip(default.ravel(), got.ravel()))   # Arb is the default with python-flint
 
 
 def test_high_precision_history_draws_only_the_bands_of_its_grid():
