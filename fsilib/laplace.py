@@ -140,6 +140,7 @@ Abate & Valkó (2004), Int. J. Numer. Meth. Engng 60, 979–993.
 """
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass, field
 
@@ -739,12 +740,8 @@ class PreparedInversion:
         """Series i of band b times s_k^m (a_0 of the trapezoid series halved)."""
         c = self._c
         raw, sk = b["_raw"][i], b["_s"][i]
-        if c["mp"]:
-            with mpmath.workdps(c["work"]):  # mpmath rounds to the working precision
-                ak = raw * (sk ** m)[:, None] if m else raw.copy()
-                if i == 0:
-                    ak[0] = ak[0] / 2
-        else:
+        # mpmath rounds to the working precision
+        with mpmath.workdps(c["work"]) if c["mp"] else contextlib.nullcontext():
             ak = raw * (sk ** m)[:, None] if m else raw.copy()
             if i == 0:
                 ak[0] = ak[0] / 2
