@@ -1,0 +1,64 @@
+"""Accuracy and cost of the acoustic inversion against its frequency coverage (issue 6).
+
+    python benchmarks/acoustic_coverage.py [--quick]
+
+The acoustic model has undamped poles at every frequency, so the error of a sine-shock maximum
+depends on how far beyond max(ω_N, 1) the inversion sums (``solve_shock(max_frequency=)``). For
+α = 2, γ = 0.2, Ω = 1, M = 1/8 and (W, N) = (0.1, 3), (0.3, 3), (0.3, 6), (1, 3) this prints, per
+coverage factor 1, 2, 4, 8 of max(ω_N, 1): the error of max|x(1,t)| and of max|ẍ_a(1,t)|/(1/2)
+against a reference at 32 × (on the same window), the error estimate of each (it must bound the
+error: "ok" / "UNDER"), the samples drawn and the CPU time. ``--quick``: the first case only.
+The README's statement on the acoustic error estimate is this table.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+
+from fsilib.fluids import Acoustic  # noqa: E402
+from fsilib.responses import SharedKernels, solve_shock  # noqa: E402
+
+CASES = [(0.1, 3), (0.3, 3), (0.3, 6), (1.0, 3)]
+FACTORS = (1, 2, 4, 8)
+REFERENCE_FACTOR = 32
+QUANTITIES = (("max_tip_displacement", "max|x|"), ("max_tip_acceleration_ratio", "acc. ratio"))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="the first case only")
+    args = ap.parse_args(argv)
+    fluid = Acoustic(2.0, 0.2, 1.0)
+    print(f"load average {os.getloadavg()[0]:.1f}; reference: coverage {REFERENCE_FACTOR} x max(omega_N, 1)")
+    print("W | N | coverage | " + " | ".join(f"{label} error | estimate" for _, label in QUANTITIES)
+          + " | samples | CPU s")
+    held = total = 0
+    for W, N in CASES[:1] if args.quick else CASES:
+        t0 = time.process_time()
+        default = solve_shock(fluid, W, 0.125, N=N)
+        cpu_default = time.process_time() - t0
+        wN, window = default.settings["max_frequency"], default.settings["inversion_window"]
+        ref = solve_shock(fluid, W, 0.125, N=N, kernels=SharedKernels(fluid, N, window, REFERENCE_FACTOR * wN))
+        for factor in FACTORS:
+            t0 = time.process_time()
+            got = default if factor == 1 else solve_shock(fluid, W, 0.125, N=N, max_frequency=factor * wN)
+            cpu = cpu_default if factor == 1 else time.process_time() - t0
+            cells = []
+            for q, _ in QUANTITIES:
+                err = abs(float(getattr(got, q)) - float(getattr(ref, q)))
+                bound = got.error_estimate[q] + ref.error_estimate[q]
+                held += err <= bound
+                total += 1
+                cells.append(f"{err:.2e} | {got.error_estimate[q]:.2e} {'ok' if err <= bound else 'UNDER'}")
+            print(f"{W:g} | {N} | {factor} x {wN:.4g} | " + " | ".join(cells)
+                  + f" | {got.settings['samples']} | {cpu:.2f}", flush=True)
+    print(f"estimate (plus the reference's) bounds the error in {held} of {total} comparisons")
+    return 0 if held == total else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
