@@ -358,6 +358,10 @@ class InvertedSolution:
         if kernels is not None:
             self.t_max = max(self.t_max, kernels.t_max)
             self.omega_max = max(self.omega_max, kernels.max_frequency)
+        if self.omega_max * self.t_max > MAX_INVERSION_PERIODS:
+            raise ValueError(f"max_frequency = {self.omega_max:.6g} is out of range for t_max = {self.t_max:.6g}: the "
+                             f"inversion would sum max_frequency * t_max = {self.omega_max * self.t_max:.3g} periods; "
+                             f"max_frequency * t_max must be <= {MAX_INVERSION_PERIODS:.0e}")
         self.tip_shape = np.array([beam.mode_shape(n, 1.0, digits=digits) for n in range(1, N + 1)],
                                   dtype=object if digits is not None else float)
         C_inf, C_i_inf = _kernels_at_infinity(fluid, N, Q, digits)

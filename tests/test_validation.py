@@ -236,6 +236,12 @@ def test_default_window_overflow_names_W():
         responses.solve_shock(P, 5e-324, 0.125)
 
 
+def test_max_frequency_beyond_the_inversion_limit_is_refused_at_once():
+    # 1e8 x the default window of W = 1 would be ~1e9 samples: refused before any is drawn
+    with pytest.raises(ValueError, match=r"max_frequency = 1e\+08 is out of range .* max_frequency \* t_max must be <= 2e\+05"):
+        responses.solve_shock(V, 1.0, 0.125, N=2, max_frequency=1e8)
+
+
 def test_max_frequency_is_refused_for_the_exact_modal_solution():
     with pytest.raises(ValueError, match="max_frequency = 30.0 applies to a Laplace inversion"):
         responses.solve_shock(P, 1.0, 0.125, max_frequency=30.0)
