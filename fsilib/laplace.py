@@ -670,6 +670,8 @@ class PreparedInversion:
         b["K0_check"] = (int(math.ceil(c["check_coverage"] * wmax * b["T"] / math.pi)) + c["margin"]
                          if head else 0)
         b["n_terms_check"] = b["K0_check"] + c["n_acc"]
+        b["_heads"] = (b["K0"], b["K0_check"])                 # per series (shift 0, shift 1/2)
+        b["_lengths"] = (b["n_terms"], b["n_terms_check"])
         b["uniform"] = uni is not None
         return b
 
@@ -697,8 +699,8 @@ class PreparedInversion:
                         b["_T_mp"] = mpmath.mpf(b["T"])
                         b["_a_mp"] = mpmath.mpf(c["sigma"]) - mpmath.log(c["tol"]) / (2 * b["_T_mp"])
                     T, a, sh = b["_T_mp"], b["_a_mp"], c["shifts"][i]
-                    n = b["n_terms"] if i == 0 else b["n_terms_check"]
-                    sk = np.array([mpmath.mpc(a, (k + sh) * mpmath.pi / T) for k in range(n)], dtype=object)
+                    sk = np.array([mpmath.mpc(a, (k + sh) * mpmath.pi / T) for k in range(b["_lengths"][i])],
+                                  dtype=object)
                     b["_s"].append(sk)
                     s_all.extend(sk)
                 if ivt:
@@ -709,8 +711,7 @@ class PreparedInversion:
         else:
             parts = []
             for b, i in todo:
-                n = b["n_terms"] if i == 0 else b["n_terms_check"]
-                b["_s"].append(b["a"] + 1j * (np.pi / b["T"]) * (np.arange(n) + c["shifts"][i]))
+                b["_s"].append(b["a"] + 1j * (np.pi / b["T"]) * (np.arange(b["_lengths"][i]) + c["shifts"][i]))
                 parts.append(b["_s"][-1])
             if ivt:
                 s_ivt = _ivt_nodes(c["wmax"], c["sigma"], None)
@@ -728,9 +729,8 @@ class PreparedInversion:
         Fs = Fs.reshape(len(s_all), self.P)
         pos = 0
         for b, i in todo:
-            n = len(b["_s"][i])
-            b["_raw"].append(Fs[pos:pos + n])
-            pos += n
+            b["_raw"].append(Fs[pos:pos + b["_lengths"][i]])
+            pos += b["_lengths"][i]
         for j, b in new:
             self._bands[j] = b
         if ivt:
@@ -829,7 +829,7 @@ class PreparedInversion:
             ser = self._series(b, derivative)
             sel = np.nonzero(js == j)[0]
             tb = t[sel]
-            K0s = (b["K0"], b["K0_check"])  # head of each series (shift 0, shift 1/2)
+            K0s = b["_heads"]
             results = []
             shifts = c["shifts"] if estimate else (0.0,)
             if mp:

@@ -22,9 +22,9 @@ from . import beam, cases, figures
 
 __all__ = ["reproduce"]
 
-#: quick mode (CI): points per swept curve of Figs. 9-10 (each an acoustic solve of ~2-15 s), and the
 #: the paper's "slightly" (Figs. 7(b), 8(b)) read as a relative change below this
 SLIGHTLY = 0.15
+#: quick mode (CI): points per swept curve of Figs. 9-10 (each an acoustic solve of ~2-15 s), and the
 #: Fig. 8 grid (acoustic solves over W)
 QUICK_POINTS = 6
 QUICK_FIG8_POINTS = 6
