@@ -38,7 +38,7 @@ def _funcs(digits):
 
 
 def _sine_duhamel(Omega, t, derivative, digits):
-    """∫₀ᵗ sin(Ω(t−τ)) sin τ dτ / Ω and its time derivatives 1–3, exact also for Ω → 1.
+    """∫₀ᵗ sin(Ω(t−τ)) sin τ dτ / Ω and its time derivatives 1–4, exact also for Ω → 1.
 
     With δ = Ω − 1, sin(δt)/δ = t sinc(δt) and 2 sin²(δt/2)/δ = (δt²/2) sinc²(δt/2) remove the
     0/0 of (Ω sin t − sin Ωt)/(Ω(Ω² − 1)) at the resonance Ω = 1.
@@ -57,14 +57,16 @@ def _sine_duhamel(Omega, t, derivative, digits):
         return (-st * s2 + st * c_dt + (1 + d) * ct * s1) / (2 + d)
     if derivative == 3:   # (Ω² cos Ωt − cos t)/(Ω²−1) = cos t + Ω² (cos Ωt − cos t)/(Ω²−1)
         return ct - Omega**2 * (ct * s2 + st * s1) / (2 + d)
-    raise ValueError(f"derivative = {derivative!r} is out of range: derivative must be 0, 1, 2 or 3")
+    if derivative == 4:   # (sin t − Ω³ sin Ωt)/(Ω²−1) = −sin t − Ω² (Ω sin Ωt − sin t)/(Ω²−1)
+        return -st - Omega**2 * (-st * s2 + st * c_dt + (1 + d) * ct * s1) / (2 + d)
+    raise ValueError(f"derivative = {derivative!r} is out of range: derivative must be 0, 1, 2, 3 or 4")
 
 
 def _delta_response(Omega, t, derivative, digits):
     """sin(Ωt)/Ω and its time derivatives (response of η̈ + Ω²η = δ(t))."""
     sin, cos, _ = _funcs(digits)
     x = Omega * t
-    return [sin(x) / Omega, cos(x), -Omega * sin(x), -Omega**2 * cos(x)][derivative]
+    return [sin(x) / Omega, cos(x), -Omega * sin(x), -Omega**2 * cos(x), Omega**3 * sin(x)][derivative]
 
 
 def instantaneous_kernels(fluid, N, Q=None, digits=None):
@@ -178,11 +180,11 @@ class ModalSolution:
         with self._precision():
             t = self._times(t)
             Omega, R = self._data["Omega"], self._data["R"]
-            basis = np.stack([_delta_response(Om, t, derivative, self.digits) for Om in Omega], axis=-1)
+            basis = _delta_response(np.asarray(Omega)[None, :], t[:, None], derivative, self.digits)
             return basis.dot(R.T)
 
     def modal_response(self, excitation, t, derivative=0):
-        """x_n(t) (derivative 0), ẋ_n, ẍ_n (relative), array (len(t), N), for an Excitation."""
+        """x_n(t) (derivative 0), ẋ_n, ẍ_n (relative) and the derivatives 3–4, array (len(t), N), for an Excitation."""
         with self._precision():
             return self._modal_response(excitation, t, derivative)
 
@@ -196,10 +198,11 @@ class ModalSolution:
             on = tau >= 0
             if not np.any(on):
                 continue
+            # every coupled mode at once: (times, 1) against (1, modes)
             if piece.kind == "sine":
-                basis = np.stack([_sine_duhamel(Om, tau[on], derivative, self.digits) for Om in Omega], axis=-1)
+                basis = _sine_duhamel(np.asarray(Omega)[None, :], tau[on][:, None], derivative, self.digits)
             elif piece.kind == "delta":
-                basis = np.stack([_delta_response(Om, tau[on], derivative, self.digits) for Om in Omega], axis=-1)
+                basis = _delta_response(np.asarray(Omega)[None, :], tau[on][:, None], derivative, self.digits)
             else:
                 raise ValueError(f"excitation piece kind = {piece.kind!r} is not supported by the modal solution")
             total[on] = total[on] + piece.amplitude * basis.dot(R.T)

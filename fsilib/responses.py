@@ -91,7 +91,12 @@ def _modal_tip_maxima(sol, excitation, t_max, digits, per_period=24):
 
     disp, vel, acc, jerk = quantities(sol, excitation)
     if digits is None:
-        return max_abs(disp, t_max, n), max_abs(acc, t_max, n)
+        # refined by Newton on the analytic derivatives, all candidates at once (Brent's scalar
+        # search took ~90 % of a modal solve: 88 ms, measured)
+        rel_acc = lambda t: sol.tip(sol.modal_response(excitation, t, 2))
+        snap = lambda t: sol.tip(sol.modal_response(excitation, t, 4)) + _excitation_derivative(excitation, t, 2)
+        return (max_abs(disp, t_max, n, derivative=vel, second_derivative=rel_acc),
+                max_abs(acc, t_max, n, derivative=jerk, second_derivative=snap))
     dsol = sol.double()
     ddisp, _, dacc, _ = quantities(dsol, SineShock())
     return (max_abs(disp, t_max, n, digits=digits, coarse=ddisp, derivative=vel),

@@ -45,6 +45,14 @@ def test_resonant_mode_is_exact():
     x = sol.modal_response(SineShock(), t)[:, 0]
     expected = -beam.phi0(1)[0] * 0.5 * (np.sin(t) - t * np.cos(t)) / 2
     assert np.max(np.abs(x - expected)) < 1e-13
+    # and its time derivatives 1-4, differentiated by hand from (sin t - t cos t)/2, before the end
+    # of the shock (at t = 2π the second piece starts: the jerk jumps there)
+    t = t[:-1]
+    eta = [(np.sin(t) - t * np.cos(t)) / 2, t * np.sin(t) / 2, (np.sin(t) + t * np.cos(t)) / 2,
+           (2 * np.cos(t) - t * np.sin(t)) / 2, (-3 * np.sin(t) - t * np.cos(t)) / 2]
+    for d in range(1, 5):
+        xd = sol.modal_response(SineShock(), t, d)[:, 0]
+        assert np.max(np.abs(xd + beam.phi0(1)[0] * 0.5 * eta[d])) < 1e-13, d
 
 
 def test_derivatives_are_consistent():
@@ -56,6 +64,12 @@ def test_derivatives_are_consistent():
     for d in (1, 2):
         num = (sol.modal_response(exc, t + h, d - 1) - sol.modal_response(exc, t - h, d - 1)) / (2 * h)
         assert np.max(np.abs(num - sol.modal_response(exc, t, d))) < 1e-6
+    # derivatives 3 and 4 (the Newton refinement of the maxima uses them): relative to their size,
+    # the centred difference is off by ~(h Ω_N)²/6 = 1.7e-5 here (Ω_5 = 100)
+    for d in (3, 4):
+        num = (sol.modal_response(exc, t + h, d - 1) - sol.modal_response(exc, t - h, d - 1)) / (2 * h)
+        exact = sol.modal_response(exc, t, d)
+        assert np.max(np.abs(num - exact)) < 1e-4 * np.max(np.abs(exact)), d
 
 
 def test_high_precision_agrees_with_double():
