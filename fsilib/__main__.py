@@ -334,7 +334,10 @@ def main(argv=None) -> int:
         warnings.simplefilter("always")
         try:
             args = build_parser().parse_args(argv)
-            args.run(args)
+            from .parallel import blas_threads
+
+            with blas_threads(1):  # fsilib's matrix products are small: BLAS threads only spin (fsilib.parallel)
+                args.run(args)
         except UsageError as exc:
             print(str(exc).splitlines()[0], file=sys.stderr)
             return 2

@@ -776,18 +776,9 @@ class PreparedInversion:
         return out
 
     def fft_step(self, h):
-        """A step dt ≤ h (within 1/8) with 2T_j/dt whole for the bands j ≤ k of the window.
-
-        A uniform grid t = t₀ + i dt with this step has the heads of those bands summed by an FFT
-        (bands drawn without a ``grid`` hint have T_j = scale·t_max/2^j exactly, ``band_ratio``
-        = 2): 2T₀/dt = L = m·2^k with k = min(12, ⌊log₂ L⌋ − 3), so that only bands j > k, which
-        hold ≲ 2^{-k} of the grid's points, are summed directly.
-        """
-        T0 = self._c["scale"] * self.t_max
-        L_min = 2 * T0 / float(h)
-        k = max(0, min(12, int(math.floor(math.log2(max(L_min, 1.0)))) - 3))
-        L = int(math.ceil(L_min / 2 ** k - 1e-9)) * 2 ** k
-        return 2 * T0 / L
+        """A step dt ≤ h (within 1/8) with 2T_j/dt whole for the bands j ≤ k of the window
+        (:func:`fft_step` for this window and scale)."""
+        return fft_step(self.t_max, h, self._c["scale"])
 
     # -- evaluation ---------------------------------------------------------------------------
     def __call__(self, t, estimate=True, derivative=0, order=None):
@@ -988,6 +979,22 @@ class _PreparedTalbot:
 
     def fft_step(self, h):
         return float(h)
+
+
+def fft_step(t_max, h, scale=SCALE):
+    """A step dt ≤ h (within 1/8) with 2T_j/dt whole for the bands j ≤ k of a prepared window t_max.
+
+    A uniform grid t = t₀ + i dt with this step has the heads of those bands summed by an FFT
+    (bands drawn without a ``grid`` hint have T_j = scale·t_max/2^j exactly, ``band_ratio``
+    = 2): 2T₀/dt = L = m·2^k with k = min(12, ⌊log₂ L⌋ − 3), so that only bands j > k, which
+    hold ≲ 2^{-k} of the grid's points, are summed directly. Depends on the window only: no
+    sample is drawn.
+    """
+    T0 = float(scale) * float(t_max)
+    L_min = 2 * T0 / float(h)
+    k = max(0, min(12, int(math.floor(math.log2(max(L_min, 1.0)))) - 3))
+    L = int(math.ceil(L_min / 2 ** k - 1e-9)) * 2 ** k
+    return 2 * T0 / L
 
 
 def prepare(F, t_max, method="dehoog", digits=None, grid=None, t_min=None, lazy_estimate=False, **settings):

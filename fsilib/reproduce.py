@@ -84,12 +84,6 @@ class _Report:
         return header + "\n".join(table + self.lines) + "\n"
 
 
-def _progress(total, desc):
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc=desc, disable=not sys.stderr.isatty(), leave=False)
-
-
 def _timed(report, name, fn):
     """Run one figure's computation; a crash becomes a FAIL line instead of ending the run."""
     t0 = time.perf_counter()
@@ -105,9 +99,16 @@ def _timed(report, name, fn):
 def reproduce(out="out", quick=False, executor=None):
     """Regenerate figures 2–10 and REPORT.md into ``out``. Returns the report's path.
 
-    ``quick`` uses coarse grids (CI); the full run uses ≥ 200 points per swept curve.
+    ``quick`` uses coarse grids (CI); the full run uses ≥ 200 points per swept curve. ``executor``:
+    None (one process pool, :func:`fsilib.parallel.process_pool`, for the whole run), "serial", or
+    any executor :func:`fsilib.sweeps.sweep` accepts.
     """
     out = Path(out)
+    if executor is None:  # one pool for the whole run: its workers keep their fluids and caches warm
+        from .parallel import process_pool
+
+        with process_pool() as pool:
+            return reproduce(out, quick, executor=pool)
     start = time.perf_counter()
     report = _Report()
     report.timings = {}
@@ -171,9 +172,7 @@ def reproduce(out="out", quick=False, executor=None):
                 _claims_fig5(report, data)
 
     # Fig. 7
-    bar = _progress(2 * (40 if quick else 200), "Fig. 7(a)")
-    r = _timed(report, "Fig. 7(a)", lambda: figures.fig7a(points=40 if quick else 200, progress=bar))
-    bar.close()
+    r = _timed(report, "Fig. 7(a)", lambda: figures.fig7a(points=40 if quick else 200, executor=ex))
     if r:
         fig, data = r
         _save(out, "fig7a", fig, data, "Fig. 7(a): max over the window of |absolute tip acceleration| / (1/2); sine shock "
@@ -215,7 +214,7 @@ def reproduce(out="out", quick=False, executor=None):
               "nu = 1e-6 m^2/s, c_f = 1500 m/s, gamma = 0.2, M = 1/8, W = 0.3; viscous and acoustic models on the whole range.")
         _claims_fig10(report, data)
 
-    _timed(report, "convergence", lambda: _convergence(report))
+    _timed(report, "convergence", lambda: _convergence(report, ex))
 
     # §4.3: the viscous coefficient of Eqs. (55)-(56), against matched asymptotics with both walls
     a = 2.0
@@ -255,32 +254,47 @@ CONVERGENCE_POINTS = (
 CONVERGENCE_TOL = 1e-3
 
 
-def _convergence(report):
+def _convergence_solve(fluid_name, params, W, quantity, settings):
+    """One solve of the convergence study (module-level: runs on a process pool):
+    (value of ``quantity``, vertical fluid modes used)."""
+    from .responses import default_window, solve_shock
+    from .sweeps import _cached_fluid
+
+    kw = dict(settings)
+    if "window_factor" in kw:
+        kw["t_max"] = kw.pop("window_factor") * default_window(W)
+    res = solve_shock(_cached_fluid(fluid_name, dict(alpha=2.0, gamma=0.2, **params)), W, 0.125, **kw)
+    return float(getattr(res, quantity)), int(res.fluid_modes)
+
+
+def _convergence(report, executor=None):
     """Convergence of the reported values in N, Q, sampling and window (issue 5), one line per point.
 
     Each point of CONVERGENCE_POINTS (α = 2, γ = 0.2, M = 1/8) is solved as in the figures (N = 6,
     Q automatic, 24 samples per period of the highest mode, the default window) and again with
     N = 9 beam modes, twice the vertical fluid modes used (a plain truncated sum), 48 samples per
     period, and the window 20 % longer (a different quantity: the paper does not state its window).
+    The solves run on ``executor`` (anything with ``submit``; None: in this process).
     """
-    from .fluids import Acoustic, Potential, Viscous
-    from .responses import default_window, solve_shock
+    from .sweeps import _Serial
 
-    make = {"potential": lambda p: Potential(2.0, 0.2), "viscous": lambda p: Viscous(2.0, 0.2, p["beta"]),
-            "acoustic": lambda p: Acoustic(2.0, 0.2, p["Omega"])}
-    for name, fluid_name, params, W, quantity in CONVERGENCE_POINTS:
-        fluid = make[fluid_name](params)
-        base = solve_shock(fluid, W, 0.125, N=6)
-        v0 = float(getattr(base, quantity))
-        Q2 = min(2 * int(base.fluid_modes), 4096)
+    ex = _Serial() if executor in (None, "serial") else executor
+    bases = [ex.submit(_convergence_solve, fluid_name, params, W, quantity, {"N": 6})
+             for _, fluid_name, params, W, quantity in CONVERGENCE_POINTS]
+    bases = [b.result() for b in bases]
+    jobs = []
+    for (name, fluid_name, params, W, quantity), (v0, modes) in zip(CONVERGENCE_POINTS, bases):
+        Q2 = min(2 * modes, 4096)
         variants = {"N = 9": dict(N=9), f"Q = {Q2}": dict(N=6, Q=Q2), "48 samples/period": dict(N=6, samples_per_period=48),
-                    "window × 1.2": dict(N=6, t_max=1.2 * default_window(W))}
-        changes = {k: abs(float(getattr(solve_shock(fluid, W, 0.125, **kw), quantity)) / v0 - 1) for k, kw in variants.items()}
+                    "window × 1.2": dict(N=6, window_factor=1.2)}
+        jobs.append({k: ex.submit(_convergence_solve, fluid_name, params, W, quantity, kw) for k, kw in variants.items()})
+    for (name, fluid_name, params, W, quantity), (v0, modes), futures in zip(CONVERGENCE_POINTS, bases, jobs):
+        changes = {k: abs(f.result()[0] / v0 - 1) for k, f in futures.items()}
         truncations = {k: v for k, v in changes.items() if k != "window × 1.2"}
         ok = all(v < CONVERGENCE_TOL for v in truncations.values())
         label = "max|ẍ_a(1,t)|/(1/2)" if quantity == "max_tip_acceleration_ratio" else "max|x(1,t)|"
         report.claim(f"convergence, {name}", f"{label} of the {fluid_name} model at W = {W:g} is converged "
-                     "in N, Q and sampling", f"{v0:.6f} (N = 6, Q = {base.fluid_modes}); relative changes: "
+                     "in N, Q and sampling", f"{v0:.6f} (N = 6, Q = {modes}); relative changes: "
                      + ", ".join(f"{k}: {v:.1e}" for k, v in changes.items()),
                      "PASS" if ok else "DIFFERS",
                      f"tested: every truncation change < {CONVERGENCE_TOL:g} relative (claims compare values ≥ 0.5 % apart); "

@@ -448,7 +448,7 @@ class InvertedSolution:
         the cost (measured: 2.1e8 against 1.9e7 direct q-terms). In double precision the grid
         is not used (the bands are cheap and the batching of the kernels stays as it was).
         """
-        from .laplace import prepare
+        from .laplace import DEFAULT_BANDS, prepare
 
         if quantity not in self._prepared:
             kw = self._settings()
@@ -457,16 +457,21 @@ class InvertedSolution:
             else:
                 tr = (lambda s: self._tip_H(s)[:, None]) if quantity == "displacement" else self._relative
                 F = lambda s, tr=tr: tr(s) / (s * s + 1)[:, None]
-            hint = None
-            if self.digits is not None and self.method != "talbot" and grid is not None:
+            hint, t_min = None, None
+            if self.method != "talbot" and grid is not None:
                 g = np.asarray(grid, dtype=float).ravel()
                 g = g[(g > 0) & (g <= self.t_max * (1 + 1e-12))]
-                hint = g if g.size else None
+                if self.digits is not None:
+                    hint = g if g.size else None
+                elif g.size:
+                    # double: the bands t_max/2^j (FFT steps stay valid) down to the grid's smallest
+                    # time only; a smaller t draws its band when asked for
+                    t_min = max(float(g.min()), self.t_max / 2.0**DEFAULT_BANDS)
             # lazy estimate: the maxima sample and refine without an estimate and ask for it at two
             # times only, so the second series is drawn for their bands alone (one array per band:
             # the W of a sweep chunk share each through SharedKernels)
             self._prepared[quantity] = prepare(F, self.t_max, method=self.method, digits=self.digits,
-                                               grid=hint, lazy_estimate=True, **kw)
+                                               grid=hint, t_min=t_min, lazy_estimate=True, **kw)
         return self._prepared[quantity]
 
     def _shock_sum(self, quantity, t, estimate, derivative, order=None):
@@ -517,7 +522,10 @@ class InvertedSolution:
 
     def fft_step(self, h):
         """A time step ≤ h whose uniform grids are summed by FFT in every band (see PreparedInversion)."""
-        return self.prepared("displacement").fft_step(h)
+        from .laplace import fft_step
+
+        # from the window alone (T_j = SCALE·t_max/2^j): preparing here would draw every band
+        return fft_step(self.t_max, h)
 
     @staticmethod
     def _from_rest(res, t):

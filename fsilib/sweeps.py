@@ -10,8 +10,8 @@
   that solves the chunk's points (one task per chunk; kernels are never pickled).
 * Each worker process keeps one fluid instance per parameter set (the potential added mass, ~1 s
   per instance, is cached on the instance).
-* Points run on an executor: a :class:`concurrent.futures.ProcessPoolExecutor` by default (one
-  worker per core), or anything with ``submit(fn, *args) -> future`` whose futures have
+* Points run on an executor: a process pool by default (:func:`fsilib.parallel.process_pool`: one
+  worker per core, one BLAS thread per worker), or anything with ``submit(fn, *args) -> future`` whose futures have
   ``result()`` — any :class:`concurrent.futures.Executor`, or a ``dask.distributed.Client`` — with no
   code change. ``executor="serial"`` runs in this process.
 * A tqdm progress bar shows on a terminal and stays quiet elsewhere (``progress=None``).
@@ -23,9 +23,7 @@ Fig. 10's dimensional sweep over ω_i keeps W fixed and converts through Eqs. (1
 """
 from __future__ import annotations
 
-import concurrent.futures
 import math
-import os
 import sys
 
 import numpy as np
@@ -265,7 +263,9 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     if executor == "serial":
         executor = _Serial()
     elif own_pool:
-        executor = concurrent.futures.ProcessPoolExecutor(max_workers=min(len(tasks), os.cpu_count() or 1))
+        from .parallel import cores, process_pool
+
+        executor = process_pool(max_workers=min(len(tasks), cores()))
     from tqdm import tqdm
 
     show = sys.stderr.isatty() if progress is None else bool(progress)

@@ -7,14 +7,23 @@ from .. import cases
 from ._common import design_curve, new_figure
 
 
-def fig7a(points=200, N=6, W_range=(0.02, 10.0), progress=None):
-    """Fig. 7(a): in vacuo and with potential flow (exact modal solutions)."""
+def fig7a(points=200, N=6, W_range=(0.02, 10.0), executor=None, progress=None):
+    """Fig. 7(a): in vacuo and with potential flow (exact modal solutions).
+
+    ``executor=None`` computes the curves in this process (``progress``: anything with ``update(n)``);
+    otherwise the points run on it (:func:`fsilib.sweeps.sweep`, its own bar on a terminal)."""
     from ..fluids import InVacuo, Potential
+    from ..sweeps import sweep
 
     p = cases.FIG7
     W = np.geomspace(*W_range, points)
-    vac = design_curve(InVacuo(), W, p["M"], N=N, progress=progress)
-    pot = design_curve(Potential(p["alpha"], p["gamma"]), W, p["M"], N=N, progress=progress)
+    if executor is None:
+        vac = design_curve(InVacuo(), W, p["M"], N=N, progress=progress)
+        pot = design_curve(Potential(p["alpha"], p["gamma"]), W, p["M"], N=N, progress=progress)
+    else:
+        common = dict(M=p["M"], alpha=p["alpha"], gamma=p["gamma"], N=N, executor=executor)
+        vac = sweep("vacuo", "W", W, **common).values
+        pot = sweep("potential", "W", W, **common).values
     fig, ax = new_figure()
     ax.semilogx(W, vac, "--", label="in vacuo")
     ax.semilogx(W, pot, "-", label="potential")
