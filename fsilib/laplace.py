@@ -781,13 +781,18 @@ class PreparedInversion:
         return fft_step(self.t_max, h, self._c["scale"])
 
     # -- evaluation ---------------------------------------------------------------------------
-    def __call__(self, t, estimate=True, derivative=0, order=None):
+    def __call__(self, t, estimate=True, derivative=0, order=None, floor=None):
         """f(t) (or L⁻¹[s^m F](t) with ``derivative=m``) at the times t: an :class:`Inversion`.
 
         ``estimate=False`` skips the second series and the second order (about a third of the
         work): ``error_estimate`` is then NaN. ``order`` (≤ the prepared M, resp. p) evaluates a
         lower accelerator order on the same samples — cheaper, less accurate: for sampling passes
-        that only rank candidates (with ``estimate=False``).
+        that only rank candidates (with ``estimate=False``). ``floor`` (> 0): the times below the band
+        holding ``floor`` are evaluated in that band (outside the θ range it is tuned for), so the
+        bands of smaller t — whose |s| grow like 1/t, costly for kernels whose cost grows with |s| —
+        are not drawn: also only for sampling passes (measured: acoustic tip response α = 2,
+        γ = 0.2, Ω = 1, W = 0.3, N = 6, t ≤ 0.19 evaluated in the band of T = 0.38: off by 2e-12
+        (displacement, max 2.3) and 5e-9 (acceleration, max 2.6)).
         """
         c = self._c
         mp = c["mp"]
@@ -801,6 +806,11 @@ class PreparedInversion:
         t, t_exact = _parse_times(t, self.digits)
         self._check_window(t)
         js = self._band_index(t)
+        if floor is not None:
+            floor = float(check_real("floor", floor, lo=0, lo_open=True, hi=self.t_max,
+                                     what="time below which t is evaluated in floor's band"))
+            j_floor = int(self._band_index(np.array([floor]))[0])
+            js = np.where(js > j_floor, j_floor, js)
         need = sorted(set(js[t > 0].tolist()))
         self._draw(need, {}, bool(np.any(t == 0)), check=not self._lazy)   # bands not drawn yet
         if estimate and self._lazy:
@@ -963,7 +973,7 @@ class _PreparedTalbot:
         self.n_samples = 0
         self.n_calls = 0
 
-    def __call__(self, t, estimate=True, derivative=0, order=None):
+    def __call__(self, t, estimate=True, derivative=0, order=None, floor=None):
         """Per-t Talbot inversion of s^m F (``estimate`` and ``order`` have no effect)."""
         derivative = check_int("derivative", derivative, lo=0, hi=3, what="order m of s^m F")
         t_float, t_exact = _parse_times(t, self.digits)
@@ -1095,7 +1105,7 @@ class PreparedDelayed:
         steps = [p.fft_step(h) for _, p in self.pieces if p is not None]
         return min(steps) if steps else float(h)
 
-    def __call__(self, t, estimate=True, derivative=0, order=None):
+    def __call__(self, t, estimate=True, derivative=0, order=None, floor=None):
         """Σ_k u(t−τ_k) L⁻¹[s^m F_k](t−τ_k): an :class:`Inversion` (estimates add over the pieces)."""
         t = np.asarray(t)
         tf = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)).ravel(), lo=0, what="times")

@@ -34,6 +34,14 @@ MAX_INVERSION_PERIODS = 2e5
 #: full order): measured on (sin t − sin ωt/ω)/(ω² − 1), ω = 1, 30, 90 over [0, 25]: M = 6 leaves
 #: 2e-11 of the peak, M = 4 6e-9, M = 24 (the full order) 4e-13
 SAMPLING_ORDER = 6
+#: the sampling pass of the inverted maxima evaluates t − τ_k < SAMPLING_FLOOR_PERIODS·π/ω_max in the
+#: band holding that time, whose head still sums ≥ ~10 terms (T = 2 t_top ≥ 10π/ω_max), instead of
+#: drawing the bands of smaller t (their |s| grow like 1/t; acoustic W = 0.3, N = 6: bands 8-13, 378
+#: samples, 26 % of the kernel time, for 0.4 % of the window). The candidates are refined, and the
+#: maxima evaluated, on the ordinary bands; the floor changes the ranking values only (measured off
+#: by 2e-12 and 5e-9 there, against maxima of 2.3 and 2.6: see fsilib.laplace.PreparedInversion);
+#: None: no floor
+SAMPLING_FLOOR_PERIODS = 5
 
 __all__ = ["ShockResult", "SharedKernels", "InvertedSolution", "default_window", "solve_shock",
            "response_functions"]
@@ -227,15 +235,16 @@ def _inverted_tip_maxima(sol, t_max, digits, per_period=24):
         coarse_sol = InvertedSolution(sol.fluid, sol.N, sol.system.W, sol.system.M, sol.t_max, Q=sol.system.Q,
                                       method="dehoog" if sol.method == "talbot" else sol.method,
                                       max_frequency=sol.omega_max)
+    floor = None if SAMPLING_FLOOR_PERIODS is None else SAMPLING_FLOOR_PERIODS * math.pi / max(float(sol.omega_max), 1.0)
     dt = coarse_sol.fft_step(float(t_max) / (n - 1))
     grid = dt * np.arange(int(math.floor(float(t_max) / dt * (1 + 1e-12))) + 1)
     grid = grid[grid <= float(t_max)]
     out = []
     for q in (sol.tip_displacement, sol.tip_acceleration):
         cq = coarse_sol.tip_displacement if q == sol.tip_displacement else coarse_sol.tip_acceleration
-        coarse = lambda t, cq=cq: cq(t, estimate=False, order=SAMPLING_ORDER).values
+        coarse = lambda t, cq=cq: cq(t, estimate=False, order=SAMPLING_ORDER, floor=floor).values
         if digits is None:
-            coarse = lambda t, q=q: q(t, estimate=False, order=SAMPLING_ORDER).values
+            coarse = lambda t, q=q: q(t, estimate=False, order=SAMPLING_ORDER, floor=floor).values
             out.append(max_abs(lambda t, q=q: q(t, estimate=False).values, t_max, n, grid=grid, coarse=coarse,
                                derivative=lambda t, q=q: q(t, 1, estimate=False).values,
                                second_derivative=lambda t, q=q: q(t, 2, estimate=False).values))
@@ -431,7 +440,7 @@ class InvertedSolution:
         """φ(1)ᵀ (s² Ĥ(s) − G∞), the decaying part of the tip acceleration's transform."""
         return (s * s * self._tip_H(s) - self.g_tip)[:, None]
 
-    def prepared(self, quantity, grid=None):
+    def prepared(self, quantity, grid=None, floor=None):
         """The prepared inversion of "displacement", "relative_acceleration" or "response_functions".
 
         For the tip quantities it is the inversion of the response to one *unit* sine piece,
@@ -446,7 +455,8 @@ class InvertedSolution:
         digits the acoustic samples of the small-t bands cost ∝ |s| (q-series), and the bands
         j = 13..16 that a 1000-point history on the default window never uses would hold 90 % of
         the cost (measured: 2.1e8 against 1.9e7 direct q-terms). In double precision the grid
-        is not used (the bands are cheap and the batching of the kernels stays as it was).
+        gives the bands t_max/2^j drawn at once down to its smallest time, or to ``floor`` if that is
+        larger (a sampling pass evaluating the times below ``floor`` in floor's band).
         """
         from .laplace import DEFAULT_BANDS, prepare
 
@@ -466,7 +476,7 @@ class InvertedSolution:
                 elif g.size:
                     # double: the bands t_max/2^j (FFT steps stay valid) down to the grid's smallest
                     # time only; a smaller t draws its band when asked for
-                    t_min = max(float(g.min()), self.t_max / 2.0**DEFAULT_BANDS)
+                    t_min = max(float(g.min()), float(floor or 0), self.t_max / 2.0**DEFAULT_BANDS)
             # lazy estimate: the maxima sample and refine without an estimate and ask for it at two
             # times only, so the second series is drawn for their bands alone (one array per band:
             # the W of a sweep chunk share each through SharedKernels)
@@ -474,7 +484,7 @@ class InvertedSolution:
                                                grid=hint, t_min=t_min, lazy_estimate=True, **kw)
         return self._prepared[quantity]
 
-    def _shock_sum(self, quantity, t, estimate, derivative, order=None):
+    def _shock_sum(self, quantity, t, estimate, derivative, order=None, floor=None):
         """Σ_k a_k u(t − τ_k) g(t − τ_k) over the sine pieces (a_k, τ_k), g the unit-piece response.
 
         One prepared inversion serves every piece (t − τ_k formed at digits + 10 with mpmath: exact
@@ -507,13 +517,14 @@ class InvertedSolution:
         if mp:
             values[...] = mpmath.mpf(0)
         err = np.zeros(tf.size)
-        prep = self.prepared(quantity, grid=np.concatenate([np.asarray(x, dtype=float) for x in shifted]))
+        prep = self.prepared(quantity, grid=np.concatenate([np.asarray(x, dtype=float) for x in shifted]), floor=floor)
         info = []
         for p, mask, tk in zip(pieces, masks, shifted):
             if not mask.any():
                 continue
             # one call per piece: each piece's shifted grid stays uniform (FFT heads)
-            res = prep(tk, estimate=estimate, derivative=derivative, order=order)
+            res = prep(tk, estimate=estimate, derivative=derivative, order=order,
+                       floor=None if floor is None else min(float(floor), float(self.t_max)))
             with mpmath.workdps((self.digits or 5) + 10):  # object-array sums round to the current precision
                 values[mask] = values[mask] + p.amplitude * res.values[:, 0]
             err[mask] += abs(float(p.amplitude)) * res.error_estimate[:, 0]
@@ -546,21 +557,24 @@ class InvertedSolution:
         t = np.atleast_1d(t)
         return self._from_rest(self.prepared("response_functions", grid=t)(t), t)
 
-    def tip_displacement(self, t, derivative=0, estimate=True, order=None):
+    def tip_displacement(self, t, derivative=0, estimate=True, order=None, floor=None):
         """x(1, t) (or its m-th time derivative, ``derivative=m`` ≤ 2): an Inversion with values (len(t),).
 
-        ``estimate=False`` skips the error estimate (NaN), for sampling passes.
+        ``estimate=False`` skips the error estimate (NaN), for sampling passes; so do ``order`` (a
+        lower accelerator order) and ``floor`` (t − τ_k below it evaluated in floor's band:
+        :meth:`fsilib.laplace.PreparedInversion.__call__`).
         """
         t = np.atleast_1d(t)
-        res = self._shock_sum("displacement", t, estimate, derivative, order)
+        res = self._shock_sum("displacement", t, estimate, derivative, order, floor)
         if derivative < 3:  # F ~ s^-4: x, ẋ, ẍ vanish at 0+
             res = self._from_rest(res, t)
         return res
 
-    def tip_acceleration(self, t, derivative=0, estimate=True, order=None):
-        """ẍ_a(1, t) = ẍ(1, t) + ẍ_i(t) (or its m-th time derivative, m ≤ 2): an Inversion (len(t),)."""
+    def tip_acceleration(self, t, derivative=0, estimate=True, order=None, floor=None):
+        """ẍ_a(1, t) = ẍ(1, t) + ẍ_i(t) (or its m-th time derivative, m ≤ 2): an Inversion (len(t),);
+        ``estimate``, ``order``, ``floor`` as for :meth:`tip_displacement`."""
         t = np.atleast_1d(t)
-        res = self._shock_sum("relative_acceleration", t, estimate, derivative, order)
+        res = self._shock_sum("relative_acceleration", t, estimate, derivative, order, floor)
         if derivative < 2:  # the relative part ~ s^-3: it and its first derivative vanish at 0+
             res = self._from_rest(res, t)
         if self.digits is None:

@@ -63,6 +63,41 @@ def test_small_times_draw_their_band_later_and_stay_accurate():
     assert np.max(np.abs(res.values - np.exp(-t))) < 1e-12
 
 
+def test_floor_evaluates_small_times_in_its_band_without_new_samples():
+    # sin(30 t)/30: the times below the floor's band are summed in that band (no further call of F).
+    # There the series is outside its θ range: for this f (f'(0+) = 1, a kink of the periodic
+    # extension) the value at t = 1e-3 is off by 1.8e-3 of max|f| (measured), enough to rank
+    # candidates with (the grid sampling itself misses ~3 % of a peak); the responses from rest that
+    # fsilib samples this way are smoother (5e-9, fsilib.laplace). Other times: as without floor.
+    F, calls = counting(lambda s: 1 / (s * s + 900))
+    prep = prepare(F, 20.0, max_frequency=30.0, t_min=0.5)
+    t = np.array([1e-3, 0.01, 0.1, 0.3, 0.6, 5.0])
+    res = prep(t, estimate=False, floor=0.5)
+    assert len(calls) == 1
+    err = np.abs(res.values - np.sin(30 * t) / 30)
+    assert np.max(err[:4]) < 1e-2 / 30
+    assert np.max(err[4:]) < 1e-12
+    with pytest.raises(ValueError, match="floor"):
+        prep(t, floor=0.0)
+
+
+def test_sampling_floor_changes_no_maximum(monkeypatch):
+    # acoustic (the kernels' cost grows with |s|): the floor of the sampling pass draws fewer samples
+    # and leaves both maxima and their estimates as they are (the candidates are refined on the
+    # ordinary bands)
+    import fsilib.responses as R
+    from fsilib.fluids import Acoustic
+
+    fluid = Acoustic(2.0, 0.2, 1.0)
+    with_floor = solve_shock(fluid, 0.3, 0.125, N=3)
+    monkeypatch.setattr(R, "SAMPLING_FLOOR_PERIODS", None)
+    without = solve_shock(fluid, 0.3, 0.125, N=3)
+    assert with_floor.settings["samples"] < without.settings["samples"]
+    for q in ("max_tip_displacement", "max_tip_acceleration_ratio"):
+        assert abs(getattr(with_floor, q) / getattr(without, q) - 1) < 1e-13
+        assert with_floor.error_estimate[q] == pytest.approx(without.error_estimate[q], rel=1e-6)
+
+
 def test_lower_order_and_no_estimate():
     prep = prepare(lambda s: 1 / (s * s + 900), 20.0, max_frequency=30.0)
     t = np.linspace(0.1, 20, 300)
