@@ -244,7 +244,12 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     tasks = []  # (function, arguments, indices of the values it computes)
     if param == "W" and not _cached_fluid(fluid, fixed).instantaneous:
         # fluids with memory: one task per chunk of W sharing an s-grid (kernels once per chunk)
-        for idx, t_max, wmax in chunk_W(values, N, CHUNK_RATIO.get(fluid, 2.0)):
+        chunks = chunk_W(values, N, CHUNK_RATIO.get(fluid, 2.0))
+        # the costliest chunks first (samples × points): the pool's last tasks are then short ones,
+        # instead of one worker finishing a large chunk alone (Fig. 8: the chunks at W > 2 hold 2-4x
+        # the samples per point of the others)
+        chunks.sort(key=lambda c: -inversion_samples(c[2], c[1]) * len(c[0]))
+        for idx, t_max, wmax in chunks:
             tasks.append((_chunk, (fluid, fixed, [float(values[i]) for i in idx], M, N, quantity, t_max, wmax), idx))
     else:
         shared_kernels = None

@@ -13,12 +13,14 @@ from ._common import new_figure
 
 def normalised_maxima(fluid, param, values, alpha, N=6, executor=None, progress=None):
     """max_t |x(1,t)| over ``values`` of ``param``, divided by the potential-flow value (same α)."""
-    from ..fluids import InVacuo, Potential
+    from ..fluids import InVacuo
     from ..responses import solve_shock
-    from ..sweeps import sweep
+    from ..sweeps import _cached_fluid, sweep
 
     p = cases.FIG9
-    ref = solve_shock(Potential(alpha, p["gamma"]), p["W"], p["M"], N=N).max_tip_displacement
+    # the process's cached instance: its added mass (~1 s) is computed once for Figs. 9 and 10
+    potential = _cached_fluid("potential", {"alpha": alpha, "gamma": p["gamma"]})
+    ref = solve_shock(potential, p["W"], p["M"], N=N).max_tip_displacement
     vac = solve_shock(InVacuo(), p["W"], p["M"], N=N).max_tip_displacement
     curve = sweep(fluid, param, values, W=p["W"], M=p["M"], alpha=alpha, gamma=p["gamma"], N=N,
                   quantity="max_tip_displacement", executor=executor, progress=progress).values
