@@ -14,7 +14,8 @@
 (e) the potential model by its exact modal solution against the same by inversion.
 
 Wall times by ``time.perf_counter`` and CPU times by ``time.process_time`` (this machine is shared:
-the load average is printed with every row; CPU time is the fairer figure under load).
+the load average is printed with every row; CPU time is the fairer figure under load). Everything
+runs with one BLAS thread (``fsilib.parallel.blas_threads``), as ``python -m fsilib`` does.
 """
 from __future__ import annotations
 
@@ -93,6 +94,41 @@ def naive_tip(fluid, N, W, M, t_points, dps=15):
     return np.array(out)
 
 
+def naive_acoustic_seconds(fluid, N, W, M, t, every=16):
+    """Cost of the naive route *as issue 4 defines it* for the acoustic model — mpmath.invertlaplace
+    per time point on a transform that calls mpmath's Bessel functions for every vertical fluid mode
+    (the generated kernel with ``_special.MP_BACKEND = "mpmath"`` and ``acoustic.FAST_QSUM`` off;
+    :func:`naive_tip` uses fsilib's Arb/Hankel kernels instead, 60-700x cheaper per sample). One
+    sample costs 20-35 s at mpmath's de Hoog working precision (40 digits for 30 asked), so the
+    history is not run: F is timed at every ``every``-th de Hoog node of one time point (t[400])
+    and the mean cost per node is scaled by the nodes per piece and the pieces over the 1000 times.
+    The values are those of the fast naive route (the Bessel backends agree to ≤ 2e-31, _special)."""
+    from mpmath.calculus.inverselaplace import deHoog
+
+    from fsilib import _special
+    from fsilib.fluids import acoustic as _ac
+
+    t_pt = float(t[400])
+    with mpmath.workdps(NAIVE_DPS):
+        dh = deHoog(mpmath.mp)
+        dh.calc_laplace_parameter(mpmath.mpf(t_pt))
+        nodes, work = list(dh.p), mpmath.mp.dps
+    saved = (_ac.FAST_QSUM, _special.MP_BACKEND)
+    _ac.FAST_QSUM, _special.MP_BACKEND = False, "mpmath"
+    try:
+        with mpmath.workdps(work):
+            system = ModalSystem(fluid, N, W, M, digits=work)
+            picked = nodes[::every]
+            c = time.process_time()
+            for p in picked:
+                system.response_functions(np.array([mpmath.mpc(p)], dtype=object))
+            per_node = (time.process_time() - c) / len(picked)
+    finally:
+        _ac.FAST_QSUM, _special.MP_BACKEND = saved
+    pieces = sum(sum(1 for pc in SineShock().pieces if x > float(pc.delay)) for x in t)
+    return per_node * len(nodes) * pieces, per_node, len(nodes), len(picked), pieces
+
+
 def part_a(N=9, W=0.3, M=0.125, naive_points=2):
     print("\n(a) one sine-shock tip history, 1000 points, N = 9, W = 0.3", flush=True)
     t_max = default_window(W)
@@ -113,7 +149,7 @@ def part_a(N=9, W=0.3, M=0.125, naive_points=2):
             def ours():
                 sol = InvertedSolution(fluid, N, W, M, t_max)
                 return sol.tip_displacement(t).values
-            how = "prepared de Hoog"
+            how = "prepared de Hoog, estimate at every point"
         x, w_ours, c_ours = timed(ours)
         ref, w_n, c_n = timed(lambda: naive_tip(fluid, N, W, M, pick, dps=NAIVE_DPS))
         agree = np.max(np.abs(ours_at(fluid, N, W, M, t_max, pick) - ref)) / np.abs(x).max()
@@ -121,6 +157,23 @@ def part_a(N=9, W=0.3, M=0.125, naive_points=2):
         row("a", name, how, f"ours {w_ours:.3f} s wall / {c_ours:.3f} s cpu",
             f"naive {per * 1000:.1f} s wall (extrap. from {len(pick)} pts: {per:.2f} s/pt)",
             f"ratio {per * 1000 / w_ours:.0f}x", f"agreement {agree:.1e} of peak", f"load {load()}")
+        if name == "acoustic":
+            total, per_node, n_nodes, n_timed, pieces = naive_acoustic_seconds(fluid, N, W, M, t)
+            row("a", name, "naive as issue 4 defines it (mpmath Bessel per vertical mode)",
+                f"{total:.3g} s cpu ({total / 86400:.1f} days; extrap.: {per_node:.1f} s per transform sample, "
+                f"timed at {n_timed} of the {n_nodes} de Hoog nodes of t = {t[400]:.2f}, x {n_nodes} nodes x {pieces} pieces)",
+                f"ratio {total / c_ours:.2g}x ours with estimate (cpu)", f"load {load()}")
+        if not fluid.instantaneous:
+            # the values alone (no estimate: one series per band), and the error of ours against the
+            # same inversion at 4x the frequency coverage (the naive route cannot reach it: it stalls
+            # at the "agreement" above)
+            sol = InvertedSolution(fluid, N, W, M, t_max)
+            xv, w_v, c_v = timed(lambda: sol.tip_displacement(t, estimate=False).values)
+            big = InvertedSolution(fluid, N, W, M, t_max, max_frequency=4 * sol.omega_max).tip_displacement(t)
+            err = np.max(np.abs(xv - big.values)) / np.abs(big.values).max()
+            row("a", name, "prepared de Hoog, values only", f"ours {w_v:.3f} s wall / {c_v:.3f} s cpu",
+                f"ratio {per * 1000 / w_v:.0f}x", f"error against 4x coverage {err:.1e} of peak "
+                f"(that one's estimate {np.max(big.error_estimate) / np.abs(big.values).max():.1e})", f"load {load()}")
 
 
 def ours_at(fluid, N, W, M, t_max, pts):
@@ -238,6 +291,13 @@ def main():
     ap.add_argument("--acoustic-sweep", action="store_true", help="also sweep the acoustic model (slow)")
     args = ap.parse_args()
     warnings.simplefilter("ignore")
+    from fsilib.parallel import blas_threads
+
+    with blas_threads(1):  # as the command line does (fsilib.parallel): BLAS threads only spin here
+        run(args)
+
+
+def run(args):
     print(f"machine: nproc = {os.cpu_count()}, load average {os.getloadavg()}, python {sys.version.split()[0]}")
     w = time.perf_counter()
     t0 = time.perf_counter()
