@@ -258,3 +258,55 @@ def test_kernels_in_blocks_of_s_equal_one_piece(monkeypatch, Q):
     assert np.abs(blocks.C - whole.C).max() <= 1e-15 * np.abs(whole.C).max()
     assert np.array_equal(blocks.C_i, whole.C_i)
     assert blocks.Q == whole.Q and blocks.tail_estimate == whole.tail_estimate
+
+
+@pytest.mark.parametrize("alpha", [1.5, 2.0, 5.0])
+def test_first_pole_is_the_bessel_cross_product_root(alpha):
+    """μ₁ of fluids/_acoustic_taylor.py (the radius of its series) against an independent root: the
+    smallest μ > 0 of J₁'(μ) Y₁'(αμ) − J₁'(αμ) Y₁'(μ) (the Neumann annulus problem for cos θ), by
+    mpmath.findroot on mpmath's J and Y at 30 digits, started from a bracketing scan."""
+    from fsilib.fluids import _acoustic_taylor as T
+
+    with mpmath.workdps(30):
+        def f(mu):
+            return (mpmath.besselj(1, mu, derivative=1) * mpmath.bessely(1, alpha * mu, derivative=1)
+                    - mpmath.besselj(1, alpha * mu, derivative=1) * mpmath.bessely(1, mu, derivative=1))
+        grid = [mpmath.mpf(k) / 100 for k in range(1, 400)]
+        k = next(i for i in range(len(grid) - 1) if f(grid[i]) * f(grid[i + 1]) < 0)
+        mu1 = mpmath.findroot(f, (grid[k], grid[k + 1]), solver="anderson")
+    assert abs(T.first_pole(alpha) - float(mu1) ** 2) <= 1e-12 * float(mu1) ** 2
+
+
+def test_double_taylor_path_against_30_digits():
+    """ĉ_q(1, s) by the Taylor series in (Ωs)² (small Ω, |κ_q| < 22.6) vs the generated kernel at 30
+    digits: the series is summed where its terms fall like 4^-n at least, so rounding stays at a
+    few ε (measured 2e-16; the generated double kernel 4e-16)."""
+    from fsilib.fluids import _acoustic_taylor as T
+
+    rng = np.random.default_rng(7)
+    Om = 1e-3
+    s = rng.uniform(0.01, 2, 60) + 1j * rng.uniform(-400, 400, 60)
+    q = rng.integers(0, 36, 60)
+    w = (Om * s) ** 2
+    use = T.applies(w, q, 2.0, 0.2)
+    assert use.sum() >= 40
+    val = T.cq1(w[use], q[use], 2.0, 0.2)
+    with mpmath.workdps(30):
+        for v, sv, qv in zip(val, s[use], q[use]):
+            ref = complex(G.cq1_mp(mpmath.mpc(sv), int(qv), mpmath.mpf(2), mpmath.mpf("0.2"), mpmath.mpf(Om)))
+            assert abs(v - ref) <= 2e-15 * abs(ref), (sv, qv, abs(v - ref) / abs(ref))
+    # beyond a quarter of the radius the series is not used
+    R = (q * np.pi * 0.2) ** 2 + T.first_pole(2.0)
+    assert not np.any(T.applies(1.01 * 0.25 * R, q, 2.0, 0.2))
+
+
+def test_double_kernels_taylor_path_equals_generated_kernel_sum():
+    """Ĉ(s) at small Ω (Taylor series for most terms) vs the same q-sum with the generated kernel alone."""
+    f = Acoustic(2.0, 0.2, 1e-3)
+    s = np.array([0.4 + 3j, 0.4 + 80j, 0.6 + 400j, 2.0 + 0.1j])
+    got = f._direct_np(s, 4, 60)
+    P = beam.projections(4, 59)
+    q = np.arange(60)
+    c = G.cq1_np(s[:, None], q[None, :], 2.0, 0.2, 1e-3)
+    ref = np.einsum("sq,mq,nq->smn", c, P, P)
+    assert np.max(np.abs(got - ref)) <= 1e-14 * np.max(np.abs(ref))

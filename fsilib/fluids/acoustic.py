@@ -25,6 +25,7 @@ from .._generated import acoustic as _g
 from .._generated import potential as _gp
 from ..validation import check_array, check_digits, check_int, check_real
 from . import _acoustic_hankel as _hankel
+from . import _acoustic_taylor as _taylor
 from .base import FluidKernels, FluidModel
 from .potential import Potential, _g_coefficients, closed_form_tail, hurwitz_tables
 
@@ -320,17 +321,23 @@ class Acoustic(FluidModel):
 
     def _cq1_np(self, s, q):
         """ĉ_q(1, s) on the grid s × q (double): the Hankel form where |κ_q| ≥ 22.6
-        (:mod:`fsilib.fluids._acoustic_hankel`, ~8x cheaper per term), the generated kernel elsewhere."""
+        (:mod:`fsilib.fluids._acoustic_hankel`, ~8x cheaper per term), below it the Taylor series in
+        (Ωs)² where |Ωs|² ≤ (k_q² + μ₁²)/4 (:mod:`fsilib.fluids._acoustic_taylor`: small Ω), the
+        generated kernel elsewhere."""
         a, g, Om = float(self.alpha), float(self.gamma), float(self.Omega)
         S, Qb = np.broadcast_arrays(s[:, None], q[None, :])
-        kappa = np.sqrt(Om**2 * S**2 + math.pi**2 * g**2 * Qb**2)   # as the generated kernel (principal root)
+        w = (Om * S) ** 2
+        kappa = np.sqrt(w + math.pi**2 * g**2 * Qb**2)   # as the generated kernel (principal root)
         big = np.abs(kappa) >= _hankel.radius(a)
         if big.all():
             return _hankel.cq1(kappa, Qb, a)
         c = np.empty(S.shape, dtype=complex)
         c[big] = _hankel.cq1(kappa[big], Qb[big], a)
         small = ~big
-        c[small] = _g.cq1_np(S[small], Qb[small], a, g, Om)
+        series = small & _taylor.applies(w, Qb, a, g)
+        c[series] = _taylor.cq1(w[series], Qb[series], a, g)
+        rest = small & ~series
+        c[rest] = _g.cq1_np(S[rest], Qb[rest], a, g, Om)
         return c
 
     def _kernels_np(self, s, N, Q):
