@@ -33,7 +33,7 @@ GARBAGE.write_text("not toml, not json {\n")
 
 
 class _SerialPool:
-    """Stand-in for ProcessPoolExecutor (same interface as used by fsilib.sweeps)."""
+    """Stand-in for fsilib.parallel.process_pool (same interface as used by fsilib.sweeps)."""
 
     def __init__(self, max_workers=None):
         pass
@@ -44,10 +44,18 @@ class _SerialPool:
     def shutdown(self):
         pass
 
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.shutdown()
+
 
 @pytest.fixture(autouse=True)
 def _serial_sweeps(monkeypatch):
-    monkeypatch.setattr(fsilib.sweeps.concurrent.futures, "ProcessPoolExecutor", _SerialPool)
+    import fsilib.parallel
+
+    monkeypatch.setattr(fsilib.parallel, "process_pool", _SerialPool)
 
 
 def run(argv):
