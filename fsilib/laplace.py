@@ -974,7 +974,7 @@ class _PreparedTalbot:
         self.n_calls = 0
 
     def __call__(self, t, estimate=True, derivative=0, order=None, floor=None):
-        """Per-t Talbot inversion of s^m F (``estimate`` and ``order`` have no effect)."""
+        """Per-t Talbot inversion of s^m F (``estimate``, ``order`` and ``floor`` have no effect)."""
         derivative = check_int("derivative", derivative, lo=0, hi=3, what="order m of s^m F")
         t_float, t_exact = _parse_times(t, self.digits)
         F = self.F
@@ -1106,7 +1106,8 @@ class PreparedDelayed:
         return min(steps) if steps else float(h)
 
     def __call__(self, t, estimate=True, derivative=0, order=None, floor=None):
-        """Σ_k u(t−τ_k) L⁻¹[s^m F_k](t−τ_k): an :class:`Inversion` (estimates add over the pieces)."""
+        """Σ_k u(t−τ_k) L⁻¹[s^m F_k](t−τ_k): an :class:`Inversion` (estimates add over the pieces;
+        ``floor`` applies to each piece's shifted times, as in :meth:`PreparedInversion.__call__`)."""
         t = np.asarray(t)
         tf = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)).ravel(), lo=0, what="times")
         values = err = None
@@ -1116,7 +1117,7 @@ class PreparedDelayed:
             if prep is None or not mask.any():
                 info.append({"delay": tau, "points": 0})
                 continue
-            res = prep(self._shifted(t, tau), estimate=estimate, derivative=derivative, order=order)
+            res = prep(self._shifted(t, tau), estimate=estimate, derivative=derivative, order=order, floor=floor)
             if values is None:
                 shape = (tf.size,) + res.values.shape[1:]
                 values = np.zeros(shape, dtype=float if self.digits is None else object)

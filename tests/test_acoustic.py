@@ -261,43 +261,34 @@ def test_kernels_in_blocks_of_s_equal_one_piece(monkeypatch, Q):
 
 
 @pytest.mark.parametrize("alpha", [1.5, 2.0, 5.0])
-def test_first_pole_is_the_bessel_cross_product_root(alpha):
-    """μ₁ of fluids/_acoustic_taylor.py (the radius of its series) against an independent root: the
-    smallest μ > 0 of J₁'(μ) Y₁'(αμ) − J₁'(αμ) Y₁'(μ) (the Neumann annulus problem for cos θ), by
-    mpmath.findroot on mpmath's J and Y at 30 digits, started from a bracketing scan."""
-    from fsilib.fluids import _acoustic_taylor as T
-
-    with mpmath.workdps(30):
-        def f(mu):
-            return (mpmath.besselj(1, mu, derivative=1) * mpmath.bessely(1, alpha * mu, derivative=1)
-                    - mpmath.besselj(1, alpha * mu, derivative=1) * mpmath.bessely(1, mu, derivative=1))
-        grid = [mpmath.mpf(k) / 100 for k in range(1, 400)]
-        k = next(i for i in range(len(grid) - 1) if f(grid[i]) * f(grid[i + 1]) < 0)
-        mu1 = mpmath.findroot(f, (grid[k], grid[k + 1]), solver="anderson")
-    assert abs(T.first_pole(alpha) - float(mu1) ** 2) <= 1e-12 * float(mu1) ** 2
-
-
-def test_double_taylor_path_against_30_digits():
-    """ĉ_q(1, s) by the Taylor series in (Ωs)² (small Ω, |κ_q| < 22.6) vs the generated kernel at 30
-    digits: the series is summed where its terms fall like 4^-n at least, so rounding stays at a
-    few ε (measured 2e-16; the generated double kernel 4e-16)."""
+def test_double_taylor_path_against_30_digits(alpha):
+    """ĉ_q(1, s) by the Taylor series in (Ωs)² (fluids/_acoustic_taylor.py) vs the generated kernel at
+    30 digits: at random small-Ω samples, and on the edge of the region where the series is used,
+    |Ωs|² = k_q²/4, in the directions of the poles (negative real (Ωs)²: propagating modes) and
+    across. Rounding stays at a few ε (measured 2e-16; the generated double kernel 4e-16)."""
     from fsilib.fluids import _acoustic_taylor as T
 
     rng = np.random.default_rng(7)
     Om = 1e-3
-    s = rng.uniform(0.01, 2, 60) + 1j * rng.uniform(-400, 400, 60)
-    q = rng.integers(0, 36, 60)
+    s = rng.uniform(0.01, 2, 40) + 1j * rng.uniform(-400, 400, 40)
+    q = rng.integers(1, 36, 40)
+    k2 = (q * np.pi * 0.2) ** 2
+    # edge points: (Ωs)² = k_q²/4 · e^{iφ}, φ = π (toward the poles), ±π/2, 0
+    qe = np.repeat(np.array([1, 3, 10, 30]), 4)
+    phi = np.tile([np.pi * (1 - 1e-12), np.pi / 2, -np.pi / 2, 0.0], 4)
+    se = np.sqrt(0.999 * (qe * np.pi * 0.2) ** 2 / 4 * np.exp(1j * phi)) / Om
+    s, q = np.concatenate([s, se]), np.concatenate([q, qe])
     w = (Om * s) ** 2
-    use = T.applies(w, q, 2.0, 0.2)
-    assert use.sum() >= 40
-    val = T.cq1(w[use], q[use], 2.0, 0.2)
+    use = T.applies(w, q, alpha, 0.2)
+    assert use[-qe.size:].all() and use.sum() >= 40
+    val = T.cq1(w[use], q[use], alpha, 0.2)
     with mpmath.workdps(30):
         for v, sv, qv in zip(val, s[use], q[use]):
-            ref = complex(G.cq1_mp(mpmath.mpc(sv), int(qv), mpmath.mpf(2), mpmath.mpf("0.2"), mpmath.mpf(Om)))
+            ref = complex(G.cq1_mp(mpmath.mpc(sv), int(qv), mpmath.mpf(alpha), mpmath.mpf("0.2"), mpmath.mpf(Om)))
             assert abs(v - ref) <= 2e-15 * abs(ref), (sv, qv, abs(v - ref) / abs(ref))
-    # beyond a quarter of the radius the series is not used
-    R = (q * np.pi * 0.2) ** 2 + T.first_pole(2.0)
-    assert not np.any(T.applies(1.01 * 0.25 * R, q, 2.0, 0.2))
+    # not used for q = 0 nor beyond a quarter of k_q²
+    assert not np.any(T.applies(np.zeros(3), 0, alpha, 0.2))
+    assert not np.any(T.applies(1.01 * 0.25 * k2, q[:k2.size], alpha, 0.2))
 
 
 def test_double_kernels_taylor_path_equals_generated_kernel_sum():
