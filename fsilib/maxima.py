@@ -62,16 +62,21 @@ def _newton(fp, fpp, x0, lo, hi, tol, iterations=12):
         xa = x[act]
         d1 = np.asarray(fp(xa), dtype=float)
         d2 = np.asarray(fpp(xa), dtype=float)
+        # f' = 0 exactly: xa is the root (at a root f' is a sum of O(1) terms that cancel, so an exact
+        # 0.0 is a common outcome of the rounding; it must neither move the bracket nor be bisected —
+        # it was: a point of the full Fig. 10 run came out 1.6e-7 low, 5.8e-4 off in t)
+        root = d1 == 0
         # narrow the bracket with the sign of f'
-        left = np.sign(d1) == sign_lo[act]
+        left = (np.sign(d1) == sign_lo[act]) & ~root
         lo[act] = np.where(left, xa, lo[act])
-        hi[act] = np.where(left, hi[act], xa)
+        hi[act] = np.where(left | root, hi[act], xa)
         with np.errstate(divide="ignore", invalid="ignore"):
             step = d1 / d2
         new = xa - step
         bad = ~np.isfinite(new) | (new <= lo[act]) | (new >= hi[act])
         new = np.where(bad, (lo[act] + hi[act]) / 2, new)
-        conv = (np.abs(new - xa) <= tol[act]) | (hi[act] - lo[act] <= tol[act]) | (d1 == 0)
+        new = np.where(root, xa, new)
+        conv = (np.abs(new - xa) <= tol[act]) | (hi[act] - lo[act] <= tol[act]) | root
         x[act] = new
         done[act] = conv
     return x, done

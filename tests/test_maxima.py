@@ -29,3 +29,18 @@ def test_end_point_maximum_is_found():
     f = lambda t: np.asarray(t) ** 2
     value, where = max_abs(f, 3.0, 50)
     assert value == 9.0 and where == 3.0
+
+
+def test_newton_keeps_an_exact_root_of_the_derivative():
+    # f = 1 − (t − 1)²: from t = 0.9 one Newton step lands on t = 1.0, where f' = 0.0 exactly (at a root
+    # f' is a sum that cancels, so an exact zero is a common outcome of the rounding). The root must be
+    # kept: it was bisected to 0.95 (f 2.5e-3 low), and max_abs reported that
+    from fsilib.maxima import _newton
+
+    x, done = _newton(lambda t: -2 * (t - 1.0), lambda t: -2 + 0 * t, np.array([0.9]), np.array([0.5]),
+                      np.array([1.5]), tol=np.array([1e-9]))
+    assert done[0] and x[0] == 1.0
+    f = lambda t: 1 - (np.asarray(t) - 1.0) ** 2
+    value, t_at = max_abs(f, 2.0, 21, grid=np.array([0.0, 0.3, 0.6, 0.9, 1.2, 1.5, 1.8, 2.0]),
+                          derivative=lambda t: -2 * (np.asarray(t) - 1.0), second_derivative=lambda t: -2 + 0 * np.asarray(t))
+    assert value == 1.0 and t_at == 1.0
