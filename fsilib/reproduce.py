@@ -58,6 +58,8 @@ def _save(out: Path, name: str, fig, data: dict, description: str):
                 w.writerow([_cell(v) for v in row])
 
     _atomic_write(out / f"{name}.csv", write_csv)
+    if any(k.endswith(ERROR_SUFFIX) for k in data) and "_error" not in description:
+        description = description.strip() + " *_error columns: each point's own error estimate (same units)."
     _atomic_write(out / f"{name}.columns.txt",
                   lambda p: Path(p).write_text(description.strip() + "\n\ncolumns: " + ", ".join(data) + "\n"))
 
@@ -184,12 +186,14 @@ def reproduce(out="out", quick=False, executor=None):
                      "PASS" if 3.5 <= pot.max() <= 4.1 else "DIFFERS", "read as: between 3.5 and 4.1")
         report.claim("§5.2, Fig. 7(a)", "the curves tend to 1 for large W", f"at W = {W[-1]:.1f}: {vac[-1]:.4f}, {pot[-1]:.4f}",
                      "PASS" if abs(vac[-1] - 1) < 0.1 and abs(pot[-1] - 1) < 0.1 else "DIFFERS", "within 0.1 of 1 at W = 10")
+        _claim_estimates(report, "estimates, Fig. 7(a)", data)
     r = _timed(report, "Fig. 7(b)", lambda: figures.fig7b(points=QUICK_FIG7B_POINTS if quick else 200, executor=ex))
     if r:
         fig, data = r
         _save(out, "fig7b", fig, data, "Fig. 7(b): as Fig. 7(a), potential flow vs viscous beta = 1000 (de Hoog inversion), "
               "W in [0.003, 10] log-spaced.")
         _claims_fig7b(report, data)
+        _claim_estimates(report, "estimates, Fig. 7(b)", data)
     # quick: the acoustic W sweep covers the first pseudo-resonance only, W in [0.1, 1] (below, the
     # windows 2π + 3·2π/ω₁ grow like 1/W; above, ω_N = W λ_N² and the propagating fluid modes
     # ~ Ω ω_N/(πγ) make each point cost 10-100 s)
@@ -199,6 +203,7 @@ def reproduce(out="out", quick=False, executor=None):
         fig, data = r
         _save(out, "fig8", fig, data, "Fig. 8: as Fig. 7, acoustic model Omega = 1 (vs in vacuo) and 0.4 (vs potential).")
         _claims_fig8(report, data)
+        _claim_estimates(report, "estimates, Fig. 8", data)
     r = _timed(report, "Fig. 9", lambda: figures.fig9(points=npts, executor=ex))
     if r:
         fig, data_a, data_b = r
@@ -207,12 +212,14 @@ def reproduce(out="out", quick=False, executor=None):
         _save(out, "fig9b", fig, data_b, "Fig. 9(b): max_t |x(1,t)| of the acoustic model / potential, over Omega; the in vacuo "
               "level for reference.")
         _claims_fig9(report, data_a, data_b)
+        _claim_estimates(report, "estimates, Fig. 9", data_a, data_b)
     r = _timed(report, "Fig. 10", lambda: figures.fig10(points=npts, executor=ex))
     if r:
         fig, data = r
         _save(out, "fig10", fig, data, "Fig. 10: max_t |x(1,t)| / potential over the dimensional omega_i (1/s); R1 = 0.2 m, "
               "nu = 1e-6 m^2/s, c_f = 1500 m/s, gamma = 0.2, M = 1/8, W = 0.3; viscous and acoustic models on the whole range.")
         _claims_fig10(report, data)
+        _claim_estimates(report, "estimates, Fig. 10", data)
 
     _timed(report, "convergence", lambda: _convergence(report, ex))
 
@@ -339,10 +346,38 @@ def mode_peaks(W, values, modes=5):
     return out
 
 
+#: suffix of the columns holding each point's error estimate (the value column ends in "_dimensionless")
+ERROR_SUFFIX = "_error_dimensionless"
+
+
+def _curves(data):
+    """(column, values) of a figure's data without its error-estimate columns."""
+    return [(k, v) for k, v in data.items() if not k.endswith(ERROR_SUFFIX)]
+
+
+def _claim_estimates(report, where, *datas):
+    """One line: every swept point's own error estimate is below CONVERGENCE_TOL of its value."""
+    worst, name = 0.0, None
+    for data in datas:
+        for k, e in data.items():
+            if not k.endswith(ERROR_SUFFIX):
+                continue
+            v = np.abs(np.asarray(data[k[: -len(ERROR_SUFFIX)] + "_dimensionless"], dtype=float))
+            rel = float(np.max(np.asarray(e, dtype=float) / v))
+            if not rel <= worst:   # NaN counts as worst
+                worst, name = rel, k[: -len(ERROR_SUFFIX)]
+    if name is None:
+        return
+    report.claim(where, "every swept point is accurate enough for the claims", f"largest relative error estimate "
+                 f"{worst:.1e} ({name})", "PASS" if worst < CONVERGENCE_TOL else "DIFFERS",
+                 f"tested: each point's own error estimate (inversion, fluid-mode tail, rounding) < {CONVERGENCE_TOL:g} "
+                 "of its value on every curve; the truncation in N is the convergence lines' business")
+
+
 def _claims_fig7b(report, data):
     W = data["W_dimensionless"]
     pot = data["max_acc_ratio_potential_dimensionless"]
-    vis = next(v for k, v in data.items() if k.startswith("max_acc_ratio_viscous"))
+    vis = next(v for k, v in _curves(data) if k.startswith("max_acc_ratio_viscous"))
     pp, vp = mode_peaks(W, pot), mode_peaks(W, vis)
     if len(pp) < 5 or len(vp) < 5:
         report.claim("§5.2, Fig. 7(b)", "viscosity lowers the peaks slightly, the 4th more than the 5th",
@@ -364,8 +399,8 @@ def _claims_fig8(report, data):
     W = data["W_dimensionless"]
     vac = mode_peaks(W, data["max_acc_ratio_vacuo_dimensionless"])
     pot = mode_peaks(W, data["max_acc_ratio_potential_dimensionless"])
-    a1 = mode_peaks(W, next(v for k, v in data.items() if "Omega1_" in k))
-    a04 = mode_peaks(W, next(v for k, v in data.items() if "Omega0.4_" in k))
+    a1 = mode_peaks(W, next(v for k, v in _curves(data) if "Omega1_" in k))
+    a04 = mode_peaks(W, next(v for k, v in _curves(data) if "Omega0.4_" in k))
     n = min(len(vac), len(a1))
     if n:
         higher = all(a1[k][1] > vac[k][1] for k in range(n))
@@ -392,7 +427,7 @@ def _claims_fig8(report, data):
 
 def _claims_fig9(report, data_a, data_b):
     beta = data_a["beta_dimensionless"]
-    for k, v in data_a.items():
+    for k, v in _curves(data_a):
         if k.startswith("max_disp_ratio_viscous"):
             sel = beta >= 4e4
             dev = float(np.max(np.abs(1 - v[sel]))) if sel.any() else float("nan")
@@ -401,7 +436,7 @@ def _claims_fig9(report, data_a, data_b):
                          "tested: max over the swept β ≥ 4·10⁴ of |1 − viscous/potential| < 0.5 %")
     Om = data_b["Omega_dimensionless"]
     mins = {}
-    for k, v in data_b.items():
+    for k, v in _curves(data_b):
         if k.startswith("max_disp_ratio_acoustic"):
             al = k.split("_")[-2]
             vac = float(data_b[f"max_disp_ratio_vacuo_{al}_dimensionless"][0])

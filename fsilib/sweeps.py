@@ -79,13 +79,17 @@ def _cached_fluid(name, params):
     return _FLUID_CACHE[key]
 
 
+def _value_and_error(res, quantity):
+    """(quantity, its error estimate) of a ShockResult, as floats."""
+    return float(getattr(res, quantity)), float(res.error_estimate[quantity])
+
+
 def _point(fluid_name, params, W, M, N, quantity, kernels):
-    """One design-curve point (module-level so that process pools can pickle it)."""
+    """One design-curve point, (value, error estimate) (module-level so that process pools can pickle it)."""
     from .responses import solve_shock
 
     fluid = _cached_fluid(fluid_name, params)
-    res = solve_shock(fluid, W, M, N=N, kernels=kernels)
-    return float(getattr(res, quantity))
+    return _value_and_error(solve_shock(fluid, W, M, N=N, kernels=kernels), quantity)
 
 
 def inversion_samples(omega_max, t_max):
@@ -150,7 +154,7 @@ def _chunk(fluid_name, params, W_list, M, N, quantity, t_max, max_frequency):
 
     fluid = _cached_fluid(fluid_name, params)
     shared = SharedKernels(fluid, N, t_max, max_frequency)
-    return [float(getattr(solve_shock(fluid, float(W), M, N=N, kernels=shared), quantity)) for W in W_list]
+    return [_value_and_error(solve_shock(fluid, float(W), M, N=N, kernels=shared), quantity) for W in W_list]
 
 
 def _points(fluid_name, params, W_list, M, N, quantity, kernels):
@@ -158,33 +162,32 @@ def _points(fluid_name, params, W_list, M, N, quantity, kernels):
     return [_point(fluid_name, p, W, M, N, quantity, kernels) for p, W in zip(params, W_list)]
 
 
-def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio", ratio=None, progress=None):
+def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio", ratio=None, progress=None,
+                   with_error=False):
     """A W design curve for one fluid instance, in this process (chunked s-grids for fluids with memory).
 
     ``ratio`` — the chunk ratio of :func:`chunk_W` (None: ``CHUNK_RATIO`` of the fluid);
-    ``progress`` — anything with ``update(n)`` (a tqdm bar), or None.
+    ``progress`` — anything with ``update(n)`` (a tqdm bar), or None; ``with_error`` — also return
+    each point's error estimate: ``(values, errors)``.
     """
     from .modal import instantaneous_kernels
     from .responses import SharedKernels, solve_shock
 
     W_values = np.asarray(W_values, dtype=float)
-    out = np.empty(W_values.size)
+    out, err = np.empty(W_values.size), np.empty(W_values.size)
     if fluid.instantaneous:
         kernels = instantaneous_kernels(fluid, N)
-        for k, W in enumerate(W_values):
-            out[k] = float(getattr(solve_shock(fluid, float(W), M, N=N, kernels=kernels), quantity))
-            if progress is not None:
-                progress.update(1)
-        return out
-    if ratio is None:
-        ratio = CHUNK_RATIO.get(getattr(fluid, "name", ""), 2.0)
-    for idx, t_max, wmax in chunk_W(W_values, N, ratio):
-        shared = SharedKernels(fluid, N, t_max, wmax)
+        groups = [(range(W_values.size), kernels)]
+    else:
+        if ratio is None:
+            ratio = CHUNK_RATIO.get(getattr(fluid, "name", ""), 2.0)
+        groups = [(idx, SharedKernels(fluid, N, t_max, wmax)) for idx, t_max, wmax in chunk_W(W_values, N, ratio)]
+    for idx, kernels in groups:
         for i in idx:
-            out[i] = float(getattr(solve_shock(fluid, float(W_values[i]), M, N=N, kernels=shared), quantity))
+            out[i], err[i] = _value_and_error(solve_shock(fluid, float(W_values[i]), M, N=N, kernels=kernels), quantity)
             if progress is not None:
                 progress.update(1)
-    return out
+    return (out, err) if with_error else out
 
 
 class _Serial:
@@ -218,7 +221,8 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
 
     Returns
     -------
-    xarray.DataArray over ``param``
+    xarray.DataArray over ``param``, with the coordinate ``error_estimate`` (each point's own error
+    estimate of ``quantity``, :class:`fsilib.responses.ShockResult`)
     """
     import xarray as xr
 
@@ -274,16 +278,18 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     from tqdm import tqdm
 
     show = sys.stderr.isatty() if progress is None else bool(progress)
-    results = np.empty(len(values))
+    results, errors = np.empty(len(values)), np.empty(len(values))
     try:
         futures = [(executor.submit(fn, *args), idx) for fn, args, idx in tasks]
         with tqdm(total=len(values), desc=f"{fluid} sweep over {param}", disable=not show, leave=False) as bar:
             for f, idx in futures:
-                results[idx] = f.result()
+                pairs = np.asarray(f.result(), dtype=float).reshape(-1, 2)
+                results[idx], errors[idx] = pairs[:, 0], pairs[:, 1]
                 bar.update(len(idx))
     finally:
         if own_pool:
             executor.shutdown()
     attrs = {k: v for k, v in dict(fixed, W=W, M=M, N=N, fluid=fluid).items() if v is not None and k != param}
     attrs["window"] = "0 <= t <= 2 pi + 3 (2 pi / omega_1), omega_1 = W lambda_1^2"
-    return xr.DataArray(results, coords={param: values}, dims=(param,), name=quantity, attrs=attrs)
+    return xr.DataArray(results, coords={param: values, "error_estimate": (param, errors)}, dims=(param,),
+                        name=quantity, attrs=attrs)

@@ -21,6 +21,20 @@ def test_sweep_equals_pointwise_solves_on_any_executor():
     assert list(serial.coords["W"].values) == W and serial.attrs["N"] == 4
 
 
+def test_sweep_carries_each_points_error_estimate():
+    # the coordinate error_estimate is the point's own ShockResult estimate, for an inverted fluid (each
+    # viscous W on its own s-grid, CHUNK_RATIO 1) and a modal one; it survives NetCDF
+    from fsilib.fluids import Viscous
+
+    for name, fluid, kw in (("viscous", Viscous(2.0, 0.2, 1000.0), {"beta": 1000.0}), ("vacuo", InVacuo(), {})):
+        curve = sweep(name, "W", W, M=0.125, N=3, executor="serial", quantity="max_tip_displacement", **kw)
+        direct = [solve_shock(fluid, w, 0.125, N=3) for w in W]
+        assert np.array_equal(curve.values, [r.max_tip_displacement for r in direct])
+        assert np.array_equal(curve.coords["error_estimate"].values,
+                              [r.error_estimate["max_tip_displacement"] for r in direct])
+        assert np.all(curve.coords["error_estimate"].values > 0)
+
+
 def test_sweep_saves_to_netcdf(tmp_path):
     import xarray as xr
 
@@ -28,6 +42,7 @@ def test_sweep_saves_to_netcdf(tmp_path):
     curve.to_netcdf(tmp_path / "c.nc")
     back = xr.open_dataarray(tmp_path / "c.nc")
     assert np.array_equal(back.values, curve.values) and back.name == "max_tip_displacement"
+    assert np.array_equal(back.coords["error_estimate"].values, curve.coords["error_estimate"].values)
 
 
 def test_dimensional_numbers():

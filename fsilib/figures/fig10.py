@@ -25,13 +25,15 @@ def fig10(points=200, N=6, omega_range=(1e-3, 1e5), executor=None, progress=None
     fig, ax = new_figure()
     data = {"omega_i_per_second": omega, "beta_dimensionless": beta, "Omega_dimensionless": Omega}
     for alpha, style in zip(cases.FIG9_ALPHAS, ("-", "--")):
-        vis, _ = normalised_maxima("viscous", "beta", beta, alpha, N, executor, progress)
-        aco, _ = normalised_maxima("acoustic", "Omega", Omega, alpha, N, executor, progress)
+        vis, _, vis_err = normalised_maxima("viscous", "beta", beta, alpha, N, executor, progress)
+        aco, _, aco_err = normalised_maxima("acoustic", "Omega", Omega, alpha, N, executor, progress)
         low, high = omega <= HANDOVER, omega >= HANDOVER
         ax.semilogx(omega[low], vis[low], style, color="C0", label=rf"viscous, $\alpha={alpha:g}$")
         ax.semilogx(omega[high], aco[high], style, color="C1", label=rf"acoustic, $\alpha={alpha:g}$")
         data[f"max_disp_ratio_viscous_alpha{alpha:g}_dimensionless"] = vis
         data[f"max_disp_ratio_acoustic_alpha{alpha:g}_dimensionless"] = aco
+        data[f"max_disp_ratio_viscous_alpha{alpha:g}_error_dimensionless"] = vis_err
+        data[f"max_disp_ratio_acoustic_alpha{alpha:g}_error_dimensionless"] = aco_err
     ax.axvline(HANDOVER, color="0.6", lw=0.8)
     ax.set_xlabel(r"$\omega_i$ (s$^{-1}$)")
     ax.set_ylabel(r"$\max_t|x(1,t)|$ / potential")

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import cases
-from ._common import design_curve, new_figure
+from ._common import design_curve, new_figure, values_and_errors
 
 
 def fig7a(points=200, N=6, W_range=(0.02, 10.0), executor=None, progress=None):
@@ -18,12 +18,13 @@ def fig7a(points=200, N=6, W_range=(0.02, 10.0), executor=None, progress=None):
     p = cases.FIG7
     W = np.geomspace(*W_range, points)
     if executor is None:
-        vac = design_curve(InVacuo(), W, p["M"], N=N, progress=progress)
-        pot = design_curve(Potential(p["alpha"], p["gamma"]), W, p["M"], N=N, progress=progress)
+        vac, vac_err = design_curve(InVacuo(), W, p["M"], N=N, progress=progress, with_error=True)
+        pot, pot_err = design_curve(Potential(p["alpha"], p["gamma"]), W, p["M"], N=N, progress=progress,
+                                    with_error=True)
     else:
         common = dict(M=p["M"], alpha=p["alpha"], gamma=p["gamma"], N=N, executor=executor)
-        vac = sweep("vacuo", "W", W, **common).values
-        pot = sweep("potential", "W", W, **common).values
+        vac, vac_err = values_and_errors(sweep("vacuo", "W", W, **common))
+        pot, pot_err = values_and_errors(sweep("potential", "W", W, **common))
     fig, ax = new_figure()
     ax.semilogx(W, vac, "--", label="in vacuo")
     ax.semilogx(W, pot, "-", label="potential")
@@ -31,7 +32,8 @@ def fig7a(points=200, N=6, W_range=(0.02, 10.0), executor=None, progress=None):
     ax.set_ylabel(r"$\max_t|\ddot x_a(1,t)|\,/\,(1/2)$")
     ax.set_title(r"Fig. 7(a): $\alpha=2$, $\gamma=0.2$, $\mathcal{M}=1/8$")
     ax.legend()
-    data = {"W_dimensionless": W, "max_acc_ratio_vacuo_dimensionless": vac, "max_acc_ratio_potential_dimensionless": pot}
+    data = {"W_dimensionless": W, "max_acc_ratio_vacuo_dimensionless": vac, "max_acc_ratio_potential_dimensionless": pot,
+            "max_acc_ratio_vacuo_error_dimensionless": vac_err, "max_acc_ratio_potential_error_dimensionless": pot_err}
     return fig, data
 
 
@@ -45,8 +47,8 @@ def fig7b(points=200, N=6, W_range=(0.003, 10.0), beta=1000.0, executor=None, pr
     p = cases.FIG7
     W = np.geomspace(*W_range, points)
     common = dict(M=p["M"], alpha=p["alpha"], gamma=p["gamma"], N=N, executor=executor, progress=progress)
-    pot = sweep("potential", "W", W, **common).values
-    vis = sweep("viscous", "W", W, beta=beta, **common).values
+    pot, pot_err = values_and_errors(sweep("potential", "W", W, **common))
+    vis, vis_err = values_and_errors(sweep("viscous", "W", W, beta=beta, **common))
     fig, ax = new_figure()
     ax.semilogx(W, pot, "--", label="potential")
     ax.semilogx(W, vis, "-", label=rf"viscous, $\beta={beta:g}$")
@@ -55,7 +57,9 @@ def fig7b(points=200, N=6, W_range=(0.003, 10.0), beta=1000.0, executor=None, pr
     ax.set_title(r"Fig. 7(b): $\alpha=2$, $\gamma=0.2$, $\mathcal{M}=1/8$")
     ax.legend()
     data = {"W_dimensionless": W, "max_acc_ratio_potential_dimensionless": pot,
-            f"max_acc_ratio_viscous_beta{beta:g}_dimensionless": vis}
+            f"max_acc_ratio_viscous_beta{beta:g}_dimensionless": vis,
+            "max_acc_ratio_potential_error_dimensionless": pot_err,
+            f"max_acc_ratio_viscous_beta{beta:g}_error_dimensionless": vis_err}
     return fig, data
 
 

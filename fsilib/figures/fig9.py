@@ -8,11 +8,13 @@ from __future__ import annotations
 import numpy as np
 
 from .. import cases
-from ._common import new_figure
+from ._common import new_figure, values_and_errors
 
 
 def normalised_maxima(fluid, param, values, alpha, N=6, executor=None, progress=None):
-    """max_t |x(1,t)| over ``values`` of ``param``, divided by the potential-flow value (same α)."""
+    """max_t |x(1,t)| over ``values`` of ``param``, divided by the potential-flow value (same α):
+    ``(ratios, in vacuo ratio, error estimates of the ratios)`` (the curve's own estimates divided by
+    the reference; the reference's relative estimate, ~1e-13, is not added)."""
     from ..fluids import InVacuo
     from ..responses import solve_shock
     from ..sweeps import _cached_fluid, sweep
@@ -22,9 +24,9 @@ def normalised_maxima(fluid, param, values, alpha, N=6, executor=None, progress=
     potential = _cached_fluid("potential", {"alpha": alpha, "gamma": p["gamma"]})
     ref = solve_shock(potential, p["W"], p["M"], N=N).max_tip_displacement
     vac = solve_shock(InVacuo(), p["W"], p["M"], N=N).max_tip_displacement
-    curve = sweep(fluid, param, values, W=p["W"], M=p["M"], alpha=alpha, gamma=p["gamma"], N=N,
-                  quantity="max_tip_displacement", executor=executor, progress=progress).values
-    return curve / ref, vac / ref
+    curve, err = values_and_errors(sweep(fluid, param, values, W=p["W"], M=p["M"], alpha=alpha, gamma=p["gamma"],
+                                         N=N, quantity="max_tip_displacement", executor=executor, progress=progress))
+    return curve / ref, vac / ref, err / ref
 
 
 def fig9(points=200, N=6, beta_range=(1e2, 1e7), Omega_range=(1e-2, 1e2), executor=None, progress=None):
@@ -35,14 +37,16 @@ def fig9(points=200, N=6, beta_range=(1e2, 1e7), Omega_range=(1e-2, 1e2), execut
     data_a = {"beta_dimensionless": betas}
     data_b = {"Omega_dimensionless": Omegas}
     for alpha, style in zip(cases.FIG9_ALPHAS, ("-", "--")):
-        vis, vac = normalised_maxima("viscous", "beta", betas, alpha, N, executor, progress)
-        aco, _ = normalised_maxima("acoustic", "Omega", Omegas, alpha, N, executor, progress)
+        vis, vac, vis_err = normalised_maxima("viscous", "beta", betas, alpha, N, executor, progress)
+        aco, _, aco_err = normalised_maxima("acoustic", "Omega", Omegas, alpha, N, executor, progress)
         a.semilogx(betas, vis, style, label=rf"$\alpha={alpha:g}$")
         b.semilogx(Omegas, aco, style, label=rf"$\alpha={alpha:g}$")
         b.axhline(vac, ls="-.", lw=0.8, color="k")
         data_a[f"max_disp_ratio_viscous_alpha{alpha:g}_dimensionless"] = vis
         data_b[f"max_disp_ratio_acoustic_alpha{alpha:g}_dimensionless"] = aco
         data_b[f"max_disp_ratio_vacuo_alpha{alpha:g}_dimensionless"] = np.full(points, vac)
+        data_a[f"max_disp_ratio_viscous_alpha{alpha:g}_error_dimensionless"] = vis_err
+        data_b[f"max_disp_ratio_acoustic_alpha{alpha:g}_error_dimensionless"] = aco_err
     a.set_xlabel(r"$\beta$")
     b.set_xlabel(r"$\Omega$")
     for ax, tag in ((a, "(a) viscous"), (b, "(b) acoustic")):
