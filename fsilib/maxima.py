@@ -144,7 +144,15 @@ def max_abs(f, t_end, samples, digits=None, candidates=6, t_start=0.0, coarse=No
                 x, conv = _newton(derivative, second_derivative, grid[cand[idx]], lo[idx], hi[idx],
                                   tol=1e-7 * (hi[idx] - lo[idx]))
                 v = np.abs(np.asarray(f(x), dtype=float))
-                ok = conv & (v >= np.abs(vals[cand[idx]]))
+                # guard, independent of f' and f'': a maximum is not below its neighbours at ±δ,
+                # δ = 1e-3 of the bracket (a point Δ ≳ δ/2 off the crest fails it; at the crest the
+                # drop ½|f''|δ² stays above 1e-12 of f down to frequencies ~1e-2 of the grid's). A
+                # candidate that fails goes to Brent's method.
+                delta = 1e-3 * (hi[idx] - lo[idx])
+                side = np.abs(np.asarray(f(np.concatenate([np.maximum(x - delta, t_start),
+                                                           np.minimum(x + delta, t_end)])), dtype=float))
+                crest = np.maximum(side[:x.size], side[x.size:]) <= v * (1 + 1e-12)
+                ok = conv & crest & (v >= np.abs(vals[cand[idx]]))
                 refined = list(zip(v[ok], x[ok]))
                 good = set(idx[ok].tolist())
                 brent = [i for i in range(cand.size) if i not in good]

@@ -44,3 +44,14 @@ def test_newton_keeps_an_exact_root_of_the_derivative():
     value, t_at = max_abs(f, 2.0, 21, grid=np.array([0.0, 0.3, 0.6, 0.9, 1.2, 1.5, 1.8, 2.0]),
                           derivative=lambda t: -2 * (np.asarray(t) - 1.0), second_derivative=lambda t: -2 + 0 * np.asarray(t))
     assert value == 1.0 and t_at == 1.0
+
+
+def test_a_refined_point_off_the_crest_goes_to_brent():
+    # a wrong f'' (1e9 x too large) makes Newton's steps tiny: it stops at once, off the crest, and
+    # says converged. The guard (f at ±δ not above f) sends the candidate to Brent's method, which
+    # finds the maximum of cos(t − 1) at t = 1; without it the sampled 0.99875 was reported
+    f = lambda t: np.cos(np.asarray(t) - 1.0)
+    grid = 0.05 + 0.1 * np.arange(20)
+    value, t_at = max_abs(f, 2.0, 20, grid=grid, derivative=lambda t: -np.sin(np.asarray(t) - 1.0),
+                          second_derivative=lambda t: -1e9 * np.cos(np.asarray(t) - 1.0))
+    assert abs(value - 1.0) < 1e-12 and abs(t_at - 1.0) < 1e-5
