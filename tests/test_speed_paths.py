@@ -149,7 +149,9 @@ def test_newton_refinement_of_a_maximum():
     t_star = math.atan(30.0) / 3
     assert abs(where - t_star) < 1e-9
     assert abs(value - f(np.array([t_star]))[0]) < 1e-15
-    assert len(calls) <= 3  # sampling, candidates, refined points: no scalar Brent calls
+    # sampling, candidates, refined points, the crest guard at ±δ (one vectorised call each): no
+    # scalar Brent calls
+    assert len(calls) <= 4 and max(calls[-2:]) > 1
 
 
 def test_kink_maximum_falls_back_to_brent():
