@@ -356,20 +356,28 @@ def _curves(data):
 
 
 def _claim_estimates(report, where, *datas):
-    """One line: every swept point's own error estimate is below CONVERGENCE_TOL of its value."""
-    worst, name = 0.0, None
+    """One line: every swept point's own error estimate is below CONVERGENCE_TOL of its value (the
+    worst point named by its abscissa, the first column of its data, and the count above)."""
+    worst, name, at, above, total = 0.0, None, None, 0, 0
     for data in datas:
+        x_name = next(iter(data))
         for k, e in data.items():
             if not k.endswith(ERROR_SUFFIX):
                 continue
             v = np.abs(np.asarray(data[k[: -len(ERROR_SUFFIX)] + "_dimensionless"], dtype=float))
-            rel = float(np.max(np.asarray(e, dtype=float) / v))
-            if not rel <= worst:   # NaN counts as worst
-                worst, name = rel, k[: -len(ERROR_SUFFIX)]
+            rel = np.asarray(e, dtype=float) / v
+            rel = np.where(np.isfinite(rel), rel, np.inf)
+            above += int(np.sum(rel >= CONVERGENCE_TOL))
+            total += rel.size
+            i = int(np.argmax(rel))
+            if name is None or rel[i] > worst:
+                worst, name = float(rel[i]), k[: -len(ERROR_SUFFIX)]
+                at = f"{x_name.split('_')[0]} = {float(np.asarray(data[x_name])[i]):.3g}"
     if name is None:
         return
     report.claim(where, "every swept point is accurate enough for the claims", f"largest relative error estimate "
-                 f"{worst:.1e} ({name})", "PASS" if worst < CONVERGENCE_TOL else "DIFFERS",
+                 f"{worst:.1e} ({name}, {at}); {above} of {total} points at or above {CONVERGENCE_TOL:g}",
+                 "PASS" if above == 0 else "DIFFERS",
                  f"tested: each point's own error estimate (inversion, fluid-mode tail, rounding) < {CONVERGENCE_TOL:g} "
                  "of its value on every curve; the truncation in N is the convergence lines' business")
 

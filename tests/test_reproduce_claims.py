@@ -69,3 +69,19 @@ def test_fig8_claims_use_mode_peaks_not_wiggles():
     rep = _Report()
     _claims_fig8(rep, short)
     assert "1 mode peak(s) in the W range" in rep.lines[-1] and "**DIFFERS**" in rep.lines[-1]
+
+
+def test_estimates_line_counts_the_points_above_the_tolerance():
+    from fsilib.reproduce import CONVERGENCE_TOL, _claim_estimates
+
+    W = np.array([0.1, 0.2, 0.3])
+    value = np.array([2.0, 4.0, 5.0])
+    ok = {"W_dimensionless": W, "q_dimensionless": value, "q_error_dimensionless": 1e-6 * value}
+    rep = _Report()
+    _claim_estimates(rep, "here", ok)
+    assert "**PASS**" in rep.lines[0] and "0 of 3 points" in rep.lines[0]
+    bad = dict(ok, q_error_dimensionless=np.array([1e-6, 2 * CONVERGENCE_TOL * 4.0, np.nan]))
+    rep = _Report()
+    _claim_estimates(rep, "here", bad)
+    # the NaN estimate counts as above (an estimate that is not a number bounds nothing)
+    assert "**DIFFERS**" in rep.lines[0] and "2 of 3 points" in rep.lines[0] and "W = 0.3" in rep.lines[0]
