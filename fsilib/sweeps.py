@@ -79,17 +79,48 @@ def _cached_fluid(name, params):
     return _FLUID_CACHE[key]
 
 
+#: a point of a design curve whose relative error estimate is at or above POINT_TOL is solved again
+#: on its own s-grid with the frequency coverage doubled, until its estimate *and* the change from
+#: the previous coverage are below POINT_TOL (at most convergence.COVERAGE_DOUBLINGS times); the
+#: error reported is then the larger of the two. The claims compare values ≥ 0.5 % apart.
+#: Measured (Fig. 8, acoustic, 200 W in [0.003, 10]): at the default coverage 72 of the 400
+#: acoustic points were at or above 1e-3, up to 1.9e-2 (W = 0.0034, Ω = 0.4). The change is needed
+#: because the estimate alone is not always a bound there: W = 0.0065, Ω = 0.4, acceleration,
+#: against a 32x-coverage reference — coverage 1x: error 1.7e-3, estimate 6.8e-3; 2x: 1.7e-3 and
+#: 2.2e-4 (an under-estimate); 4x: 1.8e-3, 3.9e-3; 8x: 2.1e-4, 3.2e-4; 16x: 4.8e-5, 9.7e-5
+POINT_TOL = 1e-3
+
+
 def _value_and_error(res, quantity):
     """(quantity, its error estimate) of a ShockResult, as floats."""
     return float(getattr(res, quantity)), float(res.error_estimate[quantity])
 
 
-def _point(fluid_name, params, W, M, N, quantity, kernels):
-    """One design-curve point, (value, error estimate) (module-level so that process pools can pickle it)."""
+def _solve_point(fluid, W, M, N, quantity, kernels):
+    """(value, error) of one point: solve_shock, then, for a fluid with memory whose relative estimate
+    is ≥ POINT_TOL, the coverage doubled until the estimate and the change are below it."""
+    from .convergence import COVERAGE_DOUBLINGS, _relative_error
     from .responses import solve_shock
 
-    fluid = _cached_fluid(fluid_name, params)
-    return _value_and_error(solve_shock(fluid, W, M, N=N, kernels=kernels), quantity)
+    res = solve_shock(fluid, W, M, N=N, kernels=kernels)
+    value, error = _value_and_error(res, quantity)
+    if res.method == "modal" or _relative_error(res, quantity) < POINT_TOL:
+        return value, error
+    coverage = float(res.settings["max_frequency"])
+    for _ in range(COVERAGE_DOUBLINGS):
+        coverage *= 2
+        res = solve_shock(fluid, W, M, N=N, max_frequency=coverage)
+        previous, (value, estimate) = value, _value_and_error(res, quantity)
+        change = abs(value - previous)
+        error = max(estimate, change)
+        if error < POINT_TOL * abs(value):
+            break
+    return value, error
+
+
+def _point(fluid_name, params, W, M, N, quantity, kernels):
+    """One design-curve point, (value, error estimate) (module-level so that process pools can pickle it)."""
+    return _solve_point(_cached_fluid(fluid_name, params), W, M, N, quantity, kernels)
 
 
 def inversion_samples(omega_max, t_max):
@@ -150,11 +181,11 @@ def chunk_W(W_values, N, ratio=2.0):
 
 def _chunk(fluid_name, params, W_list, M, N, quantity, t_max, max_frequency):
     """The points of one chunk of a W sweep, on one shared s-grid (kernels computed once)."""
-    from .responses import SharedKernels, solve_shock
+    from .responses import SharedKernels
 
     fluid = _cached_fluid(fluid_name, params)
     shared = SharedKernels(fluid, N, t_max, max_frequency)
-    return [_value_and_error(solve_shock(fluid, float(W), M, N=N, kernels=shared), quantity) for W in W_list]
+    return [_solve_point(fluid, float(W), M, N, quantity, shared) for W in W_list]
 
 
 def _points(fluid_name, params, W_list, M, N, quantity, kernels):
@@ -171,7 +202,7 @@ def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio
     each point's error estimate: ``(values, errors)``.
     """
     from .modal import instantaneous_kernels
-    from .responses import SharedKernels, solve_shock
+    from .responses import SharedKernels
 
     W_values = np.asarray(W_values, dtype=float)
     out, err = np.empty(W_values.size), np.empty(W_values.size)
@@ -184,7 +215,7 @@ def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio
         groups = [(idx, SharedKernels(fluid, N, t_max, wmax)) for idx, t_max, wmax in chunk_W(W_values, N, ratio)]
     for idx, kernels in groups:
         for i in idx:
-            out[i], err[i] = _value_and_error(solve_shock(fluid, float(W_values[i]), M, N=N, kernels=kernels), quantity)
+            out[i], err[i] = _solve_point(fluid, float(W_values[i]), M, N, quantity, kernels)
             if progress is not None:
                 progress.update(1)
     return (out, err) if with_error else out
