@@ -131,3 +131,39 @@ def test_acoustic_error_estimate_follows_the_coverage():
         assert err <= got.error_estimate["max_tip_displacement"] <= 20 * err
         errors.append(err)
     assert errors[1] < errors[0] / 4
+
+
+def test_a_point_with_a_large_estimate_is_refined_until_estimate_and_change_agree(monkeypatch):
+    # a stand-in solve_shock whose value converges with the coverage c like 1 + 1e-2 (1/c)^3 and whose
+    # estimate is too small at 2x (as measured for the acoustic model at W = 0.0065): the loop must go
+    # on while the change between coverages is >= POINT_TOL, and report max(estimate, change)
+    import fsilib.responses as R
+    from fsilib import sweeps
+    from fsilib.convergence import COVERAGE_DOUBLINGS
+
+    class Result:
+        method = "dehoog"
+
+        def __init__(self, c):
+            self.max_tip_displacement = 1 + 1e-2 * (1.0 / c) ** 3
+            self.error_estimate = {"max_tip_displacement": 5e-3 if c == 1 else (1e-5 if c == 2 else 1e-6)}
+            self.settings = {"max_frequency": c}
+
+    seen = []
+
+    def fake(fluid, W, M, N=6, kernels=None, max_frequency=None):
+        seen.append(max_frequency or 1.0)
+        return Result(max_frequency or 1.0)
+
+    monkeypatch.setattr(R, "solve_shock", fake)
+    value, error = sweeps._solve_point(None, 0.1, 0.125, 3, "max_tip_displacement", None)
+    # changes: 1 -> 2: 8.8e-3, 2 -> 4: 1.1e-3, 4 -> 8: 1.4e-4 (below 1e-3: stop)
+    assert seen == [1.0, 2.0, 4.0, 8.0] and len(seen) - 1 <= COVERAGE_DOUBLINGS
+    assert value == 1 + 1e-2 / 512
+    assert error == pytest.approx(1e-2 / 64 - 1e-2 / 512)
+    # a small estimate at the default: no refinement
+    seen.clear()
+    monkeypatch.setattr(R, "solve_shock", lambda *a, **k: (seen.append(1), type("X", (), {
+        "method": "dehoog", "max_tip_displacement": 2.0, "error_estimate": {"max_tip_displacement": 1e-9},
+        "settings": {"max_frequency": 1.0}})())[1])
+    assert sweeps._solve_point(None, 0.1, 0.125, 3, "max_tip_displacement", None) == (2.0, 1e-9) and seen == [1]
