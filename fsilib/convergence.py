@@ -81,20 +81,31 @@ class ConvergedShock:
 
 
 def _widen_coverage(result, errors, tol, quantities, history, fluid, W, M, N, t_max, digits, Q, method):
-    """Double the inversion's frequency coverage (≤ COVERAGE_DOUBLINGS times) until the error estimate
-    of every quantity is below tol; the last result is returned either way (the caller raises)."""
+    """Double the inversion's frequency coverage (≤ COVERAGE_DOUBLINGS times) until, for every
+    quantity, the error estimate *and* the change from the previous coverage are below tol (relative);
+    ``errors`` returned are the larger of the two per quantity. The last result is returned either
+    way (the caller raises). The change is needed because the acoustic estimate alone is not always a
+    bound at small W (W = 0.0065, Ω = 0.4, acceleration, 2x coverage: error 1.7e-3, estimate 2.2e-4;
+    fsilib.sweeps.POINT_TOL)."""
     from .responses import solve_shock
 
     coverage = float(result.settings["max_frequency"])
     for _ in range(COVERAGE_DOUBLINGS):
         coverage *= 2
+        previous = result
         result = solve_shock(fluid, W, M, N=N, t_max=t_max, digits=digits, Q=Q, method=method,
                              max_frequency=coverage)
-        errors = {q: _relative_error(result, q) for q in quantities}
+        errors = {q: max(_relative_error(result, q), _relative_change(result, previous, q)) for q in quantities}
         history = history + [dict(N=N, max_frequency=coverage, **{q: float(getattr(result, q)) for q in quantities})]
         if max(errors.values()) < tol:
             break
     return result, errors, history
+
+
+def _relative_change(result, previous, quantity):
+    value = abs(float(getattr(result, quantity)))
+    change = abs(float(getattr(result, quantity)) - float(getattr(previous, quantity)))
+    return change / value if value > 0 else change
 
 
 def _relative_error(result, quantity):

@@ -98,24 +98,19 @@ def _value_and_error(res, quantity):
 
 def _solve_point(fluid, W, M, N, quantity, kernels):
     """(value, error) of one point: solve_shock, then, for a fluid with memory whose relative estimate
-    is ≥ POINT_TOL, the coverage doubled until the estimate and the change are below it."""
-    from .convergence import COVERAGE_DOUBLINGS, _relative_error
+    is ≥ POINT_TOL, the coverage doubled until the estimate and the change are below it
+    (:func:`fsilib.convergence._widen_coverage`, as the automatic N does); error = the larger of the two."""
+    from .convergence import _relative_error, _widen_coverage
     from .responses import solve_shock
 
     res = solve_shock(fluid, W, M, N=N, kernels=kernels)
-    value, error = _value_and_error(res, quantity)
-    if res.method == "modal" or _relative_error(res, quantity) < POINT_TOL:
-        return value, error
-    coverage = float(res.settings["max_frequency"])
-    for _ in range(COVERAGE_DOUBLINGS):
-        coverage *= 2
-        res = solve_shock(fluid, W, M, N=N, max_frequency=coverage)
-        previous, (value, estimate) = value, _value_and_error(res, quantity)
-        change = abs(value - previous)
-        error = max(estimate, change)
-        if error < POINT_TOL * abs(value):
-            break
-    return value, error
+    rel = _relative_error(res, quantity)
+    if res.method == "modal" or rel < POINT_TOL:
+        return _value_and_error(res, quantity)
+    res, errors, _ = _widen_coverage(res, {quantity: rel}, POINT_TOL, (quantity,), [], fluid, W, M, N,
+                                     None, None, None, None)
+    value = float(getattr(res, quantity))
+    return value, errors[quantity] * abs(value)
 
 
 def _point(fluid_name, params, W, M, N, quantity, kernels):

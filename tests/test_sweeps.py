@@ -151,7 +151,7 @@ def test_a_point_with_a_large_estimate_is_refined_until_estimate_and_change_agre
 
     seen = []
 
-    def fake(fluid, W, M, N=6, kernels=None, max_frequency=None):
+    def fake(fluid, W, M, N=6, kernels=None, max_frequency=None, **settings):
         seen.append(max_frequency or 1.0)
         return Result(max_frequency or 1.0)
 
