@@ -11,7 +11,6 @@ from __future__ import annotations
 import csv
 import math
 import os
-import sys
 import tempfile
 import time
 from pathlib import Path

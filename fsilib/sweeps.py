@@ -14,6 +14,10 @@
   worker per core, one BLAS thread per worker), or anything with ``submit(fn, *args) -> future`` whose futures have
   ``result()`` — any :class:`concurrent.futures.Executor`, or a ``dask.distributed.Client`` — with no
   code change. ``executor="serial"`` runs in this process.
+* Each point carries its own error estimate (the coordinate ``error_estimate``). A point of a fluid
+  with memory whose relative estimate is ≥ ``POINT_TOL`` (1e-3) is solved again with its frequency
+  coverage doubled until the estimate and the change are both below it (the acoustic model at
+  small W; see ``POINT_TOL``).
 * A tqdm progress bar shows on a terminal and stays quiet elsewhere (``progress=None``).
 * The result is a labelled :class:`xarray.DataArray` (saves to NetCDF with ``.to_netcdf``), whose
   attributes record the fixed parameters, N, the time window rule and the method.
