@@ -85,8 +85,7 @@ def _widen_coverage(result, errors, tol, quantities, history, fluid, W, M, N, t_
     quantity, the error estimate *and* the change from the previous coverage are below tol (relative);
     ``errors`` returned are the larger of the two per quantity. The last result is returned either
     way (the caller raises). The change is needed because the acoustic estimate alone is not always a
-    bound at small W (W = 0.0065, Ω = 0.4, acceleration, 2x coverage: error 1.7e-3, estimate 2.2e-4;
-    fsilib.sweeps.POINT_TOL)."""
+    bound at small W (measured: the comment of fsilib.sweeps.POINT_TOL)."""
     from .responses import solve_shock
 
     coverage = float(result.settings["max_frequency"])

@@ -192,19 +192,18 @@ def _points(fluid_name, params, W_list, M, N, quantity, kernels):
     return [_point(fluid_name, p, W, M, N, quantity, kernels) for p, W in zip(params, W_list)]
 
 
-def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio", ratio=None, progress=None,
-                   with_error=False):
+def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio", ratio=None, progress=None):
     """A W design curve for one fluid instance, in this process (chunked s-grids for fluids with memory).
 
     ``ratio`` — the chunk ratio of :func:`chunk_W` (None: ``CHUNK_RATIO`` of the fluid);
-    ``progress`` — anything with ``update(n)`` (a tqdm bar), or None; ``with_error`` — also return
-    each point's error estimate: ``(values, errors)``.
+    ``progress`` — anything with ``update(n)`` (a tqdm bar), or None. Each point as in :func:`sweep`
+    (refined when its estimate is ≥ POINT_TOL); the estimates themselves: :func:`sweep`.
     """
     from .modal import instantaneous_kernels
     from .responses import SharedKernels
 
     W_values = np.asarray(W_values, dtype=float)
-    out, err = np.empty(W_values.size), np.empty(W_values.size)
+    out = np.empty(W_values.size)
     if fluid.instantaneous:
         kernels = instantaneous_kernels(fluid, N)
         groups = [(range(W_values.size), kernels)]
@@ -214,10 +213,10 @@ def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio
         groups = [(idx, SharedKernels(fluid, N, t_max, wmax)) for idx, t_max, wmax in chunk_W(W_values, N, ratio)]
     for idx, kernels in groups:
         for i in idx:
-            out[i], err[i] = _solve_point(fluid, float(W_values[i]), M, N, quantity, kernels)
+            out[i] = _solve_point(fluid, float(W_values[i]), M, N, quantity, kernels)[0]
             if progress is not None:
                 progress.update(1)
-    return (out, err) if with_error else out
+    return out
 
 
 class _Serial:

@@ -18,14 +18,13 @@ def values_and_errors(curve):
     return np.asarray(curve.values), np.asarray(curve.coords["error_estimate"].values)
 
 
-def design_curve(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio", progress=None, with_error=False):
+def design_curve(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio", progress=None):
     """max over the default window of a tip quantity, for each W (sine shock, Eqs. 63–64).
 
     The s-independent kernels of fluids without memory are computed once for the whole curve; for
     fluids with memory the W values are grouped into chunks sharing one s-grid and the kernels are
-    computed once per chunk (:func:`fsilib.sweeps.design_curve_W`). ``with_error``: also each point's
-    error estimate, ``(values, errors)``.
+    computed once per chunk (:func:`fsilib.sweeps.design_curve_W`).
     """
     from ..sweeps import design_curve_W
 
-    return design_curve_W(fluid, W_values, M, N=N, quantity=quantity, progress=progress, with_error=with_error)
+    return design_curve_W(fluid, W_values, M, N=N, quantity=quantity, progress=progress)

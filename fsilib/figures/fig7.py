@@ -4,27 +4,21 @@ from __future__ import annotations
 import numpy as np
 
 from .. import cases
-from ._common import design_curve, new_figure, values_and_errors
+from ._common import new_figure, values_and_errors
 
 
 def fig7a(points=200, N=6, W_range=(0.02, 10.0), executor=None, progress=None):
     """Fig. 7(a): in vacuo and with potential flow (exact modal solutions).
 
-    ``executor=None`` computes the curves in this process (``progress``: anything with ``update(n)``);
-    otherwise the points run on it (:func:`fsilib.sweeps.sweep`, its own bar on a terminal)."""
-    from ..fluids import InVacuo, Potential
+    ``executor=None`` computes the curves in this process; otherwise the points run on it
+    (:func:`fsilib.sweeps.sweep`; ``progress`` as there)."""
     from ..sweeps import sweep
 
     p = cases.FIG7
     W = np.geomspace(*W_range, points)
-    if executor is None:
-        vac, vac_err = design_curve(InVacuo(), W, p["M"], N=N, progress=progress, with_error=True)
-        pot, pot_err = design_curve(Potential(p["alpha"], p["gamma"]), W, p["M"], N=N, progress=progress,
-                                    with_error=True)
-    else:
-        common = dict(M=p["M"], alpha=p["alpha"], gamma=p["gamma"], N=N, executor=executor)
-        vac, vac_err = values_and_errors(sweep("vacuo", "W", W, **common))
-        pot, pot_err = values_and_errors(sweep("potential", "W", W, **common))
+    common = dict(M=p["M"], alpha=p["alpha"], gamma=p["gamma"], N=N, executor=executor or "serial", progress=progress)
+    vac, vac_err = values_and_errors(sweep("vacuo", "W", W, **common))
+    pot, pot_err = values_and_errors(sweep("potential", "W", W, **common))
     fig, ax = new_figure()
     ax.semilogx(W, vac, "--", label="in vacuo")
     ax.semilogx(W, pot, "-", label="potential")

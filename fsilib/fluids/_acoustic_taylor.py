@@ -43,8 +43,8 @@ def _G(z, alpha):
 
 @functools.lru_cache(maxsize=64)
 def coefficients(alpha, gamma, Q):
-    """(D, R): D[q, n] (q < Q, n < TERMS) the Taylor coefficients of G about k_q², and R[q] = k_q² the
-    radius used (row q = 0: NaN, the series is not used there)."""
+    """D[q, n] (q < Q, n < TERMS): the Taylor coefficients of G about k_q², on the radius R_q = k_q²
+    (row q = 0: NaN, the series is not used there)."""
     alpha, gamma = float(alpha), float(gamma)
     R = (np.arange(Q) * np.pi * gamma) ** 2
     r = np.where(R > 0, R / 2, 1.0)
@@ -54,7 +54,7 @@ def coefficients(alpha, gamma, Q):
     n = np.arange(TERMS)
     D = c[:, :TERMS] / r[:, None] ** n[None, :]
     D[0] = np.nan
-    return D, R
+    return D
 
 
 def applies(w, q, alpha, gamma):
@@ -71,7 +71,7 @@ def cq1(w, q, alpha, gamma):
     # tables of 64, 128, ... modes: one per (α, γ) in practice (|Ωs|² ≤ k_q²/4 and |κ_q| < 22.6 hold
     # for k_q < 26 only, i.e. q < 42 at γ = 0.2)
     top = int(q.max()) + 1 if q.size else 1
-    D, _ = coefficients(float(alpha), float(gamma), max(64, 1 << (top - 1).bit_length()))
+    D = coefficients(float(alpha), float(gamma), max(64, 1 << (top - 1).bit_length()))
     rows = D[q]                                          # (..., TERMS)
     acc = rows[..., -1].copy()
     for n in range(TERMS - 2, -1, -1):
