@@ -305,6 +305,10 @@ def build_parser():
     p.add_argument("--out", default=None, help="NetCDF output file")
     p.set_defaults(run=_cmd_sweep)
 
+    from .design import add_parser as add_design
+
+    add_design(sub)
+
     p = sub.add_parser("reproduce", help="regenerate the paper's figures, data and REPORT.md")
     p.add_argument("--out", default="out", help="output folder (default out/)")
     p.add_argument("--quick", action="store_true", help="coarser grids (CI)")

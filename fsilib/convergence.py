@@ -33,12 +33,15 @@ from dataclasses import dataclass, field
 from .errors import ConvergenceError
 from .validation import MAX_MODES, check_int, check_real
 
-__all__ = ["converged_shock", "ConvergedShock", "DESIGN_QUANTITIES", "N_MAX_DEFAULT"]
+__all__ = ["converged_shock", "ConvergedShock", "DESIGN_QUANTITIES", "N_MAX_DEFAULT", "DEFAULT_TOL"]
 
 #: the design quantities of §5.2–5.3 monitored by default
 DESIGN_QUANTITIES = ("max_tip_displacement", "max_tip_acceleration_ratio")
 #: default largest number of beam modes tried (cost grows like N^3 per solve; N = 20 ≈ 7 s modal)
 N_MAX_DEFAULT = 20
+#: relative tolerance of the automatic N of the command line (solve, design): met at N = 5-7 for the
+#: four fluids at W = 0.3, where 1e-4 needs N = 10-13 (benchmarks/convergence_in_N.py)
+DEFAULT_TOL = 1e-3
 #: when N is converged but the inversion's error estimate is not below tol, the frequency coverage
 #: (``solve_shock(max_frequency=)``, default max(ω_N, 1)) is doubled up to this many times: the
 #: acoustic model's undamped poles at every frequency make its inversion error fall like

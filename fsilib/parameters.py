@@ -102,8 +102,9 @@ class GivenFloat(float):
     __slots__ = ("text",)
 
     def __new__(cls, text):
+        text = str(text).strip().replace("_", "")  # TOML allows 1_000.0
         self = super().__new__(cls, text)
-        self.text = str(text).strip()
+        self.text = text
         return self
 
     def __reduce__(self):  # copies and pickles keep the text
@@ -238,6 +239,12 @@ class Dimensional:
             raise ParameterError(f"{label('R2')} = {given['R2']!r} is out of range: {label('R2')} must be > "
                                  f"{label('R1')} = {given['R1']!r} (the outer tube encloses the beam; alpha = R2/R1 > 1)")
         return cls(si=si, exact=exact, given=given, where=where)
+
+    def with_value(self, name, value):
+        """The same case with the field ``name`` set to ``value`` (a number in SI or a string with unit)."""
+        si, exact, given = parse_quantity(name, value, self.where)
+        return Dimensional(si={**self.si, name: si}, exact={**self.exact, name: exact},
+                           given={**self.given, name: given}, where=self.where)
 
     def _label(self, k):
         return f"{self.where}.{k}" if self.where else k

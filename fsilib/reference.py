@@ -91,6 +91,8 @@ import mpmath
 import numpy as np
 
 from . import __version__, beam, cases
+from . import parameters as _parameters
+from .parameters import GivenFloat, exact_mpf
 from .validation import MAX_ALPHA, MAX_DIGITS, MAX_DIRECT_FLUID_MODES, MAX_MODES
 
 __all__ = ["CASES", "FLUIDS", "load_spec", "resolve", "generate", "regenerate", "dimensionless_parameters"]
@@ -105,13 +107,9 @@ PARAMETER_RANGES = {  # name: (lo, lo_open, meaning); alpha is also <= validatio
     "beta": (0.0, True, "Stokes number R1^2 omega_i/nu, Eq. 16"),
     "Omega": (0.0, True, "compressibility number R1 omega_i/c_f, Eq. 17"),
 }
-DIMENSIONAL = {  # name: (unit, meaning)
-    "R1": ("m", "beam radius"), "R2": ("m", "outer tube radius"), "L": ("m", "beam length"),
-    "E": ("Pa", "elastic modulus"), "I": ("m^4", "area moment of inertia (default pi R1^4/4)"),
-    "rho_s": ("kg/m^3", "beam density"), "rho_f": ("kg/m^3", "fluid density"),
-    "nu": ("m^2/s", "kinematic viscosity"), "c_f": ("m/s", "speed of sound"),
-    "omega_i": ("1/s", "characteristic frequency of the imposed motion"),
-}
+#: the SI fields of [dimensional]: name -> (unit, meaning) (fsilib.parameters.FIELDS)
+DIMENSIONAL = {k: (u, m) for k, (u, _, m) in _parameters.FIELDS.items()
+               if k not in ("U_i", "displacement", "peak_acceleration")}
 #: limits of a spec (beyond them the arrays alone exhaust the memory, or the run takes days): times
 #: per grid, heights of the field, values of the field (times x heights), points of a maxima sweep
 MAX_TIMES = 10**6
@@ -208,13 +206,17 @@ CASES = _catalogue()
 # reading and checking a spec
 # ---------------------------------------------------------------------------------------------
 def load_spec(path):
-    """Read a TOML spec (tomllib); relative record paths are taken relative to the spec's folder."""
+    """Read a TOML spec (tomllib); relative record paths are taken relative to the spec's folder.
+
+    Every TOML float is a :class:`~fsilib.parameters.GivenFloat`: the double for double-precision
+    work, its exact decimal text for ``numerics.precision`` digits and for the sidecar.
+    """
     import tomllib
 
     path = Path(path)
     try:
         with open(path, "rb") as fh:
-            spec = tomllib.load(fh)
+            spec = tomllib.load(fh, parse_float=GivenFloat)  # each number keeps its decimal text
     except OSError as exc:
         raise SpecError(f"--spec {str(path)!r}: cannot read the file ({exc.strerror})") from None
     except tomllib.TOMLDecodeError as exc:
@@ -234,7 +236,7 @@ def _real(where, value, lo=None, lo_open=False, what="", hi=None):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SpecError(f"{where} = {_short(value)} is not a number{f' ({what})' if what else ''}")
     try:
-        v = float(value)
+        v = value if isinstance(value, GivenFloat) else float(value)  # a GivenFloat keeps its decimal text
     except OverflowError:  # a TOML integer beyond double precision
         v = math.inf
     if not math.isfinite(v) or (lo is not None and (v <= lo if lo_open else v < lo)) or (hi is not None and v > hi):
@@ -276,56 +278,32 @@ def _exclusive(where, table, *groups):
         raise SpecError(f"{names(given[0])} and {names(given[1])} exclude each other: give one of them")
 
 
-def dimensionless_parameters(dim, fluid):
+def dimensional_case(dim):
+    """The [dimensional] table as a :class:`fsilib.parameters.Dimensional` (numbers in SI, or strings
+    with a unit such as "20 cm"); SpecError naming the field."""
+    try:
+        return _parameters.Dimensional.from_mapping(dim, "dimensional", fields=tuple(DIMENSIONAL))
+    except _parameters.ParameterError as exc:
+        raise SpecError(str(exc)) from None
+
+
+def dimensionless_parameters(dim, fluid, digits=None):
     """Eqs. (3), (16), (17) from SI values: W, M, alpha, gamma and beta / Omega as the fluid needs.
 
     W = sqrt(E I / (rho_s S L^4 omega_i^2)) with S = π R1² (and I = π R1⁴/4 unless given),
-    M = rho_f/rho_s, alpha = R2/R1, gamma = R1/L, beta = R1² omega_i/nu, Omega = R1 omega_i/c_f.
-    Returns (dimensionless dict, derived dict with S and I used).
+    M = rho_f/rho_s, alpha = R2/R1, gamma = R1/L, beta = R1² omega_i/nu, Omega = R1 omega_i/c_f
+    (:mod:`fsilib.parameters`). ``dim`` is the [dimensional] table or a Dimensional. Returns
+    (dimensionless dict, derived dict with S and I used); with ``digits``, the dimensionless values
+    are mpf computed from the exact inputs.
     """
-    need = ["R1", "L", "E", "rho_s", "rho_f", "omega_i"]
-    if fluid != "vacuo":
-        need.append("R2")
-    if fluid == "viscous":
-        need.append("nu")
-    if fluid == "acoustic":
-        need.append("c_f")
-    for k in need:
-        if k not in dim:
-            raise SpecError(f"dimensional.{k} is missing: fluid {fluid!r} needs {', '.join(need)} ({DIMENSIONAL[k][1]}, {DIMENSIONAL[k][0]})")
-    v = {k: _real(f"dimensional.{k}", x, lo=0.0, lo_open=True, what=f"{DIMENSIONAL[k][1]}, {DIMENSIONAL[k][0]}")
-         for k, x in dim.items()}
-    S = math.pi * v["R1"] ** 2
-    I = v.get("I", math.pi * v["R1"] ** 4 / 4)
-    formulas = {  # each dimensionless number, its formula and the SI values it comes from
-        "W": ("sqrt(E I/(rho_s S L^4 omega_i^2)) with S = pi R1^2", ("E", "I", "rho_s", "R1", "L", "omega_i"),
-              lambda: math.sqrt(v["E"] * I / (v["rho_s"] * S * v["L"] ** 4 * v["omega_i"] ** 2))),
-        "M": ("rho_f/rho_s", ("rho_f", "rho_s"), lambda: v["rho_f"] / v["rho_s"])}
-    if fluid != "vacuo":
-        formulas["alpha"] = ("R2/R1", ("R2", "R1"), lambda: v["R2"] / v["R1"])
-        formulas["gamma"] = ("R1/L", ("R1", "L"), lambda: v["R1"] / v["L"])
-    if fluid == "viscous":
-        formulas["beta"] = ("R1^2 omega_i/nu", ("R1", "omega_i", "nu"), lambda: v["R1"] ** 2 * v["omega_i"] / v["nu"])
-    if fluid == "acoustic":
-        formulas["Omega"] = ("R1 omega_i/c_f", ("R1", "omega_i", "c_f"), lambda: v["R1"] * v["omega_i"] / v["c_f"])
-    out = {}
-    for name, (formula, sources, f) in formulas.items():
-        try:  # the products can leave double precision (overflow to inf, underflow to 0)
-            x = f()
-        except (OverflowError, ZeroDivisionError):
-            x = math.nan
-        lo, lo_open, what = PARAMETER_RANGES[name]
-        hi = MAX_ALPHA if name == "alpha" else None
-        if not (math.isfinite(x) and x > 0) or (x <= lo if lo_open else x < lo) or (hi is not None and x > hi):
-            given = ", ".join(f"dimensional.{k} = {v[k]!r}" for k in sources if k in v)
-            rng = f"{'>' if lo_open else '>='} {lo:g}" + (f" and <= {hi:g}" if hi is not None else "")
-            why = "" if math.isfinite(x) and x > 0 else " (the SI values leave double precision)"
-            raise SpecError(f"{name} = {formula} = {x!r}{why} from {given} is out of range: "
-                            f"{name} must be {rng} ({what})")
-        out[name] = x
-    if not (math.isfinite(S) and S > 0 and math.isfinite(I) and I > 0):
-        raise SpecError(f"dimensional.R1 = {v['R1']!r}: S = pi R1^2 = {S!r}, I = {I!r} leave double precision")
-    return out, {"S_m2": S, "I_m4": I}
+    case = dim if isinstance(dim, _parameters.Dimensional) else dimensional_case(dim)
+    try:
+        values = case.dimensionless(fluid)
+        if digits is not None:
+            values = case.dimensionless(fluid, digits)
+    except _parameters.ParameterError as exc:
+        raise SpecError(str(exc)) from None
+    return values, case.derived()
 
 
 @dataclass
@@ -349,6 +327,9 @@ class Resolved:
     sweep_values: np.ndarray | None = None
     z: np.ndarray | None = None
     notes: list = field(default_factory=list)
+    dimensional: object = None   # the fsilib.parameters.Dimensional of a [dimensional] spec
+    exact: dict | None = None    # with digits: the parameters as exact mpf values (the computation's inputs)
+    amplitude: dict | None = None  # the sine shock's U_i or peak_acceleration (SI), for SI columns
 
 
 def _check_name(name):
@@ -406,9 +387,22 @@ def resolve(spec):
     if "parameters" in spec and "dimensional" in spec:
         raise SpecError("parameters and dimensional are both given: give one of them (dimensionless or SI)")
     derived = {}
+    case = None
+    maxima = outputs.get("maxima")
+    others = wanted - {"maxima"}
+    swept_si = "maxima" in wanted and isinstance(maxima, dict) and maxima.get("param") == "omega_i"
     if "dimensional" in spec:
-        dim = _table("dimensional", spec["dimensional"], tuple(DIMENSIONAL))
-        params, derived = dimensionless_parameters(dim, fluid)
+        case = dimensional_case(_table("dimensional", spec["dimensional"], tuple(DIMENSIONAL)))
+        if swept_si:  # the dimensionless numbers are made per swept omega_i
+            if "omega_i" in case.si:
+                raise SpecError("dimensional.omega_i is the swept parameter of outputs.maxima: remove it from [dimensional]")
+            if others:
+                raise SpecError(f"dimensional.omega_i is missing: outputs.{', outputs.'.join(sorted(others))} need it "
+                                "(only outputs.maxima sweeps omega_i)")
+            params, derived = dimensionless_parameters(case.with_value("omega_i", 1.0), fluid)
+            params = {"M": params["M"], **{k: v for k, v in params.items() if k in ("alpha", "gamma")}}
+        else:
+            params, derived = dimensionless_parameters(case, fluid)
     else:
         raw = _table("parameters", spec.get("parameters", {}), tuple(PARAMETER_RANGES))
         params = {}
@@ -421,10 +415,10 @@ def resolve(spec):
             if k not in allowed:
                 raise SpecError(f"parameters.{k} is not a parameter of fluid {fluid!r}: it takes {', '.join(sorted(allowed))}")
     # every output but the maxima needs all its parameters; the maxima sweep one of them
-    maxima = outputs.get("maxima")
-    swept = _maxima_param(maxima, fluid) if "maxima" in wanted else None
+    swept = _maxima_param(maxima, fluid, case is not None) if "maxima" in wanted else None
     need = list(FLUID_PARAMETERS[fluid]) + (["W", "M"] if histories or "maxima" in wanted else [])
-    others = wanted - {"maxima"}
+    if swept == "omega_i":  # W and beta / Omega come with each swept omega_i
+        need = [k for k in need if k not in ("W", "beta", "Omega")]
     for k in need:
         if k not in params and (k != swept or others):
             because = f" (outputs.{', outputs.'.join(sorted(others))} need it: only outputs.maxima sweeps {k})" \
@@ -456,7 +450,10 @@ def resolve(spec):
     Q_limit = MAX_DIRECT_FLUID_MODES["mpmath" if mp_series else "double"]
     Q = _int("numerics.Q", num["Q"], 1, Q_limit) if "Q" in num else None
     res = Resolved(spec=spec, name=name, fluid=fluid, params=params, derived=derived, t=None, outputs=outputs,
-                   N=N, Q=Q, digits=digits, method=method, excitation={})
+                   N=N, Q=Q, digits=digits, method=method, excitation={}, dimensional=case)
+    if digits is not None:  # the exact values the D-digit computation uses
+        res.exact = dimensionless_parameters(case, fluid, digits)[0] if case is not None and not swept_si else \
+            {k: exact_mpf(v) for k, v in params.items()}
     # time grid
     if wanted & {"tip_displacement", "tip_acceleration", "response_functions", "kernels", "field"}:
         res.t = _time_grid(spec.get("time"))
@@ -464,15 +461,18 @@ def resolve(spec):
         _time_grid(spec["time"])
     # excitation
     if "excitation" in spec or wanted & {"tip_displacement", "tip_acceleration", "field"}:
-        ex = _table("excitation", spec.get("excitation", {"kind": "sine-shock"}), ("kind", "file", "units", "U_i"))
+        ex = _table("excitation", spec.get("excitation", {"kind": "sine-shock"}),
+                    ("kind", "file", "units", "U_i", "peak_acceleration"))
         kind = ex.get("kind", "sine-shock")
         if not isinstance(kind, str) or kind not in ("sine-shock", "record"):
             raise SpecError(f"excitation.kind = {kind!r} is unknown: it must be 'sine-shock' or 'record'")
         res.excitation = {"kind": kind}
         if kind == "record":
             _record(res, ex, spec)
-        elif any(k in ex for k in ("file", "units", "U_i")):
-            raise SpecError("excitation.file/units/U_i belong to kind = 'record', not 'sine-shock'")
+        elif any(k in ex for k in ("file", "units")):
+            raise SpecError("excitation.file/units belong to kind = 'record', not 'sine-shock'")
+        else:
+            _shock_amplitude(res, ex)
     if "field" in wanted:
         fz = _table("outputs.field", outputs["field"], ("z", "z_points"))
         _exclusive("outputs.field", fz, ("z",), ("z_points",))
@@ -592,7 +592,7 @@ def _record(res, ex, spec):
     units = ex.get("units", "dimensionless")
     if not isinstance(units, str) or units not in ("dimensionless", "SI"):
         raise SpecError(f"excitation.units = {units!r} is unknown: it must be 'dimensionless' or 'SI'")
-    omega_i = spec.get("dimensional", {}).get("omega_i")
+    omega_i = res.dimensional.si.get("omega_i") if res.dimensional is not None else None
     if units == "SI" and "dimensional" not in spec:
         raise SpecError("excitation.units = 'SI' needs the [dimensional] table (omega_i) to convert the record")
     U_i = ex.get("U_i")
@@ -614,23 +614,45 @@ def _record(res, ex, spec):
         raise SpecError("numerics.method = 'talbot' cannot invert the record's delayed pieces: use 'dehoog'")
 
 
-def _maxima_param(mx, fluid):
+def _shock_amplitude(res, ex):
+    """The sine shock's amplitude in SI (excitation.peak_acceleration or excitation.U_i): for SI columns."""
+    given = [k for k in ("peak_acceleration", "U_i") if k in ex]
+    if not given:
+        return
+    if res.dimensional is None:
+        raise SpecError(f"excitation.{given[0]} is an SI amplitude: it needs the [dimensional] table "
+                        "(dimensionless results are in units of U_i, Table 1a)")
+    if len(given) > 1:
+        raise SpecError("excitation.peak_acceleration and excitation.U_i exclude each other: give one of them "
+                        "(the sine shock's peak acceleration is U_i omega_i / 2, Eq. 63)")
+    try:
+        si = _parameters.parse_quantity(given[0], ex[given[0]], "excitation")[0]
+    except _parameters.ParameterError as exc:
+        raise SpecError(str(exc)) from None
+    res.amplitude = {given[0]: si}
+    res.excitation.update({given[0]: si})
+
+
+def _maxima_param(mx, fluid, dimensional=False):
     """The swept parameter of outputs.maxima (checked before the parameters it replaces)."""
     _table("outputs.maxima", mx, ("param", "values", "from", "to", "points", "log"))
     p = mx.get("param")
-    if not isinstance(p, str) or p not in ("W", "beta", "Omega"):
-        raise SpecError(f"outputs.maxima.param = {_short(p)} is invalid: it must be 'W', 'beta' or 'Omega'")
+    allowed = ("W", "beta", "Omega") + (("omega_i",) if dimensional else ())
+    if not isinstance(p, str) or p not in allowed:
+        names = ", ".join(repr(a) for a in allowed)
+        raise SpecError(f"outputs.maxima.param = {_short(p)} is invalid: it must be one of {names}"
+                        + ("" if dimensional else " ('omega_i' with a [dimensional] table)"))
     if p == "beta" and fluid != "viscous" or p == "Omega" and fluid != "acoustic":
         raise SpecError(f"outputs.maxima.param = {p!r} is not a parameter of fluid {fluid!r}")
     return p
 
 
 def _sweep(res, mx):
-    p = _maxima_param(mx, res.fluid)
+    p = _maxima_param(mx, res.fluid, res.dimensional is not None)
     if p in res.params:
         raise SpecError(f"parameters.{p} is the swept parameter of outputs.maxima: remove it from the parameters")
     _exclusive("outputs.maxima", mx, ("values",), ("from", "to", "points", "log"))
-    what = f"swept {p} ({PARAMETER_RANGES[p][2]})"
+    what = f"swept {p} ({PARAMETER_RANGES[p][2] if p in PARAMETER_RANGES else 'angular frequency of the shock, rad/s'})"
     if "values" in mx:
         vals = mx["values"]
         if not isinstance(vals, list) or not vals or len(vals) > MAX_SWEEP_POINTS:
@@ -659,12 +681,28 @@ class Column:
     description: str
     error: np.ndarray | None = None  # per-point error estimate (absolute)
     singular: np.ndarray | None = None  # where an infinite value is the documented answer (viscous C at t = 0)
+    unit: str = "dimensionless"  # "dimensionless" or an SI unit; the name ends with its tag (UNIT_TAGS)
+
+    @property
+    def error_name(self):
+        """The name of the error-estimate column: ``<quantity>_error_estimate_<unit tag>``."""
+        tag = UNIT_TAGS[self.unit]
+        return self.name[:-len(tag)] + "error_estimate_" + tag
+
+
+#: the suffix of a column name for each unit
+UNIT_TAGS = {"dimensionless": "dimensionless", "m": "m", "s": "s", "m/s^2": "m_s2", "rad/s": "rad_s", "1": "dimensionless"}
+
+
+def _values(res):
+    """The parameters the computation uses: doubles, or with digits the exact mpf values."""
+    return res.exact if res.exact is not None else res.params
 
 
 def _fluid(res, overrides=None):
     from . import fluids
 
-    p = dict(res.params, **(overrides or {}))
+    p = dict(_values(res), **(overrides or {}))
     if res.fluid == "vacuo":
         return fluids.InVacuo()
     if res.fluid == "potential":
@@ -713,7 +751,7 @@ class _Modal:
         self.digits = res.digits
         D = res.digits or MODAL_GUARD_DIGITS
         kern = instantaneous_kernels(fluid, res.N, Q=res.Q, digits=D)
-        W, M = res.params["W"], res.params["M"]
+        W, M = _values(res)["W"], _values(res)["M"]
         sol = ModalSolution(fluid, res.N, W, M, Q=res.Q, digits=D, kernels=kern)
         self.other = None
         if res.digits is None:
@@ -760,7 +798,7 @@ def _compute(res):
         if res.excitation.get("kind") == "record":
             from .records import record_response
 
-            rec = record_response(fluid, res.N, res.params["W"], res.params["M"], res.record, t, Q=res.Q,
+            rec = record_response(fluid, res.N, _values(res)["W"], _values(res)["M"], res.record, t, Q=res.Q,
                                   method=res.method)
             info["settings"]["record"] = rec.settings
             info["Q"] = rec.settings.get("Q")
@@ -771,7 +809,7 @@ def _compute(res):
         elif rec is None or o.get("response_functions"):
             from .responses import InvertedSolution
 
-            inv = InvertedSolution(fluid, res.N, res.params["W"], res.params["M"], max(float(t.max()), 1e-3),
+            inv = InvertedSolution(fluid, res.N, _values(res)["W"], _values(res)["M"], max(float(t.max()), 1e-3),
                                    Q=res.Q, digits=res.digits, method=res.method)
     from .excitations import SineShock
 
@@ -892,11 +930,11 @@ def _maxima(res):
 
     p = res.outputs["maxima"]["param"]
     vals = res.sweep_values
-    rows = {k: [] for k in ("xd", "td", "xa", "ta", "ed", "ea")}
+    rows = {k: [] for k in ("xd", "td", "xa", "ta", "ed", "ea", "omega", "W", "beta", "Omega")}
     Q = None
     for v in vals:
-        params = dict(res.params, **{p: float(v)})
-        fluid = _fluid(res, {p: float(v)}) if p != "W" else _fluid(res)
+        params = _point_parameters(res, p, v)
+        fluid = _fluid(res, {k: params[k] for k in ("beta", "Omega", "alpha", "gamma") if k in params})
         r = solve_shock(fluid, params["W"], params["M"], N=res.N, digits=res.digits, Q=res.Q,
                         method=None if res.method in ("auto",) else res.method)
         rows["xd"].append(r.max_tip_displacement)
@@ -905,17 +943,56 @@ def _maxima(res):
         rows["ta"].append(r.time_of_max_acceleration)
         rows["ed"].append(float(r.error_estimate["max_tip_displacement"]))
         rows["ea"].append(float(r.error_estimate["max_tip_acceleration_ratio"]))
+        for k in ("W", "beta", "Omega"):
+            rows[k].append(float(params[k]) if k in params else None)
+        rows["omega"].append(float(v) if p == "omega_i" else
+                             (res.dimensional.si["omega_i"] if res.dimensional is not None else None))
         Q = r.fluid_modes
     arr = lambda k: np.array(rows[k], dtype=object if res.digits else float)
-    cols = [Column(f"{p}_dimensionless", vals, f"swept parameter {p} ({PARAMETER_RANGES[p][2]})"),
-            Column("max_tip_displacement_dimensionless", arr("xd"), "max over the window of |x(1, t)|, sine shock (Eq. 63); unit U_i/omega_i",
-                   np.array(rows["ed"])),
-            Column("time_of_max_tip_displacement_dimensionless", arr("td"), "time of that maximum"),
-            Column("max_tip_acceleration_ratio_dimensionless", arr("xa"), "max over the window of |x_a''(1, t)| / (1/2) (section 5.2)",
-                   np.array(rows["ea"])),
-            Column("time_of_max_tip_acceleration_dimensionless", arr("ta"), "time of that maximum")]
+    if p == "omega_i":
+        cols = [Column("omega_i_rad_s", vals, "swept angular frequency of the shock omega_i", unit="rad/s"),
+                Column("W_dimensionless", np.array(rows["W"]), "W at each omega_i (Eq. 3)")]
+        cols += [Column(f"{k}_dimensionless", np.array(rows[k]), f"{k} at each omega_i ({PARAMETER_RANGES[k][2]})")
+                 for k in ("beta", "Omega") if rows[k][0] is not None]
+    else:
+        cols = [Column(f"{p}_dimensionless", vals, f"swept parameter {p} ({PARAMETER_RANGES[p][2]})")]
+    cols += [Column("max_tip_displacement_dimensionless", arr("xd"), "max over the window of |x(1, t)|, sine shock (Eq. 63); unit U_i/omega_i",
+                    np.array(rows["ed"])),
+             Column("time_of_max_tip_displacement_dimensionless", arr("td"), "time of that maximum"),
+             Column("max_tip_acceleration_ratio_dimensionless", arr("xa"), "max over the window of |x_a''(1, t)| / (1/2) (section 5.2)",
+                    np.array(rows["ea"])),
+             Column("time_of_max_tip_acceleration_dimensionless", arr("ta"), "time of that maximum")]
+    if res.dimensional is not None:
+        cols += _si_maxima_columns(res, rows)
     return cols, {"param": p, "window": "0 <= t <= 2 pi + 3 (2 pi / omega_1), omega_1 = W lambda_1^2 (fsilib.responses.default_window)",
                   "Q": Q}
+
+
+def _point_parameters(res, p, v):
+    """The dimensionless parameters of one point of a maxima sweep (exact mpf values with digits)."""
+    if p != "omega_i":
+        return dict(_values(res), **{p: float(v)})
+    numbers = dimensionless_parameters(res.dimensional.with_value("omega_i", float(v)), res.fluid, res.digits)[0]
+    return dict(_values(res), **numbers)
+
+
+def _si_maxima_columns(res, rows):
+    """SI columns of a dimensional maxima sweep (Table 1(a)): times in s; with the shock's amplitude
+    the peak tip displacement in m and the peak absolute tip acceleration in m/s²."""
+    omega = np.array(rows["omega"], float)
+    f = lambda k: np.array([float(x) for x in rows[k]])
+    cols = [Column("time_of_max_tip_displacement_s", f("td") / omega, "time of max |x(1, t)|: t / omega_i", unit="s"),
+            Column("time_of_max_tip_acceleration_s", f("ta") / omega, "time of max |x_a''(1, t)|: t / omega_i", unit="s")]
+    amp = res.amplitude or {}
+    if amp:
+        U = amp["U_i"] if "U_i" in amp else 2 * amp["peak_acceleration"] / omega   # Eq. (63): peak = U_i omega_i / 2
+        peak = U * omega / 2
+        cols += [Column("max_tip_displacement_m", f("xd") * U / omega, "max |x(1, t)| in m: x U_i/omega_i (Table 1a)",
+                        np.array(rows["ed"]) * U / omega, unit="m"),
+                 Column("max_tip_acceleration_m_s2", f("xa") * peak,
+                        "max |x_a''(1, t)| in m/s^2: ratio x peak acceleration U_i omega_i/2 (Eq. 63)",
+                        np.array(rows["ea"]) * peak, unit="m/s^2")]
+    return cols
 
 
 # ---------------------------------------------------------------------------------------------
@@ -934,7 +1011,7 @@ def _write_csv(path, cols, digits):
         names.append(c.name)
         series.append((c.values, digits))
         if c.error is not None:
-            names.append(c.name.replace("_dimensionless", "_error_estimate_dimensionless"))
+            names.append(c.error_name)
             series.append((c.error, None))
     n = len(cols[0].values)
     with open(path, "w", newline="\n") as fh:
@@ -1017,17 +1094,17 @@ def generate(spec, out, command_line=None, source=None):
                 names = _write_csv(tmp, payload, res.digits)
                 described = {}
                 for c in payload:
-                    entry = {"description": c.description, "unit": "dimensionless"}
+                    entry = {"description": c.description, "unit": c.unit}
                     if c.error is not None:
                         finite = np.asarray(c.error, float)
                         entry["max_error_estimate"] = float(np.max(finite)) if finite.size else 0.0
-                        entry["error_column"] = c.name.replace("_dimensionless", "_error_estimate_dimensionless")
+                        entry["error_column"] = c.error_name
                     else:
                         entry["max_error_estimate"] = None
                     described[c.name] = entry
-                    col_lines.append(f"{fname}: {c.name} [dimensionless] {c.description}")
+                    col_lines.append(f"{fname}: {c.name} [{c.unit}] {c.description}")
                     if c.error is not None:
-                        col_lines.append(f"{fname}: {entry['error_column']} [dimensionless] per-point error estimate (absolute) of {c.name}")
+                        col_lines.append(f"{fname}: {entry['error_column']} [{c.unit}] per-point error estimate (absolute) of {c.name}")
             else:
                 names = _write_netcdf(tmp, payload, res)
                 e = payload[3]
@@ -1051,7 +1128,7 @@ def generate(spec, out, command_line=None, source=None):
         fd, tmp = tempfile.mkstemp(dir=out, prefix=f".{fname}.", suffix=".tmp")
         os.close(fd)
         temps.append((tmp, out / fname))
-        Path(tmp).write_text(json.dumps(sidecar, indent=2, sort_keys=False, default=str) + "\n")
+        Path(tmp).write_text(exact_json(sidecar) + "\n")
         umask = os.umask(0)
         os.umask(umask)
         for tmp, _ in temps:
@@ -1094,7 +1171,7 @@ def _check_finite(res, files):
                     ok = ok | (c.singular & np.array([bool(mpmath.isinf(v) and v > 0) for v in np.asarray(c.values).ravel()]))
                 checks.append((c.name, ok))
                 if c.error is not None:
-                    checks.append((c.name.replace("_dimensionless", "_error_estimate"), _finite_mask(c.error)))
+                    checks.append((c.error_name, _finite_mask(c.error)))
         else:
             t, z, x, e, _ = payload
             checks = [("x", _finite_mask(x).all(axis=1)), ("x_error_estimate", _finite_mask(e).all(axis=1))]
@@ -1145,12 +1222,42 @@ def _sidecar(res, info, files, command_line, source):
     }
 
 
+_JSON_NUMBER = __import__("re").compile(r"-?(0|[1-9]\d*)(\.\d+)?([eE][+-]?\d+)?")
+
+
+def exact_json(obj):
+    """JSON text in which every :class:`~fsilib.parameters.GivenFloat` is written as its decimal text.
+
+    A number such as 0.4500000000000000000001 (more digits than a double holds) is thus kept exactly:
+    JSON numbers have any number of digits, and :func:`regenerate` reads them back as GivenFloat.
+    """
+    marks = {}
+
+    def mark(o):
+        if isinstance(o, GivenFloat):
+            if repr(float(o)) == o.text or not _JSON_NUMBER.fullmatch(o.text):
+                return float(o)
+            key = f"\x00{len(marks)}\x00"
+            marks[key] = o.text
+            return key
+        if isinstance(o, dict):
+            return {k: mark(v) for k, v in o.items()}
+        if isinstance(o, (list, tuple)):
+            return [mark(v) for v in o]
+        return o
+
+    text = json.dumps(mark(obj), indent=2, sort_keys=False, default=str)
+    for key, value in marks.items():
+        text = text.replace(json.dumps(key), value)
+    return text
+
+
 def regenerate(sidecar_path, out):
     """Re-run the spec stored in a sidecar into ``out``; returns (new sidecar, {file: matches})."""
     where = f"--from-sidecar {str(sidecar_path)!r}"
     try:
         with open(sidecar_path, encoding="utf-8") as fh:
-            old = json.load(fh)
+            old = json.load(fh, parse_float=GivenFloat)  # the spec's numbers with their exact decimal text
     except OSError as exc:
         raise SpecError(f"{where}: cannot read the file ({exc.strerror})") from None
     except json.JSONDecodeError as exc:
