@@ -128,3 +128,17 @@ def test_missing_fields_and_bad_shocks_are_named(tmp_path, capsys, drop, excitat
     rc, out, err = _run(capsys, "design", "--spec", _spec(tmp_path, excitation=excitation, drop=drop))
     lines = [line for line in err.splitlines() if line.strip()]
     assert rc == 2 and out == "" and len(lines) == 1 and field in lines[0], (rc, out, err)
+
+
+def test_example_design_spec_runs(capsys):
+    from pathlib import Path
+
+    spec = Path(__file__).resolve().parent.parent / "examples" / "design" / "rod_in_water.toml"
+    from fsilib.design import design, load_design_spec
+
+    s = load_design_spec(spec)
+    s["numerics"] = {"N": 3}
+    result = design(s)
+    assert result.advice.model == "potential"
+    # the fluid's added mass slows the beam down: lower peak acceleration than in vacuo
+    assert result.models["potential"]["max_tip_acceleration_m_s2"] < result.models["vacuo"]["max_tip_acceleration_m_s2"]
