@@ -44,7 +44,7 @@ from functools import lru_cache
 import mpmath
 
 __all__ = ["FIELDS", "STANDARD_GRAVITY", "GUARD_DIGITS", "ParameterError", "GivenFloat", "Dimensional",
-           "parse_quantity", "scales"]
+           "parse_quantity", "scales", "stokes_number", "compressibility_number"]
 
 #: standard gravity (m/s²), the g of "peak acceleration in g" (CGPM 1901, exact)
 STANDARD_GRAVITY = 9.80665
@@ -346,6 +346,20 @@ class Dimensional:
     def scales(self):
         """The SI factors of Table 1(a): see :func:`scales`."""
         return scales(self.si["omega_i"], self.velocity_scale())
+
+
+def stokes_number(omega_i, R1, nu):
+    """β = R₁² ω_i / ν (Eq. 16), elementwise over an array of ω_i (the operation order of :class:`Dimensional`)."""
+    import numpy as np
+
+    return R1**2 * np.asarray(omega_i) / nu
+
+
+def compressibility_number(omega_i, R1, c_f):
+    """Ω = R₁ ω_i / c_f (Eq. 17), elementwise over an array of ω_i."""
+    import numpy as np
+
+    return R1 * np.asarray(omega_i) / c_f
 
 
 def scales(omega_i, U_i):

@@ -97,10 +97,9 @@ from .validation import MAX_ALPHA, MAX_DIGITS, MAX_DIRECT_FLUID_MODES, MAX_MODES
 
 __all__ = ["CASES", "FLUIDS", "load_spec", "resolve", "generate", "regenerate", "dimensionless_parameters"]
 
-FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
+from .fluids import NAMES as FLUIDS  # noqa: E402
 #: dimensionless parameters each fluid model needs (W and M only when a beam output is asked for)
-FLUID_PARAMETERS = {"vacuo": (), "potential": ("alpha", "gamma"), "viscous": ("alpha", "gamma", "beta"),
-                    "acoustic": ("alpha", "gamma", "Omega")}
+from .fluids import PARAMETERS as FLUID_PARAMETERS  # noqa: E402
 PARAMETER_RANGES = {  # name: (lo, lo_open, meaning); alpha is also <= validation.MAX_ALPHA
     "W": (0.0, True, "dimensionless frequency, Eq. 3"), "M": (0.0, False, "density ratio rho_f/rho_s, Eq. 3"),
     "alpha": (1.0, True, "confinement ratio R2/R1"), "gamma": (0.0, True, "aspect ratio R1/L"),
@@ -330,6 +329,7 @@ class Resolved:
     dimensional: object = None   # the fsilib.parameters.Dimensional of a [dimensional] spec
     exact: dict | None = None    # with digits: the parameters as exact mpf values (the computation's inputs)
     amplitude: dict | None = None  # the sine shock's U_i or peak_acceleration (SI), for SI columns
+    sweep_given: list | None = None  # outputs.maxima.values as given (GivenFloat keeps the decimal text)
 
 
 def _check_name(name):
@@ -657,7 +657,9 @@ def _sweep(res, mx):
         vals = mx["values"]
         if not isinstance(vals, list) or not vals or len(vals) > MAX_SWEEP_POINTS:
             raise SpecError(f"outputs.maxima.values = {_short(vals)} is not a list of 1 to {MAX_SWEEP_POINTS} values")
-        res.sweep_values = np.array([_real("outputs.maxima.values", v, lo=0.0, lo_open=True, what=what) for v in vals])
+        given = [_real("outputs.maxima.values", v, lo=0.0, lo_open=True, what=what) for v in vals]
+        res.sweep_values = np.array(given, dtype=float)
+        res.sweep_given = given  # the values with their decimal text, for digits
     else:
         for k in ("from", "to", "points"):
             if k not in mx:
@@ -703,15 +705,7 @@ def _fluid(res, overrides=None):
     from . import fluids
 
     p = dict(_values(res), **(overrides or {}))
-    if res.fluid == "vacuo":
-        return fluids.InVacuo()
-    if res.fluid == "potential":
-        return fluids.Potential(p["alpha"], p["gamma"])
-    if res.fluid == "viscous":
-        return fluids.Viscous(p["alpha"], p["gamma"], p["beta"])
-    if not hasattr(fluids, "Acoustic"):
-        raise SpecError("fluid = 'acoustic': the acoustic model (fsilib.fluids.Acoustic) is not available in this build")
-    return fluids.Acoustic(p["alpha"], p["gamma"], p["Omega"])
+    return fluids.from_name(res.fluid, **{k: p[k] for k in fluids.PARAMETERS[res.fluid]})
 
 
 def _eps(digits):
@@ -932,8 +926,8 @@ def _maxima(res):
     vals = res.sweep_values
     rows = {k: [] for k in ("xd", "td", "xa", "ta", "ed", "ea", "omega", "W", "beta", "Omega")}
     Q = None
-    for v in vals:
-        params = _point_parameters(res, p, v)
+    for i, v in enumerate(vals):
+        params = _point_parameters(res, p, res.sweep_given[i] if res.sweep_given is not None else v)
         fluid = _fluid(res, {k: params[k] for k in ("beta", "Omega", "alpha", "gamma") if k in params})
         r = solve_shock(fluid, params["W"], params["M"], N=res.N, digits=res.digits, Q=res.Q,
                         method=None if res.method in ("auto",) else res.method)
@@ -970,9 +964,11 @@ def _maxima(res):
 
 def _point_parameters(res, p, v):
     """The dimensionless parameters of one point of a maxima sweep (exact mpf values with digits)."""
-    if p != "omega_i":
-        return dict(_values(res), **{p: float(v)})
-    numbers = dimensionless_parameters(res.dimensional.with_value("omega_i", float(v)), res.fluid, res.digits)[0]
+    if p != "omega_i":  # with digits the decimal as given, exact at the working precision
+        return dict(_values(res), **{p: exact_mpf(v) if res.digits is not None else float(v)})
+    numbers = dimensionless_parameters(res.dimensional.with_value("omega_i", _parameters.exact_text(float(v))
+                                                                  if not isinstance(v, GivenFloat) else v.text),
+                                       res.fluid, res.digits)[0]
     return dict(_values(res), **numbers)
 
 

@@ -32,10 +32,13 @@ import sys
 
 import numpy as np
 
+from . import fluids
+from .parameters import compressibility_number, stokes_number  # noqa: F401  (Eqs. 16-17 over omega_i arrays)
+
 from .validation import check_modes, check_array, check_choice, check_int, check_real
 
 #: the fluid models by their CLI names, and which swept parameter each one has (besides W)
-FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
+FLUIDS = fluids.NAMES
 _FLUID_PARAMETERS = {"vacuo": (), "potential": (), "viscous": ("beta",), "acoustic": ("Omega",)}
 
 __all__ = ["sweep", "design_curve_W", "chunk_W", "inversion_samples", "stokes_number",
@@ -53,23 +56,10 @@ CHUNK_RATIO = {"viscous": 1.0, "acoustic": 2.0}
 MAX_POINTS = 10**5
 
 
-def stokes_number(omega_i, R1, nu):
-    """β = R₁² ω_i / ν (Eq. 16)."""
-    return R1**2 * np.asarray(omega_i) / nu
-
-
-def compressibility_number(omega_i, R1, c_f):
-    """Ω = R₁ ω_i / c_f (Eq. 17)."""
-    return R1 * np.asarray(omega_i) / c_f
-
-
 def _make_fluid(name, params):
     from . import fluids
 
-    return {"vacuo": lambda: fluids.InVacuo(),
-            "potential": lambda: fluids.Potential(params["alpha"], params["gamma"]),
-            "viscous": lambda: fluids.Viscous(params["alpha"], params["gamma"], params["beta"]),
-            "acoustic": lambda: fluids.Acoustic(params["alpha"], params["gamma"], params["Omega"])}[name]()
+    return fluids.from_name(name, **{k: params[k] for k in fluids.PARAMETERS[name]})
 
 
 #: fluid instances of this process, by (name, parameters): reused by every task a worker runs

@@ -184,6 +184,13 @@ def real_le(x):
     return st.one_of(st.floats(max_value=x), NONFINITE, WRONG_TYPES)
 
 
+def _not_a_quantity(v):
+    """False for a string that starts like a number: [dimensional] takes "10 mm" (fsilib.parameters)."""
+    import re
+
+    return not (isinstance(v, str) and re.match(r"\s*[+-]?(\d|\.\d)", v))
+
+
 def real_lt(x):
     return st.one_of(st.floats(max_value=x, exclude_max=True), NONFINITE, WRONG_TYPES)
 
@@ -259,7 +266,7 @@ BAD_FIELDS = {
         lambda v: {"param": "W", "values": v}), "outputs.maxima.values"),
     "maxima W with histories": ("maxima", ("outputs", "tip_displacement"), st.just(True), "parameters.W"),
     "dimensional": ("dimensional", None, st.tuples(st.sampled_from(["R1", "R2", "L", "E", "rho_s", "rho_f", "omega_i"]),
-                                                    real_le(0.0)), "dimensional."),
+                                                    real_le(0.0).filter(_not_a_quantity)), "dimensional."),
     "R2 <= R1": ("dimensional", ("dimensional", "R2"), st.floats(1e-300, 0.01), "dimensional.R2"),
     "SI overflow": ("dimensional", ("dimensional",), st.tuples(st.floats(1e200, 1.7e308), st.floats(1e200, 1.7e308)).map(
         lambda EI: dict(BASES["dimensional"]["dimensional"], E=EI[0], I=EI[1])), "dimensional.E"),
