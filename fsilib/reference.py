@@ -606,7 +606,7 @@ def _record(res, ex, spec):
     except ValueError as exc:
         raise SpecError(str(exc).splitlines()[0]) from None
     res.record_sha256 = _sha256(ex["file"])
-    res.excitation = {"kind": "record", "file": ex["file"], "units": units, "sha256": res.record_sha256,
+    res.excitation = {"kind": "record", "file": ex["file"], "units": units, "sha256": res.record_sha256, "U_i": U_i,
                       "samples": int(res.record.t.size), "t_first": float(res.record.t[0]), "t_last": float(res.record.t[-1])}
     if res.digits is not None:
         raise SpecError(f"numerics.precision = {res.digits!r}: records are evaluated in double precision only")
@@ -843,6 +843,8 @@ def _compute(res):
             cols.append(Column(f"H{n + 1}_dimensionless", v[:, n], f"response function H_{n + 1}(t) of Eq. (42) (response of x_{n + 1} to x_i'' = delta(t))", e[:, n]))
     if o.get("kernels"):
         _kernel_columns(res, fluid, t, cols, info)
+    if res.dimensional is not None and t is not None:
+        cols += _si_history_columns(res, cols)
     if inv is not None:
         info["Q"] = inv.fluid_modes if info["Q"] is None else info["Q"]
         info["settings"]["inversion"] = {"method": res.method, "max_frequency": float(inv.omega_max),
@@ -960,6 +962,30 @@ def _maxima(res):
         cols += _si_maxima_columns(res, rows)
     return cols, {"param": p, "window": "0 <= t <= 2 pi + 3 (2 pi / omega_1), omega_1 = W lambda_1^2 (fsilib.responses.default_window)",
                   "Q": Q}
+
+
+def _si_history_columns(res, cols):
+    """SI columns of a dimensional spec's histories (Table 1(a)): t / omega_i in s and, with the
+    shock's amplitude (excitation.peak_acceleration or U_i; a record's U_i), the tip displacement
+    x U_i/omega_i in m and the absolute tip acceleration x U_i omega_i in m/s^2."""
+    omega = res.dimensional.si["omega_i"]
+    out = [Column("t_s", np.asarray(res.t, float) / omega, "time t / omega_i", unit="s")]
+    amp = dict(res.amplitude or {})
+    if res.excitation.get("kind") == "record" and res.excitation.get("U_i") is not None:
+        amp = {"U_i": res.excitation["U_i"]}
+    if not amp:
+        return out
+    U = amp["U_i"] if "U_i" in amp else 2 * amp["peak_acceleration"] / omega   # Eq. (63): peak = U_i omega_i / 2
+    by_name = {c.name: c for c in cols}
+    for name, si_name, factor, unit in (("tip_displacement_dimensionless", "tip_displacement_m", U / omega, "m"),
+                                        ("tip_absolute_acceleration_dimensionless", "tip_absolute_acceleration_m_s2",
+                                         U * omega, "m/s^2")):
+        c = by_name.get(name)
+        if c is not None:
+            out.append(Column(si_name, np.array([float(v) for v in c.values]) * factor,
+                              f"{c.description.split(';')[0]}, in {unit} (x {factor:.6g}, Table 1a)",
+                              None if c.error is None else np.asarray(c.error, float) * factor, unit=unit))
+    return out
 
 
 def _point_parameters(res, p, v):

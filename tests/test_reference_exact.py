@@ -121,3 +121,18 @@ def test_sidecar_keeps_decimals_beyond_double_precision(tmp_path):
     assert side["spec"]["parameters"]["M"] == 0.3
     new, same = reference.regenerate(tmp_path / "out" / "exact.json", tmp_path / "again")
     assert all(same.values())
+
+
+def test_dimensional_histories_have_si_columns(tmp_path):
+    spec = ROD.replace('fluid = "acoustic"', 'fluid = "potential"').replace('c_f = "1.5 km/s"', 'omega_i = "2000 rad/s"')
+    spec = spec.replace('maxima = { param = "omega_i", values = [1000.0, 2500.0] }',
+                        "tip_displacement = true\ntip_acceleration = true\n[time]\nt_max = 10.0\npoints = 5")
+    (tmp_path / "h.toml").write_text(spec)
+    reference.generate(reference.load_spec(tmp_path / "h.toml"), tmp_path / "out")
+    d = np.genfromtxt(tmp_path / "out" / "rod_histories.csv", delimiter=",", names=True)
+    omega, peak = 2000.0, 50 * 9.80665
+    U = 2 * peak / omega                                                  # Eq. (63)
+    assert np.allclose(d["t_s"], d["t_dimensionless"] / omega, rtol=1e-15, atol=0)
+    assert np.allclose(d["tip_displacement_m"], d["tip_displacement_dimensionless"] * U / omega, rtol=1e-14, atol=0)
+    assert np.allclose(d["tip_absolute_acceleration_m_s2"], d["tip_absolute_acceleration_dimensionless"] * U * omega,
+                       rtol=1e-14, atol=0)
