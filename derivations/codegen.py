@@ -13,7 +13,7 @@ a kernel safe for large arguments are done *symbolically in the derivation* and 
 * ``ScaledBesselK(nu, z)`` = e^{+z} K_nu(z)
 
 They print to the runtime helpers of :mod:`fsilib._special` (which fix scipy's ``ive`` phase
-convention for complex arguments, see DESIGN.md).
+convention for complex arguments, see docs/errata.md).
 
 A derivation module describes what it wants printed as a list of :class:`Kernel`;
 ``python -m derivations`` renders each module's list with :func:`render_module` into

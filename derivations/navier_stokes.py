@@ -20,7 +20,7 @@ second small parameter so that every ordering is an explicit limit:
 
 Every function asserts that what it obtains equals the paper's equation (a difference that
 simplifies to zero) and returns the equations for display (notebook 02).
-Erratum noted on the way (DESIGN.md): the outer-wall conditions of Eqs. (23), (25) are printed at
+Erratum noted on the way (docs/errata.md): the outer-wall conditions of Eqs. (23), (25) are printed at
 "r = z"; they hold at r = α.
 """
 from __future__ import annotations

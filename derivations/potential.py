@@ -9,7 +9,7 @@ The derivation, step by step (each step is a function returning SymPy objects, a
    c'' + c'/r − (1/r² + κ²) c = 0, κ = qπγ.
 2. :func:`neumann_combination` — the Neumann conditions of Eq. (25) projected on cos(qπz):
    the beam velocity ẋ = Σ_m ẋ_m φ_m(z) = Σ_m ẋ_m Σ_q Δ_q φ_m^q cos(qπz) (cosine series on [0, 1],
-   Δ_0 = 1, Δ_q = 2: the "2" of Eq. 45, see DESIGN.md), so c_q'(1) = −Δ_q and c_q'(α) = 0.
+   Δ_0 = 1, Δ_q = 2: the "2" of Eq. 45, see docs/errata.md), so c_q'(1) = −Δ_q and c_q'(α) = 0.
    For any basis (u, v) of the ODE's solutions the solution is a ratio of two 2×2 determinants,
    hence *independent of the basis* (:func:`basis_invariance` proves it): the J₁/Y₁ form of
    Eq. (45) at k_q = iqπγ, the I₁/K₁ form, and the form with −κ are one and the same function.

@@ -6,7 +6,7 @@ with the beam at rest at t = 0 gives, for the first N modes,
     [s² (I + M Ĉ(s)) + diag(ω_n²)] x̂(s) = (M Ĉ_i(s) − φ⁰) ẍ̂_i(s),
 
 which is Eq. (39) multiplied row by row by the denominators of Eq. (37). (Eq. 39 as printed is the
-transpose: χ_m^n belongs at row n, column m — DESIGN.md errata. Here the system is assembled from
+transpose: χ_m^n belongs at row n, column m — docs/errata.md. Here the system is assembled from
 Eqs. 8 and 36 directly.) The response functions of Eq. (42) are
 
     Ĥ(s) = [s² (I + M Ĉ(s)) + diag(ω_n²)]⁻¹ (M Ĉ_i(s) − φ⁰),
@@ -112,7 +112,7 @@ class ModalSystem:
         """lim_{s→∞} s² Ĥ(s) = (I + M Ĉ(∞))⁻¹ (M Ĉ_i(∞) − φ⁰), given the kernels' limits.
 
         The part of the relative acceleration that follows ẍ_i(t) instantly; subtract it before
-        inverting s² Ĥ(s) ẍ̂_i(s), whose transform otherwise decays only like s⁻² (DESIGN.md).
+        inverting s² Ĥ(s) ẍ̂_i(s), whose transform otherwise decays only like s⁻² (docs/errata.md).
         """
         C_inf, C_i_inf = kernels_at_infinity
         phi0 = beam.phi0(self.N, digits=self.digits)

@@ -116,7 +116,7 @@ Callers' duties
 * Delays e^{-τ s}: pass the pieces to :func:`invert_delayed` (each piece inverted on its own
   shifted grid, u(t-τ) applied exactly) rather than leaving e^{-τs} inside F.
 * Instantaneous parts: a transform that does not decay as s → ∞ (e.g. the absolute tip
-  acceleration s² Ĥ(s) ẍ̂_i(s), DESIGN.md) carries a Dirac or a jump at t = 0 the series cannot
+  acceleration s² Ĥ(s) ẍ̂_i(s), docs/errata.md) carries a Dirac or a jump at t = 0 the series cannot
   represent: subtract lim_{s→∞} of the transform (times the known time function) analytically
   before calling :func:`invert`, and add it back afterwards.
 * Jumps at t = τ inside the window: a *finite* number of them (e^{-τs} left inside F, no poles

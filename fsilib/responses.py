@@ -344,7 +344,7 @@ class InvertedSolution:
 
     * tip displacement x(1, t) = L⁻¹[φ(1)ᵀ Ĥ(s) ẍ̂_i(s)];
     * absolute tip acceleration ẍ_a(1, t) = L⁻¹[φ(1)ᵀ (s² Ĥ(s) − G∞) ẍ̂_i(s)] + (φ(1)ᵀ G∞ + 1) ẍ_i(t),
-      G∞ = lim s² Ĥ(s), subtracted analytically so that the transform inverted decays (DESIGN.md);
+      G∞ = lim s² Ĥ(s), subtracted analytically so that the transform inverted decays (docs/errata.md);
     * their time derivatives (``derivative=m``) from the same samples, by inverting s^m times the
       transform (both start from rest: x, ẋ, ẍ and the relative ẍ, d/dt ẍ vanish at t = 0+);
     * the sine shock as two delayed pieces (never e^{−2πs} inside a series).

@@ -7,7 +7,7 @@ computation is what the model gives, but the model may not describe the physics.
 Where they are issued:
 
 * ``fluids.Viscous`` — β^{1/2}(α − 1) < 10: the boundary layer is not thin compared with the gap
-  (§3.2.3; the conclusions' "β²(α−1)" is a typo for β^{1/2}(α−1), DESIGN.md);
+  (§3.2.3; the conclusions' "β²(α−1)" is a typo for β^{1/2}(α−1), docs/errata.md);
 * :func:`warn_viscous_layer_growth` (called by ``responses.solve_shock``) — the unsteady layer
   of Eq. (51), of thickness 2√(t/β), has grown across the gap before the end of the window;
 * ``advisor.advise`` — K not ≪ 1, ε = M_a²/K not ≪ 1, viscous and compressible effects both

@@ -20,7 +20,7 @@ The expressions are printed by :mod:`derivations.boundary_layer` into
 
 Branch cut: √s is the principal root (cut on the negative real axis, Re √s > 0 elsewhere):
 Talbot contours (Re s < 0 off the real axis) are legal arguments; s real and ≤ 0 is not.
-Validity: the paper's domain is β^{1/2}(α − 1) ≫ 1 (DESIGN.md: the conclusions' "β²(α−1)" is a
+Validity: the paper's domain is β^{1/2}(α − 1) ≫ 1 (docs/errata.md: the conclusions' "β²(α−1)" is a
 typo); a :class:`fsilib.warnings.ValidityWarning` is issued when β^{1/2}(α − 1) < 10.
 """
 from __future__ import annotations
