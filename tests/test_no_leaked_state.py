@@ -4,7 +4,7 @@
   called at digits=30 — also when the caller's precision is not the default (a function that
   "restores" by setting ``mp.dps = 15`` fails here) and when the call raises;
 * results at digits=D do not depend on the caller's global precision (object-array arithmetic
-  done outside ``workdps`` would round to it — the precision trap of ARCHITECTURE.md);
+  done outside ``workdps`` would round to it — the precision trap of docs/architecture.md);
 * matplotlib's rcParams are unchanged by the figure functions, which create no pyplot figures;
 * sweeps and ``solve --history`` CSV files are byte-identical when repeated (and a sweep gives the
   same bytes on a process pool as in this process).
