@@ -3,7 +3,7 @@ r"""Numerical inverse Laplace transforms on a whole time grid (paper Eq. 40).
 The coupled modal system of the paper (Eqs. 37–40) is solved in the Laplace domain; the modal
 coefficients x_n(t) = L⁻¹[x̂_n(s)](t) are then obtained "by a FFT-based algorithm together with a
 quotient-difference algorithm" (paper §5, Brancik 2001, 2003). This module provides that inversion
-behind one interface,
+behind one interface::
 
     invert(F, t, method=..., digits=None, **settings) -> Inversion(values, error_estimate, method, settings)
 
