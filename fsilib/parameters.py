@@ -55,6 +55,8 @@ GUARD_DIGITS = 20
 EXACT_DIGITS = 1020
 
 #: every dimensional field: SI unit, pint dimensionality, meaning
+#:
+#: :meta hide-value:
 FIELDS = {
     "R1": ("m", "[length]", "beam radius"),
     "R2": ("m", "[length]", "outer tube radius"),
@@ -72,9 +74,13 @@ FIELDS = {
 }
 #: the SI fields each fluid model needs to be made dimensionless (W and M need R1, L, E, rho_s,
 #: rho_f, omega_i for every model)
+#:
+#: :meta hide-value:
 NEEDS = {"vacuo": (), "potential": ("R2",), "viscous": ("R2", "nu"), "acoustic": ("R2", "c_f")}
 BEAM_NEEDS = ("R1", "L", "E", "rho_s", "rho_f", "omega_i")
 #: the dimensionless ranges the conversions are checked against: lower bound, open, meaning
+#:
+#: :meta hide-value:
 RANGES = {
     "W": (0.0, True, "dimensionless frequency, Eq. 3"), "M": (0.0, False, "density ratio rho_f/rho_s, Eq. 3"),
     "alpha": (1.0, True, "confinement ratio R2/R1"), "gamma": (0.0, True, "aspect ratio R1/L"),
