@@ -108,6 +108,9 @@ def test_digits_take_the_toml_decimals_exactly(tmp_path):
     with mpmath.workdps(40):
         assert abs(value - exact) <= 1e-28 * abs(exact)
         assert abs(binary - exact) > 1e-20 * abs(exact)    # the doubles nearest the decimals give another answer
+    # the sidecar regenerates the same 30-digit file
+    new, same = reference.regenerate(tmp_path / "out" / "exact.json", tmp_path / "again")
+    assert same == {f: True for f in same} and "exact_maxima.csv" in same
 
 
 def test_sidecar_keeps_decimals_beyond_double_precision(tmp_path):
