@@ -46,9 +46,23 @@ def _describe_range(lo, hi, lo_open, hi_open):
 
 
 def check_real(name, value, lo=None, hi=None, lo_open=False, hi_open=False, what=""):
-    """A finite real number in the given range (mpmath numbers are kept as they are)."""
+    """A finite real number in the given range (mpmath numbers are kept as they are).
+
+    Accepts decimal strings ("0.45", "1e-3"): they are returned as the exact decimal, an mpf at
+    :data:`fsilib.precision.INPUT_DIGITS` (:func:`fsilib.precision.exact`), and range-checked as
+    such; a string that is not a plain decimal number raises ValueError naming the parameter.
+    """
     rng = _describe_range(lo, hi, lo_open, hi_open)
     suffix = f" ({what})" if what else ""
+    given = value
+    if isinstance(value, str):
+        from .precision import exact
+
+        try:
+            value = exact(value, name)
+        except ValueError:
+            raise ValueError(f"{name} = {value!r} is not a decimal number: {name} must be {rng}{suffix}, given as a "
+                             "number or a decimal string such as '0.45'") from None
     if isinstance(value, bool) or not isinstance(value, (numbers.Real, mpmath.mpf)) and not (
         isinstance(value, np.ndarray) and value.shape == () and np.isrealobj(value)
     ):
@@ -56,13 +70,13 @@ def check_real(name, value, lo=None, hi=None, lo_open=False, hi_open=False, what
     if isinstance(value, np.ndarray):
         value = value.item()
     if not (mpmath.isfinite(value) if isinstance(value, mpmath.mpf) else math.isfinite(value)):
-        raise ValueError(f"{name} = {value!r} is not finite: {name} must be {rng}{suffix}")
+        raise ValueError(f"{name} = {given!r} is not finite: {name} must be {rng}{suffix}")
     bad = (
         (lo is not None and (value <= lo if lo_open else value < lo))
         or (hi is not None and (value >= hi if hi_open else value > hi))
     )
     if bad:
-        raise ValueError(f"{name} = {value!r} is out of range: {name} must be {rng}{suffix}")
+        raise ValueError(f"{name} = {given!r} is out of range: {name} must be {rng}{suffix}")
     return value
 
 
@@ -107,7 +121,15 @@ def check_array(name, values, lo=None, hi=None, lo_open=False, hi_open=False, wh
 
 
 def check_times(name, values, lo=0.0, what="times"):
-    """A non-empty 1-d float array of finite times >= lo (default 0): for time grids t."""
+    """A non-empty 1-d float array of finite times >= lo (default 0): for time grids t.
+
+    Decimal strings among the times are read as ``float(text)`` (other strings raise ValueError).
+    """
+    if isinstance(values, str) or (isinstance(values, (list, tuple, np.ndarray))
+                                   and any(isinstance(x, str) for x in np.ravel(np.asarray(values, dtype=object)))):
+        from .precision import for_precision
+
+        values = [for_precision(name, x, None) for x in np.ravel(np.asarray(values, dtype=object))]
     try:
         arr = np.atleast_1d(np.asarray(values, dtype=float)).ravel()
     except (TypeError, ValueError):
@@ -159,7 +181,7 @@ def check_fluid(fluid, N=None, digits=None):
         if Q0 > limit:
             raise ValueError(
                 f"alpha = {pot.alpha!r}, gamma = {pot.gamma!r} need Q0 = {float(Q0):.3g} directly summed vertical fluid modes "
-                f"(limit {limit} at digits = {digits}): alpha - 1 = {pot.alpha - 1:.3g} and gamma too small "
+                f"(limit {limit} at digits = {digits}): alpha - 1 = {float(pot.alpha) - 1:.3g} and gamma too small "
                 "(Q0 ~ (D+1) ln10 / (2 pi gamma (alpha - 1)))")
     return fluid
 

@@ -12,11 +12,14 @@ Where they are issued:
   of Eq. (51), of thickness 2√(t/β), has grown across the gap before the end of the window;
 * ``advisor.advise`` — K not ≪ 1, ε = M_a²/K not ≪ 1, viscous and compressible effects both
   significant, a viscous case outside β^{1/2}(α − 1) ≫ 1.
+
+A :class:`PrecisionWarning` says that a float input of a high-precision solve is not the decimal
+it prints as (:func:`fsilib.precision.for_precision`).
 """
 import math
 import warnings
 
-__all__ = ["ValidityWarning", "warn_viscous_layer_growth"]
+__all__ = ["ValidityWarning", "PrecisionWarning", "warn_viscous_layer_growth"]
 
 
 class ValidityWarning(UserWarning):
@@ -24,6 +27,16 @@ class ValidityWarning(UserWarning):
 
     Example: the viscous boundary-layer model (paper §3.2.3) needs a layer much thinner than the
     radial clearance, β^{1/2}(α − 1) ≫ 1.
+    """
+
+
+class PrecisionWarning(UserWarning):
+    """A float is given to a solve at ``digits``: it is taken as its exact binary value.
+
+    0.45 is 0.450000000000000011102230246251565404236316680908203125 in binary, which moves a
+    30-digit result by ~1e-16; the decimal string "0.45" is exact at every precision. (A
+    UserWarning, not a RuntimeWarning: the test configuration turns fsilib's RuntimeWarnings into
+    errors, and a float input is legitimate.)
     """
 
 

@@ -4,8 +4,9 @@ digits ≥ 15, t ≥ 0, z ∈ [0, 1], r ∈ [1, α]).
 
 Each case states the call, the parameter name and a piece of the expected range; the test asserts
 that the message starts with ``<name> = <value>`` (or says which ``<name>`` entry is bad) and
-contains the range. The bad values cover wrong type (str, bool, None, complex), non-finite
-(nan, ±inf) and out-of-range values.
+contains the range. The bad values cover wrong type (bool, None, complex, a string that is not a
+plain decimal: decimal strings are valid inputs, tests/test_exact_inputs.py), non-finite (nan, ±inf)
+and out-of-range values (also given as decimal strings).
 """
 import math
 import re
@@ -32,17 +33,17 @@ def _bad(name, rng, call):
 
 REAL_PARAMS = [
     # fluid model parameters
-    ("alpha", "> 1", lambda v: fluids.Potential(v, 0.2), [1.0, 0.5, -2.0, NAN, INF, "2", None, True, 1 + 1j]),
-    ("gamma", "> 0", lambda v: fluids.Potential(2.0, v), [0.0, -0.1, NAN, INF, "0.2", None]),
+    ("alpha", "> 1", lambda v: fluids.Potential(v, 0.2), [1.0, 0.5, -2.0, NAN, INF, "two", "1", None, True, 1 + 1j]),
+    ("gamma", "> 0", lambda v: fluids.Potential(2.0, v), [0.0, -0.1, NAN, INF, "0.2.1", "-0.2", None]),
     ("alpha", "> 1", lambda v: fluids.Viscous(v, 0.2, 1000.0), [1.0, NAN]),
-    ("beta", "> 0", lambda v: fluids.Viscous(2.0, 0.2, v), [0.0, -1.0, NAN, INF, None, "1000"]),
+    ("beta", "> 0", lambda v: fluids.Viscous(2.0, 0.2, v), [0.0, -1.0, NAN, INF, None, "1e3e", "inf"]),
     ("Omega", "> 0", lambda v: fluids.Acoustic(2.0, 0.2, v), [0.0, -1.0, NAN, INF, None]),
     ("alpha", "> 1", lambda v: fluids.Acoustic(v, 0.2, 1.0), [0.9]),
     # beam
     ("W", "> 0", lambda v: beam.frequencies(3, v), [0.0, -1.0, NAN, INF, None]),
     # the modal system and the solvers
-    ("W", "> 0", lambda v: responses.solve_shock(P, v, 0.125), [0.0, -1.0, NAN, INF, "1", True, None, 1j]),
-    ("M", ">= 0", lambda v: responses.solve_shock(P, 1.0, v), [-0.1, NAN, INF, "0.1", None]),
+    ("W", "> 0", lambda v: responses.solve_shock(P, v, 0.125), [0.0, -1.0, NAN, INF, "one", "nan", "0", True, None, 1j]),
+    ("M", ">= 0", lambda v: responses.solve_shock(P, 1.0, v), [-0.1, NAN, INF, "0.1x", "-0.1", None]),
     ("t_max", "> 0", lambda v: responses.solve_shock(P, 1.0, 0.125, t_max=v), [0.0, -1.0, NAN, INF]),
     ("max_frequency", "> 0", lambda v: responses.solve_shock(P, 1.0, 0.125, max_frequency=v), [0.0, -1.0, NAN, INF, 1e10]),
     ("W", "> 0", lambda v: responses.response_functions(P, v, 0.125, [1.0]), [0.0, NAN]),
