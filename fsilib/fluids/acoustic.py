@@ -84,12 +84,14 @@ class Acoustic(FluidModel):
 
     Parameters
     ----------
-    alpha : float
+    alpha : float or decimal string
         Confinement ratio R₂/R₁ > 1.
-    gamma : float
+    gamma : float or decimal string
         Aspect ratio R₁/L > 0.
-    Omega : float
+    Omega : float or decimal string
         Compressibility number Ω = R₁ω_i/c_f > 0 (Eq. 17).
+
+    Accepts decimal strings; with digits they are taken exactly (:mod:`fsilib.precision`).
     """
 
     name = "acoustic"
@@ -99,6 +101,7 @@ class Acoustic(FluidModel):
         self.alpha = check_real("alpha", alpha, lo=1, lo_open=True, what="confinement ratio R2/R1")
         self.gamma = check_real("gamma", gamma, lo=0, lo_open=True, what="aspect ratio R1/L")
         self.Omega = check_real("Omega", Omega, lo=0, lo_open=True, what="compressibility number R1 omega_i/c_f")
+        self._remember(alpha=alpha, gamma=gamma, Omega=Omega)
         self._potential = Potential(alpha, gamma)
 
     def parameters(self):

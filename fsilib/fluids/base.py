@@ -42,7 +42,13 @@ class FluidKernels:
 
 
 class FluidModel:
-    """Base class: subclasses set ``name`` and ``instantaneous`` and implement ``kernels``."""
+    """Base class: subclasses set ``name`` and ``instantaneous`` and implement ``kernels``.
+
+    The parameters accept decimal strings (:func:`fsilib.validation.check_real`): the model stores
+    the exact decimal as an mpf, which its double paths round to the nearest double (bit-identical
+    to the float input) and its high-precision paths to the working precision. ``given`` keeps each
+    parameter as it was given (a string stripped, a number as is), for echoing and ``repr``.
+    """
 
     #: the CLI name of the model: "vacuo", "potential", "viscous", "acoustic"
     name = "base"
@@ -53,10 +59,17 @@ class FluidModel:
         """Ĉ_i(s) and Ĉ(s) of Eq. (36) for N beam modes on the array of Laplace variables s."""
         raise NotImplementedError
 
+    #: the parameters as given to the constructor, by their paper names
+    given: dict = {}
+
     def parameters(self) -> dict:
-        """The model's dimensionless parameters, by their paper names."""
+        """The model's dimensionless parameters, by their paper names (an exact mpf for a string)."""
         return {}
 
+    def _remember(self, **given):
+        """Keep the parameters as given (strings stripped) in ``given``."""
+        self.given = {k: v.strip() if isinstance(v, str) else v for k, v in given.items()}
+
     def __repr__(self):
-        args = ", ".join(f"{k}={v!r}" for k, v in self.parameters().items())
+        args = ", ".join(f"{k}={v!r}" for k, v in (self.given or self.parameters()).items())
         return f"{type(self).__name__}({args})"

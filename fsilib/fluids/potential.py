@@ -151,10 +151,12 @@ class Potential(FluidModel):
 
     Parameters
     ----------
-    alpha : float
+    alpha : float or decimal string
         Confinement ratio R₂/R₁ > 1 (Eq. 16).
-    gamma : float
+    gamma : float or decimal string
         Aspect ratio R₁/L > 0 (Eq. 16).
+
+    Accepts decimal strings; with digits they are taken exactly (:mod:`fsilib.precision`).
 
     Notes
     -----
@@ -167,6 +169,7 @@ class Potential(FluidModel):
     def __init__(self, alpha, gamma):
         self.alpha = check_real("alpha", alpha, lo=1, lo_open=True, what="confinement ratio R2/R1")
         self.gamma = check_real("gamma", gamma, lo=0, lo_open=True, what="aspect ratio R1/L")
+        self._remember(alpha=alpha, gamma=gamma)
         self._cache = {}
 
     def parameters(self):
@@ -253,8 +256,10 @@ class Potential(FluidModel):
         else:
             Q = self.tail_start(N, digits) if Q0 is None else check_int("Q0", Q0, lo=self.tail_start(N, digits))
             D = 16 if digits is None else digits
+            # the double path's tail from the double gamma: bit-identical for "0.15" and 0.15
+            gamma = float(self.gamma) if digits is None else self.gamma
             with mpmath.workdps(D + 10):
-                T, tail = self._tail(N, Q, D)
+                T, tail = self._tail(N, Q, D, gamma)
             A = self._direct(N, Q, digits)
             if digits is None:
                 A = A + np.array(T.tolist(), dtype=float)
@@ -284,15 +289,16 @@ class Potential(FluidModel):
         a = np.abs(parts.coefficients(1)[0][:, 0])
         return float(np.max(np.outer(a, a)) * 2 / float(self.gamma) * float(mpmath.zeta(5, Q)) / math.pi**5)
 
-    def _tail(self, N, Q0, D):
-        """Closed-form tail Σ_{q≥Q₀} φ_m^q φ_n^q c_q(1) at the current mpmath precision, and its error estimate."""
+    def _tail(self, N, Q0, D, gamma):
+        """Closed-form tail Σ_{q≥Q₀} φ_m^q φ_n^q c_q(1) at the current mpmath precision, and its error
+        estimate, for the aspect ratio ``gamma`` (the model's, or its double for the double path)."""
         eps = mpmath.mpf(10) ** (-D)
         parts = beam.projection_parts(N, digits=mpmath.mp.dps)
         lam_N = mpmath.mpf(parts.lambda_n[-1])
         k0 = Q0 * mpmath.pi
         J = max(2, int(mpmath.ceil(mpmath.log(eps / 100) / (4 * mpmath.log(lam_N / k0)))) + 1)
         a, b = parts.coefficients(J)                         # E: k^-(4j+2), O: k^-(4j+4)
-        kappa0 = self.gamma * k0
+        kappa0 = gamma * k0
         g_all = _g_coefficients(mpmath.mp.dps)
         g = []
         for j, gj in enumerate(g_all):                      # Hankel series up to its smallest term < eps
@@ -301,7 +307,7 @@ class Potential(FluidModel):
                 break
         else:
             raise RuntimeError("asymptotic series of c_q(1) did not reach the target precision")  # pragma: no cover
-        G = [mpmath.mpf(0)] + [gj / mpmath.mpf(self.gamma) ** (j + 1) for j, gj in enumerate(g)]
+        G = [mpmath.mpf(0)] + [gj / mpmath.mpf(gamma) ** (j + 1) for j, gj in enumerate(g)]
         out = closed_form_tail(G, Q0, a, b)
         # error estimate: the last Hankel term kept and the last beam-series term kept
         last_g = abs(g[-1]) / kappa0 ** len(g)

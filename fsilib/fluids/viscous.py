@@ -82,12 +82,14 @@ class Viscous(FluidModel):
 
     Parameters
     ----------
-    alpha : float
+    alpha : float or decimal string
         Confinement ratio R2/R1 (> 1), Eq. (16).
-    gamma : float
+    gamma : float or decimal string
         Aspect ratio R1/L (> 0), Eq. (16).
-    beta : float
+    beta : float or decimal string
         Stokes number R1²ω_i/ν (> 0), Eq. (16). The model assumes β^{1/2}(α − 1) ≫ 1.
+
+    Accepts decimal strings; with digits they are taken exactly (:mod:`fsilib.precision`).
     """
 
     name = "viscous"
@@ -97,8 +99,9 @@ class Viscous(FluidModel):
         self.alpha = check_real("alpha", alpha, lo=1, lo_open=True, what="confinement ratio R2/R1")
         self.gamma = check_real("gamma", gamma, lo=0, lo_open=True, what="aspect ratio R1/L")
         self.beta = check_real("beta", beta, lo=0, lo_open=True, what="Stokes number R1^2 omega_i/nu")
-        self.potential = Potential(self.alpha, self.gamma)
-        self.validity = float(mpmath.sqrt(self.beta) * (self.alpha - 1))
+        self._remember(alpha=alpha, gamma=gamma, beta=beta)
+        self.potential = Potential(alpha, gamma)
+        self.validity = float(mpmath.sqrt(float(self.beta)) * (float(self.alpha) - 1))
         if self.validity < VALIDITY_THRESHOLD:
             warnings.warn(
                 f"viscous boundary-layer model outside its domain: β^{{1/2}}(α−1) = {self.validity:.3g} "
@@ -251,7 +254,7 @@ class Viscous(FluidModel):
         G_r = self._potential_factor(m, r, z, Q)
         G_1 = self._potential_factor(m, np.ones_like(r), z, Q)
         phi = beam.mode_shape(m, z)
-        eta = np.sqrt(self.beta) * (r - 1)
+        eta = np.sqrt(float(self.beta)) * (r - 1)
         if t == 0:
             e = np.where(eta > 0, 0.0, 1.0)
         else:
@@ -275,13 +278,13 @@ class Viscous(FluidModel):
         G_r = self._potential_factor(m, r, z, Q)
         G_1 = self._potential_factor(m, np.ones_like(r), z, Q)
         phi = beam.mode_shape(m, z)
-        eta = np.sqrt(self.beta) * (r - 1)
+        eta = np.sqrt(float(self.beta)) * (r - 1)
         return np.sin(theta) * (G_r / (r * sv) - _g.inner_factor_laplace_np(eta, sv) * (phi + G_1))
 
 
 def check_array_r(r, alpha):
     from ..validation import check_array
-    return check_array("r", r, lo=1, hi=alpha, what=f"radius, 1 <= r <= alpha = {alpha}")
+    return check_array("r", r, lo=1, hi=float(alpha), what=f"radius, 1 <= r <= alpha = {float(alpha)}")
 
 
 def check_array_z(z):
