@@ -31,7 +31,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from .errors import ConvergenceError
-from .validation import MAX_MODES, check_int, check_real
+from .precision import warned
+from .validation import MAX_MODES, check_digits, check_int, check_real
 
 __all__ = ["converged_shock", "ConvergedShock", "DESIGN_QUANTITIES", "N_MAX_DEFAULT"]
 
@@ -121,8 +122,10 @@ def converged_shock(fluid, W, M, tol=1e-8, N_max=N_MAX_DEFAULT, digits=None, *, 
     ----------
     fluid : FluidModel
         ``InVacuo``, ``Potential``, ``Viscous`` or ``Acoustic``.
-    W, M : float
-        Dimensionless frequency (> 0) and density ratio (≥ 0), Eq. (3).
+    W, M : float or decimal string
+        Dimensionless frequency (> 0) and density ratio (≥ 0), Eq. (3). They, ``t_max`` and the
+        fluid's parameters accept decimal strings; with digits they are taken exactly (a float that
+        is not an exact decimal issues one PrecisionWarning, :mod:`fsilib.precision`).
     tol : float
         Relative tolerance, 0 < tol < 1: the monitored quantities must change by less than
         ``tol``·|value| for ``confirm`` consecutive increments of N, and the error estimate of the
@@ -153,8 +156,12 @@ def converged_shock(fluid, W, M, tol=1e-8, N_max=N_MAX_DEFAULT, digits=None, *, 
         The changes did not fall below tol by N_max, or they did but the error estimate of the
         solution exceeds tol (``exc.reached``: N, last_change, error_estimate, history).
     """
-    from .responses import default_window, solve_shock
+    from .responses import _inputs, default_window
 
+    if digits is not None:
+        digits = check_digits(digits)
+    v = _inputs(digits, fluid, W=W, M=M, t_max=t_max)  # warns once: the solves below run under warned()
+    W, M, t_max = v["W"], v["M"], v["t_max"]
     tol = check_real("tol", tol, lo=0, hi=1, lo_open=True, hi_open=True, what="relative tolerance")
     N_start = check_int("N_start", N_start, lo=1, what="first number of beam modes")
     confirm = check_int("confirm", confirm, lo=1, what="consecutive increments of N below tol")
@@ -169,6 +176,14 @@ def converged_shock(fluid, W, M, tol=1e-8, N_max=N_MAX_DEFAULT, digits=None, *, 
     if t_max is None:  # one window for every N (default_window validates W itself)
         W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
         t_max = default_window(W, digits)
+
+    with warned():
+        return _converge_in_N(fluid, W, M, tol, N_start, N_max, confirm, quantities, Q, t_max, digits, method)
+
+
+def _converge_in_N(fluid, W, M, tol, N_start, N_max, confirm, quantities, Q, t_max, digits, method):
+    """The loop of :func:`converged_shock` over N, on validated and converted inputs."""
+    from .responses import solve_shock
 
     history, previous, below, changes = [], None, 0, {}
     result = None

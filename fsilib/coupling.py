@@ -23,6 +23,7 @@ import mpmath
 import numpy as np
 
 from . import _arb, beam
+from .precision import for_precision
 from .validation import check_digits, check_int, check_kernels, check_modes, check_real
 
 __all__ = ["ModalSystem"]
@@ -40,6 +41,9 @@ class ModalSystem:
     M : float, density ratio ρ_f/ρ_s (Eq. 3)
     Q : int or None, vertical fluid modes (None: chosen by the fluid model)
     digits : None (double precision) or mpmath decimal digits
+
+    W and M accept decimal strings; with digits they are taken exactly (stored as the exact mpf; a
+    float that is not an exact decimal issues a PrecisionWarning, :func:`fsilib.precision.for_precision`).
     """
 
     fluid: object
@@ -51,10 +55,13 @@ class ModalSystem:
 
     def __post_init__(self):
         check_modes(self.N)
-        check_real("W", self.W, lo=0, lo_open=True, what="dimensionless frequency")
-        check_real("M", self.M, lo=0, what="density ratio")
         if self.digits is not None:
             check_digits(self.digits)
+        # stacklevel 3: the caller of the dataclass __init__ that calls this
+        object.__setattr__(self, "W", check_real("W", for_precision("W", self.W, self.digits, 3), lo=0, lo_open=True,
+                                                 what="dimensionless frequency"))
+        object.__setattr__(self, "M", check_real("M", for_precision("M", self.M, self.digits, 3), lo=0,
+                                                 what="density ratio"))
 
     @property
     def omega(self):

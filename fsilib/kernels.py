@@ -75,6 +75,7 @@ import numpy as np
 
 from . import beam
 from ._generated import acoustic as _ga
+from .precision import solve_inputs
 from .validation import MAX_MODES, check_digits, check_fluid, check_int, check_modes, check_real, check_times
 
 __all__ = ["KernelValues", "fluid_kernel", "KERNEL_NAMES", "acoustic_fronts", "front_powers", "mode_slope_products",
@@ -135,7 +136,9 @@ def fluid_kernel(fluid, name, t, m=None, n=None, N=None, Q=None, digits=None, me
     fluid : Potential, Viscous or Acoustic
     name : "c_i" (acoustic c_i(t) = c_i(1, t), Eq. 61), "C_i" (C_i^n, Eqs. 47, 54, 62) or
         "C" (C_m^n, Eqs. 47, 55–56, 62)
-    t : times (t > 0 for the viscous history term, whose 1/√t is singular at 0)
+    t : times (t > 0 for the viscous history term, whose 1/√t is singular at 0); decimal strings
+        are read as doubles, like ``max_frequency`` (the fluid's parameters, given as strings, are
+        taken exactly with digits)
     m, n : mode indices (1-based) for C_m^n and C_i^n
     N : beam modes in the computation (default max(m, n))
     Q : vertical fluid modes (default: automatic, with the closed-form tail)
@@ -158,6 +161,7 @@ def fluid_kernel(fluid, name, t, m=None, n=None, N=None, Q=None, digits=None, me
         digits = check_digits(digits)
     m, n, N = _indices(name, m, n, N)
     check_fluid(fluid, N, digits)
+    solve_inputs(digits, fluid)  # a float fluid parameter that is not an exact decimal warns at digits
     kind = getattr(fluid, "name", "")
     if name == "c_i" and kind != "acoustic":
         raise ValueError(f"name = 'c_i' is the acoustic kernel of Eq. (61): fluid must be Acoustic, not {fluid!r}")
@@ -174,7 +178,7 @@ def fluid_kernel(fluid, name, t, m=None, n=None, N=None, Q=None, digits=None, me
             return KernelValues(t, zeros, a, zeros, "closed form (Eq. 47)")
         if np.any(t == 0):
             raise ValueError("t contains 0: the viscous history term 2/sqrt(pi beta t) is singular at t = 0; every t must be > 0")
-        regular = 2 / np.sqrt(np.pi * fluid.beta * t) * ((1.0 if m == n else 0.0) + a)
+        regular = 2 / np.sqrt(np.pi * float(fluid.beta) * t) * ((1.0 if m == n else 0.0) + a)
         return KernelValues(t, regular, a, np.abs(regular) * 1e-15, "closed form (Eqs. 55-56)")
     if kind != "acoustic":
         raise ValueError(f"fluid = {fluid!r} has no fluid kernels: fluid must be Potential, Viscous or Acoustic")
@@ -311,6 +315,8 @@ def acoustic_fronts(fluid, name, t_max, m=None, n=None, order=None, digits=None)
     Double precision, or object arrays of mpf at ``digits``.
     """
     a, Om, gam = fluid.alpha, fluid.Omega, fluid.gamma
+    if digits is None:  # the double path from the doubles (an exact mpf of a string rounded once)
+        a, Om, gam = float(a), float(Om), float(gam)
     if name == "C":
         order = DEFAULT_ORDER_C if order is None else order
         step = 2 * (float(a) - 1) * float(Om)

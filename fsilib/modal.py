@@ -24,6 +24,7 @@ import numpy as np
 import scipy.linalg
 
 from . import beam
+from .precision import for_precision
 from .validation import check_array, check_digits, check_int, check_kernels, check_modes, check_real
 
 __all__ = ["ModalSolution", "instantaneous_kernels"]
@@ -88,6 +89,9 @@ class ModalSolution:
     digits : None for double precision, else mpmath digits
     kernels : optional FluidKernels of this fluid for N modes (any single s: they do not depend on
         s); pass them to reuse one added-mass computation across a W or M sweep
+
+    W and M accept decimal strings; with digits they are taken exactly (stored as the exact mpf; a
+    float that is not an exact decimal issues a PrecisionWarning, :func:`fsilib.precision.for_precision`).
     """
 
     fluid: object
@@ -105,10 +109,13 @@ class ModalSolution:
                 "only to InVacuo and Potential; use a Laplace inversion method ('dehoog' or 'talbot')"
             )
         check_modes(self.N)
-        check_real("W", self.W, lo=0, lo_open=True, what="dimensionless frequency")
-        check_real("M", self.M, lo=0, what="density ratio")
         if self.digits is not None:
             check_digits(self.digits)
+        # stacklevel 3: the caller of the dataclass __init__ that calls this
+        object.__setattr__(self, "W", check_real("W", for_precision("W", self.W, self.digits, 3), lo=0, lo_open=True,
+                                                 what="dimensionless frequency"))
+        object.__setattr__(self, "M", check_real("M", for_precision("M", self.M, self.digits, 3), lo=0,
+                                                 what="density ratio"))
         object.__setattr__(self, "_data", self._decompose())
 
     def _decompose(self):

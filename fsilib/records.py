@@ -57,6 +57,7 @@ import math
 import re
 from dataclasses import dataclass, field
 
+import mpmath
 import numpy as np
 
 from . import beam
@@ -396,12 +397,14 @@ def record_response(fluid, N, W, M, record, t, Q=None, method=None):
     RecordResponse
     """
     from .modal import ModalSolution
+    from .precision import for_precision
     from .responses import InvertedSolution
     from .validation import check_array, check_int, check_real
 
     N = check_int("N", N, lo=1, what="number of beam modes")
-    W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
-    M = check_real("M", M, lo=0, what="density ratio")
+    # a double-precision response: W and M are doubles (a decimal string rounded once)
+    W = check_real("W", for_precision("W", W, None), lo=0, lo_open=True, what="dimensionless frequency")
+    M = check_real("M", for_precision("M", M, None), lo=0, what="density ratio")
     t = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)), lo=0, what="output times")
     if method is None:
         method = "modal" if fluid.instantaneous else "dehoog"
@@ -414,7 +417,8 @@ def record_response(fluid, N, W, M, record, t, Q=None, method=None):
     q = DELAY_QUANTUM_ULPS * float(np.spacing(max(float(tau.max()), 1.0)))
     uniq, idx = np.unique(np.round(tau / q) * q, return_inverse=True)
     if method == "modal":  # decomposed at 25 digits (double eigh leaves ~1e-14 in H_n), evaluated in double
-        sol = ModalSolution(fluid, N, W, M, Q=Q, digits=25).double()
+        # the doubles W, M as exact mpf: their binary values are meant here (no PrecisionWarning)
+        sol = ModalSolution(fluid, N, mpmath.mpf(W), mpmath.mpf(M), Q=Q, digits=25).double()
         base, err, info = _modal_errors(fluid, N, W, M, Q, sol, uniq, need_step)
     else:
         if uniq.size > MAX_DELAYS:

@@ -20,6 +20,7 @@ from . import beam
 from .excitations import SineShock
 from .maxima import max_abs
 from .modal import ModalSolution, instantaneous_kernels
+from .precision import for_precision, solve_inputs
 from .validation import MAX_DIRECT_FLUID_MODES, check_modes, check_digits, check_fluid, check_int, check_real, check_times
 from .warnings import ValidityWarning  # noqa: F401 (re-exported for callers)
 from .warnings import warn_viscous_layer_growth as _warn_layer_growth
@@ -48,7 +49,10 @@ __all__ = ["ShockResult", "SharedKernels", "InvertedSolution", "default_window",
 
 
 def default_window(W, digits=None):
-    """t_max = 2π + 3·(2π/ω₁), ω₁ = W λ₁²: the shock plus three periods of the first in vacuo mode."""
+    """t_max = 2π + 3·(2π/ω₁), ω₁ = W λ₁²: the shock plus three periods of the first in vacuo mode.
+
+    W accepts a decimal string; with digits it is taken exactly."""
+    W = for_precision("W", W, digits)
     if digits is None:
         t_max = 2 * math.pi + 3 * 2 * math.pi / (W * beam.eigenvalue(1) ** 2)
         if not math.isfinite(t_max):
@@ -124,9 +128,27 @@ def _jerk(excitation, t):
     return out
 
 
+#: the ranges of the solves' real inputs (fsilib.validation.check_real keywords)
+_RANGES = {"W": dict(lo=0, lo_open=True, what="dimensionless frequency"), "M": dict(lo=0, what="density ratio"),
+           "t_max": dict(lo=0, lo_open=True, what="end of the time window")}
+
+
+def _inputs(digits, fluid, stacklevel=3, **values):
+    """The solve's inputs range-checked as given (a bad string named with the range), then converted
+    for ``digits`` by :func:`fsilib.precision.solve_inputs` (which warns for inexact floats)."""
+    for k, v in values.items():
+        if v is not None:
+            check_real(k, v, **_RANGES[k])
+    return solve_inputs(digits, fluid, stacklevel, **values)
+
+
 def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, kernels=None, samples_per_period=24,
                 max_frequency=None):
     """The sine-wave shock of Eqs. (63)–(64): tip maxima over 0 ≤ t ≤ t_max.
+
+    W, M, t_max and max_frequency (and the fluid's parameters) accept decimal strings; with digits
+    they are taken exactly, and a float that is not the decimal it prints as (0.45, not 0.125)
+    issues a :class:`fsilib.warnings.PrecisionWarning` (:mod:`fsilib.precision`).
 
     Parameters
     ----------
@@ -154,13 +176,16 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
     -------
     ShockResult
     """
+    if digits is not None:
+        digits = check_digits(digits)
+    v = _inputs(digits, fluid, W=W, M=M, t_max=t_max)
+    W, M, t_max = v["W"], v["M"], v["t_max"]
     N = check_modes(N)
     samples_per_period = check_int("samples_per_period", samples_per_period, lo=4, hi=10**4,
                                    what="points per period of the highest mode in the sampling pass")
+    # the converted values checked again: a string such as "1e-400" is a valid decimal but 0.0 as a double
     W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
     M = check_real("M", M, lo=0, what="density ratio")
-    if digits is not None:
-        digits = check_digits(digits)
     if t_max is None:
         t_max = default_window(W, digits)
     t_max = check_real("t_max", t_max, lo=0, lo_open=True, what="end of the time window")
@@ -178,8 +203,9 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
     excitation = SineShock(digits)
     if method is None:
         method = "modal" if fluid.instantaneous else "dehoog"
-    if max_frequency is not None:
-        max_frequency = check_real("max_frequency", max_frequency, lo=0, lo_open=True, hi=1e9,
+    if max_frequency is not None:  # a numerical setting, used as a double at every precision
+        max_frequency = check_real("max_frequency", for_precision("max_frequency", max_frequency, None),
+                                   lo=0, lo_open=True, hi=1e9,
                                    what="frequency coverage of the Laplace inversion")
         if method == "modal":
             raise ValueError(f"max_frequency = {max_frequency!r} applies to a Laplace inversion: method = 'modal' "
@@ -264,12 +290,18 @@ def _ratio(x, peak, digits):
 
 
 def response_functions(fluid, W, M, t, N=6, digits=None, Q=None, method=None):
-    """H_n(t) of Eq. (42) at the times t ≥ 0 (finite, at least one): array (len(t), N)."""
+    """H_n(t) of Eq. (42) at the times t ≥ 0 (finite, at least one): array (len(t), N).
+
+    W, M, the fluid's parameters and the times t accept decimal strings; with digits they are taken
+    exactly (a float W or M that is not an exact decimal issues a PrecisionWarning; a float time is
+    its binary value, a point as good as any).
+    """
     N = check_modes(N)
-    W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
-    M = check_real("M", M, lo=0, what="density ratio")
     if digits is not None:
         digits = check_digits(digits)
+    v = _inputs(digits, fluid, W=W, M=M)
+    W, M = v["W"], v["M"]
+    t = _times(t, digits)
     if not (isinstance(t, np.ndarray) and t.dtype == object):
         t = check_times("t", t)
     check_fluid(fluid, N, digits)
@@ -280,6 +312,20 @@ def response_functions(fluid, W, M, t, N=6, digits=None, Q=None, method=None):
     t = np.atleast_1d(np.asarray(t, dtype=float))
     sol = InvertedSolution(fluid, N, W, M, float(t.max()) if t.max() > 0 else 1.0, Q=Q, digits=digits, method=method)
     return sol.response_functions(t).values
+
+
+def _times(t, digits):
+    """Times holding decimal strings: at ``digits`` an object array of their exact mpf (with the
+    floats' binary values), checked finite and >= 0; else ``t`` unchanged (check_times reads strings)."""
+    arr = np.asarray(t, dtype=object) if not isinstance(t, np.ndarray) else t
+    if digits is None or not any(isinstance(x, str) for x in np.ravel(arr)):
+        return t
+    out = np.array([for_precision("t", x, digits) if isinstance(x, str) else
+                    mpmath.mpf(float(x)) if isinstance(x, (float, np.floating)) else x
+                    for x in np.atleast_1d(arr).ravel()], dtype=object)
+    for x in out:
+        check_real("t", x, lo=0, what="times")
+    return out
 
 
 def _kernels_at_infinity(fluid, N, Q, digits):
@@ -350,17 +396,20 @@ class InvertedSolution:
     * the sine shock as two delayed pieces (never e^{−2πs} inside a series).
 
     ``max_frequency`` (default max(ω_N, 1)) and ``kernels`` (a :class:`SharedKernels`, whose
-    window and frequency then apply) serve the sweeps.
+    window and frequency then apply) serve the sweeps. W and M accept decimal strings; with digits
+    they are taken exactly (:func:`fsilib.precision.for_precision`); the window and the frequency
+    coverage are doubles.
     """
 
     def __init__(self, fluid, N, W, M, t_max, Q=None, digits=None, method="dehoog", kernels=None,
                  max_frequency=None):
         from .coupling import ModalSystem
 
+        W, M = for_precision("W", W, digits), for_precision("M", M, digits)
         self.system = ModalSystem(fluid, N, W, M, Q=Q, digits=digits)
         self.fluid, self.N, self.digits, self.method = fluid, N, digits, method
         self.shared = kernels
-        self.t_max = float(t_max)
+        self.t_max = float(for_precision("t_max", t_max, None))
         self.excitation = SineShock(digits)
         self.omega_max = max(float(self.system.omega[-1]), 1.0)
         if self.omega_max * self.t_max > MAX_INVERSION_PERIODS:
