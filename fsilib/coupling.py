@@ -42,8 +42,8 @@ class ModalSystem:
     Q : int or None, vertical fluid modes (None: chosen by the fluid model)
     digits : None (double precision) or mpmath decimal digits
 
-    W and M accept decimal strings; with digits they are taken exactly (stored as the exact mpf; a
-    float that is not an exact decimal issues a PrecisionWarning, :func:`fsilib.precision.for_precision`).
+    W and M accept decimal strings; with digits they are taken exactly (stored as the exact mpf); a
+    float is its binary value, without the PrecisionWarning of the solve entry points.
     """
 
     fluid: object
@@ -57,10 +57,11 @@ class ModalSystem:
         check_modes(self.N)
         if self.digits is not None:
             check_digits(self.digits)
-        # stacklevel 3: the caller of the dataclass __init__ that calls this
-        object.__setattr__(self, "W", check_real("W", for_precision("W", self.W, self.digits, 3), lo=0, lo_open=True,
-                                                 what="dimensionless frequency"))
-        object.__setattr__(self, "M", check_real("M", for_precision("M", self.M, self.digits, 3), lo=0,
+        # no PrecisionWarning here: the solve entry points warn; fsilib builds these at guard digits
+        # from doubles whose binary values are meant (fsilib.reference, fsilib.records)
+        object.__setattr__(self, "W", check_real("W", for_precision("W", self.W, self.digits, warn=False), lo=0,
+                                                 lo_open=True, what="dimensionless frequency"))
+        object.__setattr__(self, "M", check_real("M", for_precision("M", self.M, self.digits, warn=False), lo=0,
                                                  what="density ratio"))
 
     @property

@@ -88,14 +88,16 @@ def _is_float(value):
     return isinstance(value, (float, np.floating))
 
 
-def for_precision(name, value, digits, stacklevel=2):
+def for_precision(name, value, digits, stacklevel=2, warn=True):
     """The value a solver uses for the input ``name`` at working precision ``digits``.
 
     * ``digits=None``: a Python float — for a string the correctly rounded ``float(text)``, for an
       mpf or a numpy number the nearest double; ints and floats unchanged.
     * ``digits`` given: a string is its exact decimal (:func:`exact`), an mpf or int unchanged, and
       a float its exact binary value as an mpf; if that is not the decimal of its repr, a
-      :class:`~fsilib.warnings.PrecisionWarning` names the parameter and both values.
+      :class:`~fsilib.warnings.PrecisionWarning` names the parameter and both values (unless
+      ``warn=False``: for the building blocks such as ModalSolution, which the library itself
+      builds at guard digits from doubles whose binary values are meant).
 
     >>> for_precision("M", "0.3", None), for_precision("M", 2, None)
     (0.3, 2)
@@ -118,7 +120,7 @@ def for_precision(name, value, digits, stacklevel=2):
         return value if isinstance(value, (int, float)) else float(value)
     if _is_float(value):
         value = float(value)
-        if np.isfinite(value) and not is_exact_decimal(value) and not _WARNED.get():
+        if warn and np.isfinite(value) and not is_exact_decimal(value) and not _WARNED.get():
             warnings.warn(f"{name} = {value!r} is a float: at digits = {digits} it is taken as its exact binary "
                           f"value {decimal.Decimal(value)}; pass the string '{value!r}' for the decimal value",
                           PrecisionWarning, stacklevel=stacklevel + 1)

@@ -57,7 +57,6 @@ import math
 import re
 from dataclasses import dataclass, field
 
-import mpmath
 import numpy as np
 
 from . import beam
@@ -417,8 +416,7 @@ def record_response(fluid, N, W, M, record, t, Q=None, method=None):
     q = DELAY_QUANTUM_ULPS * float(np.spacing(max(float(tau.max()), 1.0)))
     uniq, idx = np.unique(np.round(tau / q) * q, return_inverse=True)
     if method == "modal":  # decomposed at 25 digits (double eigh leaves ~1e-14 in H_n), evaluated in double
-        # the doubles W, M as exact mpf: their binary values are meant here (no PrecisionWarning)
-        sol = ModalSolution(fluid, N, mpmath.mpf(W), mpmath.mpf(M), Q=Q, digits=25).double()
+        sol = ModalSolution(fluid, N, W, M, Q=Q, digits=25).double()
         base, err, info = _modal_errors(fluid, N, W, M, Q, sol, uniq, need_step)
     else:
         if uniq.size > MAX_DELAYS:

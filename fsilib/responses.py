@@ -397,15 +397,16 @@ class InvertedSolution:
 
     ``max_frequency`` (default max(ω_N, 1)) and ``kernels`` (a :class:`SharedKernels`, whose
     window and frequency then apply) serve the sweeps. W and M accept decimal strings; with digits
-    they are taken exactly (:func:`fsilib.precision.for_precision`); the window and the frequency
-    coverage are doubles.
+    they are taken exactly (:func:`fsilib.precision.for_precision`; a float is its binary value,
+    without the PrecisionWarning of :func:`solve_shock`); the window and the frequency coverage
+    are doubles.
     """
 
     def __init__(self, fluid, N, W, M, t_max, Q=None, digits=None, method="dehoog", kernels=None,
                  max_frequency=None):
         from .coupling import ModalSystem
 
-        W, M = for_precision("W", W, digits), for_precision("M", M, digits)
+        W, M = for_precision("W", W, digits, warn=False), for_precision("M", M, digits, warn=False)
         self.system = ModalSystem(fluid, N, W, M, Q=Q, digits=digits)
         self.fluid, self.N, self.digits, self.method = fluid, N, digits, method
         self.shared = kernels

@@ -203,9 +203,15 @@ def test_each_float_warns_once_per_solve():
     names = sorted(str(w.message).split(" =")[0] for w in record if w.category is PrecisionWarning)
     assert names == ["W", "alpha"]
     assert all(w.filename == __file__ for w in record)  # pointing at the caller's line
-    with pytest.warns(PrecisionWarning, match="^M = 0.3 is a float") as record:
-        coupling.ModalSystem(InVacuo(), 3, "0.45", 0.3, digits=20)
-    assert len(record) == 1 and record[0].filename == __file__
+    # the building blocks take a float as its binary value silently (fsilib builds them at guard
+    # digits from doubles), and a string exactly
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PrecisionWarning)
+        system = coupling.ModalSystem(InVacuo(), 3, "0.45", 0.3, digits=20)
+        sol = modal.ModalSolution(Potential("2", 0.15), 3, 0.45, "0.3", digits=20)
+        inv = responses.InvertedSolution(InVacuo(), 3, 0.45, "0.3", 10.0, digits=20)
+    assert system.W == precision.exact("0.45") and system.M == mpmath.mpf(0.3)
+    assert sol.W == mpmath.mpf(0.45) and inv.system.M == precision.exact("0.3")
 
 
 def test_float_at_digits_is_its_binary_value():
