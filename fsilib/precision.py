@@ -131,8 +131,10 @@ def for_precision(name, value, digits, stacklevel=2, warn=True):
 def as_text(value):
     """The input as text, for echoing in records: a string as given (stripped), a float as its repr
     (which float() reads back), an int as its digits, an mpf as a decimal that :func:`exact` reads
-    back to the same mpf. Pass the value :func:`for_precision` returned to echo what a solve used:
-    at ``digits`` a float became the mpf of its exact binary value, and is echoed as that.
+    back to the same mpf (an mpf of more bits than INPUT_DIGITS hold: its INPUT_DIGITS + 5 leading
+    digits, more than any accepted working precision keeps). Pass the
+    value :func:`for_precision` returned to echo what a solve used: at ``digits`` a float became the
+    mpf of its exact binary value, and is echoed as that.
 
     >>> as_text(" 0.45"), as_text(0.45), as_text(3), as_text(exact("0.45"))
     ('0.45', '0.45', '3', '0.45')
@@ -155,7 +157,7 @@ def as_text(value):
                 text = mpmath.nstr(value, n, min_fixed=-20, max_fixed=20)
                 if exact(text) == value:
                     return text
-        return str(decimal.Decimal(value.man) * decimal.Decimal(2) ** value.exp)  # pragma: no cover
+        return text  # more bits than exact() keeps: INPUT_DIGITS + 5 digits
     if isinstance(value, (float, np.floating)):
         return repr(float(value))
     return str(value)

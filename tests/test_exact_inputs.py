@@ -275,3 +275,21 @@ def test_mpf_at_input_digits_rounds_to_the_working_precision():
     with mpmath.workdps(30):
         assert abs(r_long.max_tip_displacement - r_short.max_tip_displacement) < 1e-29
     assert beam.frequencies(3, "0.45", digits=30)[2] == beam.frequencies(3, W_long, digits=30)[2]
+
+
+def test_as_text_reads_back_to_the_value():
+    rng = np.random.default_rng(7)
+    values = [0.45, -2.5e-300, 1.7976931348623157e308, 5e-324, 2.0, -0.1]
+    for x in values + list(rng.standard_normal(20) * 10.0 ** rng.integers(-40, 40, 20)):
+        assert float(precision.as_text(x)) == x  # floats: repr
+        assert precision.exact(precision.as_text(mpmath.mpf(x))) == mpmath.mpf(x)  # their exact binary values
+    for dps in (30, 100, precision.INPUT_DIGITS):
+        with mpmath.workdps(dps):
+            for x in (mpmath.mpf(1) / 3, -mpmath.pi * mpmath.mpf(10) ** 25, mpmath.e / mpmath.mpf(10) ** 30):
+                assert precision.exact(precision.as_text(x)) == x, dps
+    for text in ("0.45", "-2.5E+2", "1e-3", "123456789.987654321"):  # a string's mpf echoes as short text
+        assert precision.exact(precision.as_text(precision.exact(text))) == precision.exact(text)
+        assert len(precision.as_text(precision.exact(text))) <= len(text) + 4
+    with mpmath.workdps(2 * precision.INPUT_DIGITS):  # more bits than exact() keeps: the leading digits
+        x = mpmath.mpf(2) / 7
+        assert abs(mpmath.mpf(precision.as_text(x)) - x) < mpmath.mpf(10) ** (-precision.INPUT_DIGITS - 4)
