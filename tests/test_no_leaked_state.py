@@ -19,7 +19,7 @@ import mpmath
 import numpy as np
 import pytest
 
-from fsilib import beam, coupling, excitations, fluids, kernels, laplace, maxima, modal, responses, sweeps
+from fsilib import beam, coupling, excitations, fluids, kernels, laplace, maxima, modal, precision, responses, sweeps
 from fsilib.__main__ import main
 
 D = 30
@@ -55,6 +55,10 @@ CALLS = {
     "maxima.max_abs": lambda: maxima.max_abs(lambda t: np.array([mpmath.sin(x) for x in t], dtype=object), 3.0, 50, digits=D),
     "coupling.ModalSystem": lambda: coupling.ModalSystem(V, 2, 1.0, 0.125, digits=D).response_functions(S),
     "modal.ModalSolution": lambda: modal.ModalSolution(P, 2, 1.0, 0.125, digits=D).response_function([0.5, 1.0]),
+    "modal.ModalSolution strings": lambda: modal.ModalSolution(fluids.Potential("2", "0.2"), 2, "0.7", "0.125",
+                                                               digits=D).response_function(["0.5", 1.0]),
+    "precision.exact": lambda: precision.exact("0.45"),
+    "precision.as_text": lambda: [precision.exact(precision.as_text(x)) for x in (precision.exact("0.45"), mpmath.mpf(0.1))],
     "responses.solve_shock": lambda: responses.solve_shock(P, 1.0, 0.125, N=2, digits=D),
     "responses.response_functions": lambda: responses.response_functions(V, 1.0, 0.125, [1.0], N=1, digits=D),
     "kernels.fluid_kernel": lambda: kernels.fluid_kernel(A, "c_i", [0.5], digits=D),
@@ -122,6 +126,19 @@ def test_double_precision_results_do_not_depend_on_the_callers_precision():
     mpmath.mp.dps = 15
     assert np.array([a.max_tip_displacement, a.max_tip_acceleration_ratio]).tobytes() == \
         np.array([b.max_tip_displacement, b.max_tip_acceleration_ratio]).tobytes()
+
+
+def test_string_inputs_do_not_depend_on_the_callers_precision():
+    # a string parameter is an mpf of 1020 digits: every path rounds it itself (double: float())
+    out = {}
+    for dps in (15, 40):
+        mpmath.mp.dps = dps
+        fluid = fluids.Potential("2", "0.2")
+        a = responses.solve_shock(fluid, "0.7", "0.125", N=3)
+        b = modal.ModalSolution(fluid, 2, "0.7", "0.125", digits=D).response_function(["0.5"])
+        out[dps] = (np.array([a.max_tip_displacement, a.max_tip_acceleration_ratio]).tobytes(), _flatten(b))
+    mpmath.mp.dps = 15
+    assert out[15] == out[40]
 
 
 # ---------------------------------------------------------------------------------------------- matplotlib
