@@ -134,6 +134,18 @@ def test_strings_equal_mpf_inputs_made_at_30_digits():
         assert 1e-20 < abs(rf.max_tip_displacement - rs.max_tip_displacement) < 1e-15
 
 
+def test_inverted_path_takes_strings_exactly():
+    # viscous (Laplace inversion at digits): strings agree with mpf inputs made at 40 digits to the
+    # 20-digit solve's error estimate; a path that rounded beta (or W, M, alpha, gamma) to a double
+    # anywhere would leave ~1e-17
+    rs = responses.solve_shock(Viscous("2", "0.2", "1e3"), "0.7", "0.125", N=2, digits=20)
+    with mpmath.workdps(40):
+        a, g, b, W, M = (mpmath.mpf(v) for v in ("2", "0.2", "1e3", "0.7", "0.125"))
+    rm = responses.solve_shock(Viscous(a, g, b), W, M, N=2, digits=20)
+    with mpmath.workdps(30):
+        assert abs(rs.max_tip_displacement - rm.max_tip_displacement) <= 10 * rs.error_estimate[DISPLACEMENT] < 1e-20
+
+
 # -- double precision: a string is float(text) -----------------------------------------------------
 FLUIDS = {  # each built from strings (c = str) or from the floats of the same strings (c = float)
     "vacuo": lambda c: InVacuo(),
