@@ -23,6 +23,7 @@ import mpmath
 import numpy as np
 
 from . import _arb, beam
+from .precision import for_precision
 from .validation import check_digits, check_int, check_kernels, check_modes, check_real
 
 __all__ = ["ModalSystem"]
@@ -40,6 +41,9 @@ class ModalSystem:
     M : float, density ratio ρ_f/ρ_s (Eq. 3)
     Q : int or None, vertical fluid modes (None: chosen by the fluid model)
     digits : None (double precision) or mpmath decimal digits
+
+    W and M accept decimal strings; with digits they are taken exactly (stored as the exact mpf); a
+    float is its binary value, without the PrecisionWarning of the solve entry points.
     """
 
     fluid: object
@@ -51,10 +55,14 @@ class ModalSystem:
 
     def __post_init__(self):
         check_modes(self.N)
-        check_real("W", self.W, lo=0, lo_open=True, what="dimensionless frequency")
-        check_real("M", self.M, lo=0, what="density ratio")
         if self.digits is not None:
             check_digits(self.digits)
+        # no PrecisionWarning here: the solve entry points warn; fsilib builds these at guard digits
+        # from doubles whose binary values are meant (fsilib.reference, fsilib.records)
+        object.__setattr__(self, "W", check_real("W", for_precision("W", self.W, self.digits, warn=False), lo=0,
+                                                 lo_open=True, what="dimensionless frequency"))
+        object.__setattr__(self, "M", check_real("M", for_precision("M", self.M, self.digits, warn=False), lo=0,
+                                                 what="density ratio"))
 
     @property
     def omega(self):

@@ -396,12 +396,14 @@ def record_response(fluid, N, W, M, record, t, Q=None, method=None):
     RecordResponse
     """
     from .modal import ModalSolution
+    from .precision import for_precision
     from .responses import InvertedSolution
     from .validation import check_array, check_int, check_real
 
     N = check_int("N", N, lo=1, what="number of beam modes")
-    W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
-    M = check_real("M", M, lo=0, what="density ratio")
+    # a double-precision response: W and M are doubles (a decimal string rounded once)
+    W = check_real("W", for_precision("W", W, None), lo=0, lo_open=True, what="dimensionless frequency")
+    M = check_real("M", for_precision("M", M, None), lo=0, what="density ratio")
     t = check_array("t", np.atleast_1d(np.asarray(t, dtype=float)), lo=0, what="output times")
     if method is None:
         method = "modal" if fluid.instantaneous else "dehoog"
