@@ -17,6 +17,7 @@ from fsilib import reference
 from fsilib.fluids import Acoustic, Potential
 from fsilib.parameters import GivenFloat
 from fsilib.responses import solve_shock
+from fsilib.warnings import PrecisionWarning
 
 ROD = """name = "rod"
 fluid = "acoustic"
@@ -101,10 +102,9 @@ def test_digits_take_the_toml_decimals_exactly(tmp_path):
     header, row = text[0].split(","), text[1].split(",")
     with mpmath.workdps(40):
         value = mpmath.mpf(row[header.index("max_tip_displacement_dimensionless")])
-    with mpmath.workdps(30):
-        W, M, a, g = (mpmath.mpf(x) for x in ("0.45", "0.3", "1.4", "0.15"))
-    exact = solve_shock(Potential(a, g), W, M, N=3, digits=30).max_tip_displacement
-    binary = solve_shock(Potential(1.4, 0.15), 0.45, 0.3, N=3, digits=30).max_tip_displacement
+    exact = solve_shock(Potential("1.4", "0.15"), "0.45", "0.3", N=3, digits=30).max_tip_displacement
+    with pytest.warns(PrecisionWarning, match="W = 0.45 is a float"):  # the doubles' binary values, said so
+        binary = solve_shock(Potential(1.4, 0.15), 0.45, 0.3, N=3, digits=30).max_tip_displacement
     with mpmath.workdps(40):
         assert abs(value - exact) <= 1e-28 * abs(exact)
         assert abs(binary - exact) > 1e-20 * abs(exact)    # the doubles nearest the decimals give another answer
