@@ -103,8 +103,9 @@ def test_digits_take_the_toml_decimals_exactly(tmp_path):
     with mpmath.workdps(40):
         value = mpmath.mpf(row[header.index("max_tip_displacement_dimensionless")])
     exact = solve_shock(Potential("1.4", "0.15"), "0.45", "0.3", N=3, digits=30).max_tip_displacement
-    with pytest.warns(PrecisionWarning, match="W = 0.45 is a float"):  # the doubles' binary values, said so
+    with pytest.warns(PrecisionWarning) as said:  # the doubles' binary values, and the warnings that say so
         binary = solve_shock(Potential(1.4, 0.15), 0.45, 0.3, N=3, digits=30).max_tip_displacement
+    assert {str(w.message).split(" = ")[0] for w in said} == {"W", "M", "alpha", "gamma"}
     with mpmath.workdps(40):
         assert abs(value - exact) <= 1e-28 * abs(exact)
         assert abs(binary - exact) > 1e-20 * abs(exact)    # the doubles nearest the decimals give another answer
