@@ -347,6 +347,29 @@ def displacement_pressure_strip():
             "ratio_rigorous_to_paper": sp.simplify((F_sh + F_p1) / (F_sh + paper))}
 
 
+def two_wall_closure():
+    """The history coefficient with both walls' layers, as a factor on the paper's (strip limit).
+
+    In the strip limit (q = 0, A = c₀) Eq. (55) gives Ĉ = c₀ + κ_paper/√(βs), κ_paper = 2(1 + c₀)
+    = 4α²/(α² − 1); the inner layer's shear and displacement pressure and the outer wall's layer
+    (:func:`displacement_pressure_strip`) give κ_two = 4α(α³ + 1)/(α² − 1)². The two-wall closure
+    keeps the modal structure of Eqs. (55)–(56) and multiplies their history factor 2/√(βs) by
+    ρ(α) = κ_two/κ_paper = (α³ + 1)/(α(α² − 1)) — exact in the strip limit, where every mode sees c₀,
+    and tending to the paper's as α → ∞ (ρ → 1). It equals the paper's kernels at the Stokes number
+    β/ρ².
+    """
+    strip = displacement_pressure_strip()
+    rho = sp.simplify(strip["kappa_two_walls"] / strip["kappa_paper"])
+    closed = (alpha**3 + 1) / (alpha * (alpha**2 - 1))
+    assert sp.simplify(rho - closed) == 0
+    assert sp.limit(closed, alpha, sp.oo) == 1 and closed.subs(alpha, 2) == sp.Rational(3, 2)
+    # the paper's kernels at beta / rho^2 carry the history factor rho * 2/sqrt(beta s) (alpha = 1 + x > 1)
+    x = sp.Symbol("x", positive=True)
+    rho_x = closed.subs(alpha, 1 + x)
+    assert sp.simplify(2 / sp.sqrt(beta / rho_x**2 * s) - rho_x * 2 / sp.sqrt(beta * s)) == 0
+    return {"rho": closed, "kappa_two_walls": strip["kappa_two_walls"], "kappa_paper": strip["kappa_paper"]}
+
+
 def stokes_annulus(alpha_value, lam, dps=50):
     """Exact 2-D Stokes solution for a rigid cylinder oscillating in a fixed coaxial tube (mpmath).
 
@@ -426,7 +449,13 @@ def kernels():
     C_mn = forces["C_mn"].subs(sub)
     inner_s = comp["inner_factor"].subs({eta: e, s: ss})
     inner_t = sp.erfc(e / (2 * sp.sqrt(tt)))
+    a = sp.Symbol("alpha")
+    rho = two_wall_closure()["rho"].subs(alpha, a)
     return [
+        Kernel("two_wall_ratio", (a,), rho,
+               "Two-wall closure: factor (alpha**3 + 1)/(alpha*(alpha**2 - 1)) on the history term of "
+               "Eqs. (55)-(56), the ratio of both walls' strip-limit coefficient 4 alpha (alpha^3 + 1)/"
+               "(alpha^2 - 1)^2 to the paper's 2 (1 + c0)."),
         Kernel("history_factor", (b, ss), hist_s,
                "Laplace-domain viscous history factor 2/sqrt(beta*s) of Eqs. (53), (55)-(56) "
                "(principal square root: branch cut on the negative real s axis)."),
@@ -447,7 +476,7 @@ def kernels():
 def check_all():
     """Run every step (each asserts its own result)."""
     return {"inner": inner_equations(), "laplace": laplace_solution(), "composite": composite_solution(),
-            "forces": modal_forces(), "stokes": stokes_cylinder()}
+            "forces": modal_forces(), "stokes": stokes_cylinder(), "two_wall": two_wall_closure()}
 
 
 def generate():
