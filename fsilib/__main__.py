@@ -1,8 +1,33 @@
 """Command line: ``python -m fsilib {solve,response,kernel,sweep,reproduce,reference} ...``.
 
 Every command validates its arguments; a bad argument ends with exit code 2 and one line on stderr
-naming the argument (never a traceback). ``--json`` prints one JSON object on stdout. With
-``--digits D`` numbers are computed with mpmath at D digits and printed as strings carrying them.
+naming the argument and its valid range (never a traceback). ``--json`` prints one JSON object on
+stdout; without it the same content is printed as a table of name, value and unit.
+
+Physics parameters have no defaults. ``--alpha`` and ``--gamma`` are required for ``--fluid``
+potential, viscous and acoustic, ``--beta`` for viscous, ``--Omega`` for acoustic, ``--M`` for
+solve, response and sweep. An option of another model (``--beta`` or ``--Omega`` where the
+model has none) is refused. With ``--fluid vacuo`` the geometry and density (``--alpha``,
+``--gamma``, ``--M``) are accepted but have no effect; the output lists them under ``not_used``.
+
+Numbers. Every numeric physics option (``--W --M --alpha --gamma --beta --Omega --t-max --t``,
+sweep's ``--from --to``) is read as a decimal string. In double precision it is converted with
+``float``; with ``--digits D`` it is converted exactly, as ``mpmath.mpf`` of the text at
+:data:`EXACT_DPS` digits (more than any working precision fsilib accepts, so the library rounds
+it to its own), never through a float. Results are then printed as strings carrying D digits. The
+JSON ``parameters`` echo each parameter as the string given (null when not given), so that a run
+can be repeated exactly.
+
+Error estimates and units. ``solve`` reports ``error_estimate`` per maximum and, for the Laplace
+inversions (viscous, acoustic), their frequency coverage ``max_frequency`` (null for the exact
+modal solution); ``response`` and ``kernel`` one ``error_estimate`` per time, ``sweep`` one
+``error_estimates`` per value. Every JSON object carries ``units``: each quantity is dimensionless,
+and its unit in the paper's normalisation (Table 1a: time 1/omega_i, displacement U_i/omega_i,
+acceleration U_i omega_i) is named.
+
+The acoustic model at ``--digits``: its inversion's accuracy is set by the frequency coverage,
+not the digits, and a high-precision acoustic solve costs very long; ``solve`` and ``response``
+refuse it unless ``--allow-slow`` is given (see :data:`ACOUSTIC_DIGITS_REFUSAL`).
 
 ``solve`` chooses the number of beam modes N itself unless ``--modes N`` fixes it: modes are added
 (:func:`fsilib.convergence.converged_shock`) until both design quantities change by less than
@@ -19,11 +44,26 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 
-__all__ = ["main"]
+__all__ = ["main", "build_parser"]
 
 FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
+#: the fluid parameters of each model (Eqs. 16-17); the others are refused
+FLUID_PARAMETERS = {"vacuo": (), "potential": ("alpha", "gamma"), "viscous": ("alpha", "gamma", "beta"),
+                    "acoustic": ("alpha", "gamma", "Omega")}
+#: accepted with --fluid vacuo although the beam in vacuo does not depend on them (reported as not_used)
+VACUO_IGNORED = ("alpha", "gamma", "M")
+#: what each physics option is and its valid range (help texts and error messages)
+PARAMETER_TEXT = {
+    "W": "dimensionless frequency (Eq. 3), > 0",
+    "M": "density ratio rho_f/rho_s (Eq. 3), >= 0",
+    "alpha": "confinement ratio R2/R1 (Eq. 16), > 1",
+    "gamma": "aspect ratio R1/L (Eq. 16), > 0",
+    "beta": "Stokes number R1^2 omega_i/nu (Eq. 16; viscous model), > 0",
+    "Omega": "compressibility number R1 omega_i/c_f (Eq. 17; acoustic model), > 0",
+}
 #: default relative tolerance of solve's automatic N. Measured (fsilib.convergence, W = 0.3, M = 1/8,
 #: alpha = 2, gamma = 0.2): the tip acceleration changes by 1e-4..1e-3 per added mode up to N ~ 7 and
 #: by 1e-5..1e-4 up to N = 20, so 1e-3 is met at N = 5-7 for every fluid (in vacuo 6, potential 7,
@@ -32,6 +72,43 @@ FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
 DEFAULT_TOL = 1e-3
 #: exit code of a tolerance that was not reached (ConvergenceError)
 EXIT_NOT_CONVERGED = 3
+#: digits at which a decimal option is converted with --digits: above validation.MAX_DIGITS (1000),
+#: so that the text, not a rounding of it, reaches the library's own precision
+EXACT_DPS = 1020
+#: why an acoustic solve/response at --digits is refused without --allow-slow. Measured (2 shared
+#: cores): solve --fluid acoustic --W 0.3 --M 0.125 --alpha 2 --gamma 0.2 --Omega 1 --modes 3
+#: --digits 20 did not finish in 5 minutes (killed: 277 s CPU, 1.4 GB resident; a 30-digit solve
+#: ran > 20 minutes, 3.6 GB), while kernel --fluid acoustic --digits 20 took 3.6 s (c_i, 2 times)
+#: and 7.8 s (C, m = n = 2, 1 time). The 2e-8 and the coverage^-5 are README's acoustic coverage
+#: study (W = 0.3, N = 3, 20 digits)
+ACOUSTIC_DIGITS_REFUSAL = (
+    "--digits {digits} with --fluid acoustic is refused: the acoustic inversion's accuracy is limited by its "
+    "frequency coverage, not by the digits (about 2e-8 relative at the default coverage, falling like "
+    "coverage^-5 for the tip displacement), and a {digits}-digit acoustic {command} takes very long (N = 3 at "
+    "20 digits did not finish in 5 minutes); run it in double precision and read error_estimate, or use "
+    "kernel --digits (seconds), or give --allow-slow to run it anyway")
+
+# units of the outputs (dimensionless; the unit in the paper's normalisation, Table 1a)
+T_UNIT = "dimensionless (unit 1/omega_i, Table 1a)"
+X_UNIT = "dimensionless (unit U_i/omega_i, Table 1a)"
+A_UNIT = "dimensionless (unit U_i*omega_i, Table 1a)"
+RATIO_UNIT = "dimensionless (ratio to the imposed peak 1/2 of Eq. 63; accelerations in unit U_i*omega_i, Table 1a)"
+FREQ_UNIT = "dimensionless (unit omega_i, Table 1a)"
+H_UNIT = "dimensionless (unit 1/omega_i, Table 1a: x_n per unit imposed acceleration and time, Eq. 42)"
+KERNEL_UNIT = "dimensionless (fluid response function, Eqs. 47, 54-56, 62, in the normalisation of Table 1a)"
+ERROR_UNIT = "absolute, in the unit of the quantity it estimates"
+PARAMETER_UNITS = {"W": "dimensionless (Eq. 3)", "M": "dimensionless (Eq. 3)", "alpha": "dimensionless (Eq. 16)",
+                   "gamma": "dimensionless (Eq. 16)", "beta": "dimensionless (Eq. 16)",
+                   "Omega": "dimensionless (Eq. 17)", "t_max": T_UNIT}
+SHOCK_UNITS = {"max_tip_displacement": X_UNIT, "time_of_max_tip_displacement": T_UNIT,
+               "max_tip_acceleration_ratio": RATIO_UNIT, "time_of_max_tip_acceleration": T_UNIT}
+#: columns of solve --history (the reference data's naming: <quantity>_dimensionless)
+HISTORY_COLUMNS = {"t_dimensionless": T_UNIT, "tip_displacement_dimensionless": X_UNIT,
+                   "tip_absolute_acceleration_dimensionless": A_UNIT,
+                   "tip_displacement_error_estimate_dimensionless": X_UNIT,
+                   "tip_absolute_acceleration_error_estimate_dimensionless": A_UNIT}
+#: points of the solve --history grid over [0, t_max]
+HISTORY_POINTS = 2001
 
 
 class UsageError(Exception):
@@ -43,47 +120,135 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: {message}")
 
 
-def _floats(text, name):
-    try:
-        return [float(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise UsageError(f"--{name} = {text!r} is not a comma-separated list of numbers") from None
+# a decimal number as typed (nan and inf pass here so that validation names them with the range)
+_DECIMAL = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|[+-]?(nan|inf|infinity)", re.IGNORECASE)
+
+
+def _decimal(option, text):
+    """An argparse type: the decimal string itself, validated (converted later, see _value)."""
+
+    def parse(value):
+        if not _DECIMAL.fullmatch(value.strip()):
+            raise UsageError(f"{option} = {value!r} is not a decimal number: {option} must be {text}")
+        return value.strip()
+
+    parse.__name__ = "decimal"
+    return parse
+
+
+def _decimal_list(option, text):
+    """An argparse type: comma-separated decimal strings (empty items skipped), validated."""
+
+    def parse(value):
+        items = [x.strip() for x in value.split(",") if x.strip()]
+        if not all(_DECIMAL.fullmatch(x) for x in items):
+            raise UsageError(f"{option} = {value!r} is not a comma-separated list of decimal numbers: "
+                             f"{option} must be {text}")
+        return items
+
+    parse.__name__ = "decimal list"
+    return parse
+
+
+def _value(text, digits):
+    """The number of a decimal option: float(text) in double precision, exact at --digits (EXACT_DPS)."""
+    if text is None:
+        return None
+    if digits is None:
+        return float(text)
+    import mpmath
+
+    with mpmath.workdps(EXACT_DPS):
+        return mpmath.mpf(text)
+
+
+def _values(texts, digits, option):
+    """A decimal list as numbers, validated as times (finite, >= 0) on its float values first."""
+    import numpy as np
+
+    from .validation import check_times
+
+    check_times(option.lstrip("-"), np.array([float(x) for x in texts]))
+    if digits is None:
+        return [float(x) for x in texts]
+    return np.array([_value(x, digits) for x in texts], dtype=object)
 
 
 def _number(x, digits):
-    """JSON value: a float in double precision, a string with all digits at high precision."""
+    """JSON value: a float in double precision, a string carrying all the digits at high precision."""
     import mpmath
 
     if digits is None:
         return float(x)
-    return mpmath.nstr(mpmath.mpf(x), digits, min_fixed=-3, max_fixed=3)
+    with mpmath.workdps(digits):  # mpf() rounds to the current precision: outside, to 53 bits
+        return mpmath.nstr(mpmath.mpf(x), digits, min_fixed=-3, max_fixed=3)
+
+
+def _prepare(args, swept=None):
+    """Checks the model's parameters (required, refused, not used) before any computation.
+
+    ``swept``: a parameter swept by sweep (not required, and refused as a fixed option).
+    Returns the names given but not used (in vacuo: alpha, gamma, M).
+    """
+    from .validation import check_digits
+
+    if getattr(args, "digits", None) is not None:
+        check_digits(args.digits)
+    name = args.fluid
+    own = FLUID_PARAMETERS[name]
+    for p in ("beta", "Omega"):
+        if getattr(args, p) is not None and p not in own:
+            model = "viscous" if p == "beta" else "acoustic"
+            raise UsageError(f"--{p} = {getattr(args, p)} is not a parameter of --fluid {name}: --{p} is the "
+                             f"{PARAMETER_TEXT[p]}, for --fluid {model} only; omit it")
+        if p == swept and getattr(args, p) is not None:
+            raise UsageError(f"--{p} is the swept parameter: give --from/--to instead of --{p}")
+    missing = [p for p in own if getattr(args, p) is None and p != swept]
+    if missing:
+        opts = (", ".join(f"--{p}" for p in missing[:-1]) + " and " if len(missing) > 1 else "") + f"--{missing[-1]}"
+        what = "; ".join(f"--{p}: {PARAMETER_TEXT[p]}" for p in missing)
+        raise UsageError(f"{opts} {'is' if len(missing) == 1 else 'are'} required for --fluid {name} ({what})")
+    if name == "vacuo":
+        return [p for p in VACUO_IGNORED if getattr(args, p, None) is not None]
+    return []
+
+
+def _refuse_slow_acoustic(args, command):
+    if args.fluid == "acoustic" and args.digits is not None and not args.allow_slow:
+        raise UsageError(ACOUSTIC_DIGITS_REFUSAL.format(digits=args.digits, command=command))
 
 
 def _fluid(args):
     from . import fluids
 
+    d = args.digits
     if args.fluid == "vacuo":
         return fluids.InVacuo()
+    a, g = _value(args.alpha, d), _value(args.gamma, d)
     if args.fluid == "potential":
-        return fluids.Potential(args.alpha, args.gamma)
+        return fluids.Potential(a, g)
     if args.fluid == "viscous":
-        if args.beta is None:
-            raise UsageError("--beta is required for --fluid viscous (Stokes number, > 0)")
-        return fluids.Viscous(args.alpha, args.gamma, args.beta)
-    if args.Omega is None:
-        raise UsageError("--Omega is required for --fluid acoustic (compressibility number, > 0)")
-    return fluids.Acoustic(args.alpha, args.gamma, args.Omega)
+        return fluids.Viscous(a, g, _value(args.beta, d))
+    return fluids.Acoustic(a, g, _value(args.Omega, d))
+
+
+def _parameters(args, names=("W", "M", "alpha", "gamma", "beta", "Omega")):
+    """The physics parameters as the strings given (null when not given): the exact inputs."""
+    return {k: getattr(args, k, None) for k in names}
+
+
+def _common_output(args, not_used):
+    return {"not_used": not_used, "parameters": _parameters(args)}
 
 
 def _model_arguments(p, with_W=True, auto_modes=False):
-    p.add_argument("--fluid", required=True, choices=FLUIDS, help="fluid model")
+    p.add_argument("--fluid", required=True, choices=FLUIDS,
+                   help="fluid model: vacuo, potential, viscous (needs --beta) or acoustic (needs --Omega)")
     if with_W:
-        p.add_argument("--W", type=float, required=True, help="dimensionless frequency (Eq. 3), > 0")
-        p.add_argument("--M", type=float, required=True, help="density ratio rho_f/rho_s (Eq. 3), >= 0")
-    p.add_argument("--alpha", type=float, default=2.0, help="confinement ratio R2/R1 (> 1)")
-    p.add_argument("--gamma", type=float, default=0.2, help="aspect ratio R1/L (> 0)")
-    p.add_argument("--beta", type=float, help="Stokes number (viscous model), > 0")
-    p.add_argument("--Omega", type=float, help="compressibility number (acoustic model), > 0")
+        p.add_argument("--W", type=_decimal("--W", "> 0"), required=True, help=PARAMETER_TEXT["W"])
+        p.add_argument("--M", type=_decimal("--M", ">= 0"), required=True,
+                       help=PARAMETER_TEXT["M"] + " (no effect with --fluid vacuo)")
+    _fluid_arguments(p)
     if auto_modes:
         p.add_argument("--modes", type=int, default=None,
                        help="fixed number of beam modes N (default: N chosen to --tol by adding modes)")
@@ -95,25 +260,45 @@ def _model_arguments(p, with_W=True, auto_modes=False):
     else:
         p.add_argument("--modes", type=int, default=6, help="number of beam modes N (default 6)")
     p.add_argument("--fluid-modes", type=int, default=None, help="vertical fluid modes Q (default: automatic)")
-    p.add_argument("--digits", type=int, default=None, help="mpmath precision in digits (default: double)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    _digits_arguments(p)
+
+
+def _fluid_arguments(p):
+    for name in ("alpha", "gamma"):
+        p.add_argument(f"--{name}", type=_decimal(f"--{name}", PARAMETER_TEXT[name].rsplit(", ", 1)[1]), default=None,
+                       help=PARAMETER_TEXT[name] + "; required for potential, viscous, acoustic (no effect in vacuo)")
+    for name in ("beta", "Omega"):
+        p.add_argument(f"--{name}", type=_decimal(f"--{name}", "> 0"), default=None, help=PARAMETER_TEXT[name])
+
+
+def _digits_arguments(p):
+    p.add_argument("--digits", type=int, default=None,
+                   help="compute with mpmath at this many digits (15..1000; default: double precision); "
+                        "numeric options are then taken exactly from their decimal text")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+
+
+def _allow_slow_argument(p):
+    p.add_argument("--allow-slow", dest="allow_slow", action="store_true",
+                   help="run an acoustic computation at --digits although it takes very long (refused otherwise)")
 
 
 def _cmd_solve(args):
     from .convergence import N_MAX_DEFAULT, converged_shock
     from .responses import solve_shock
 
+    not_used = _prepare(args)
+    _refuse_slow_acoustic(args, "solve")
     if args.modes is not None:
         for opt, value in (("--tol", args.tol), ("--max-modes", args.max_modes)):
             if value is not None:
                 raise UsageError(f"{opt} = {value} applies to the automatic N only: give --modes or {opt}, not both")
+    d = args.digits
     fluid = _fluid(args)
-    if args.history and not fluid.instantaneous:
-        raise UsageError(f"--history is available for --fluid vacuo and potential only (exact modal solution), "
-                         f"not {args.fluid}")
+    W, M, t_max = _value(args.W, d), _value(args.M, d), _value(args.t_max, d)
     convergence = None
     if args.modes is not None:
-        res = solve_shock(fluid, args.W, args.M, N=args.modes, t_max=args.t_max, digits=args.digits, Q=args.fluid_modes)
+        res = solve_shock(fluid, W, M, N=args.modes, t_max=t_max, digits=d, Q=args.fluid_modes)
     else:
         from .validation import MAX_MODES, check_int, check_real
 
@@ -121,15 +306,14 @@ def _cmd_solve(args):
                          what="relative tolerance of the automatic N")
         N_max = check_int("--max-modes", N_MAX_DEFAULT if args.max_modes is None else args.max_modes, lo=3, hi=MAX_MODES,
                           what="largest N of the automatic N")
-        conv = converged_shock(fluid, args.W, args.M, tol=tol, N_max=N_max, digits=args.digits, Q=args.fluid_modes,
-                               t_max=args.t_max)
+        conv = converged_shock(fluid, W, M, tol=tol, N_max=N_max, digits=d, Q=args.fluid_modes, t_max=t_max)
         res = conv.result
         convergence = {"tol": conv.tol, "max_modes": N_max, "quantities": list(conv.quantities),
                        "criterion": "relative change below tol for 2 consecutive added modes, and relative error "
                                     "estimate below tol (fsilib.convergence.converged_shock)",
                        "last_change": {k: float(v) for k, v in conv.last_change.items()},
                        "history": conv.history}
-    d = args.digits
+    max_frequency = res.settings.get("max_frequency") if res.method != "modal" else None
     out = {
         "fluid": args.fluid,
         "max_tip_displacement": _number(res.max_tip_displacement, d),
@@ -140,36 +324,44 @@ def _cmd_solve(args):
         "modes": res.modes,
         "fluid_modes": res.fluid_modes,
         "method": res.method,
+        "max_frequency": None if max_frequency is None else float(max_frequency),
         "digits": d,
         "error_estimate": {k: float(v) for k, v in res.error_estimate.items()},
         "convergence": convergence,
-        "parameters": {k: getattr(args, k) for k in ("W", "M", "alpha", "gamma", "beta", "Omega")},
+        **_common_output(args, not_used),
     }
+    units = {**SHOCK_UNITS, **PARAMETER_UNITS, "max_frequency": FREQ_UNIT, "error_estimate": ERROR_UNIT,
+             "convergence.tol": "relative", "convergence.last_change": "relative change (dimensionless)"}
     if args.history:
+        out["history"] = {"file": args.history, "points": HISTORY_POINTS, "columns": dict(HISTORY_COLUMNS),
+                          "precision": "double"}
+        units["history"] = "the unit of each column is in history.columns"
         _write_history(args, fluid, res)
+    out["units"] = units
     _emit(out, args.json)
 
 
 def _write_history(args, fluid, res):
+    """The tip history of the result (its N, window and inversion coverage) on HISTORY_POINTS times,
+    in double precision, with the error estimate of each value; written atomically."""
     import os
     import tempfile
 
     import numpy as np
 
-    from .excitations import SineShock
-    from .modal import ModalSolution
+    from .responses import tip_history
 
-    t = np.linspace(0.0, float(res.t_max), 2001)
-    sol = ModalSolution(fluid, res.modes, args.W, args.M, Q=args.fluid_modes)  # the N of the result
-    exc = SineShock()
-    x = sol.tip(sol.modal_response(exc, t, 0))
-    a = sol.tip(sol.modal_response(exc, t, 2)) + exc.acceleration(t)
+    t = np.linspace(0.0, float(res.t_max), HISTORY_POINTS)
+    h = tip_history(fluid, res.modes, float(args.W), float(args.M), t, float(res.t_max), Q=args.fluid_modes,
+                    method=res.method, max_frequency=res.settings.get("max_frequency") if res.method != "modal" else None)
+    columns = [t, h["tip_displacement"], h["tip_absolute_acceleration"], h["tip_displacement_error_estimate"],
+               h["tip_absolute_acceleration_error_estimate"]]
     directory = os.path.dirname(os.path.abspath(args.history))
     fd, tmp = tempfile.mkstemp(dir=directory, prefix=".history.", suffix=".tmp")
     try:  # written under a temporary name, renamed when complete; removed on any failure
         with os.fdopen(fd, "w") as fh:
-            fh.write("t_dimensionless,tip_displacement_dimensionless,tip_absolute_acceleration_dimensionless\n")
-            for row in zip(t, x, a):
+            fh.write(",".join(HISTORY_COLUMNS) + "\n")
+            for row in zip(*columns):
                 fh.write(",".join(repr(float(v)) for v in row) + "\n")
         os.replace(tmp, args.history)
     finally:
@@ -178,32 +370,47 @@ def _write_history(args, fluid, res):
 
 
 def _cmd_response(args):
-    import numpy as np
+    from .responses import response_functions_estimated
 
-    from .responses import response_functions
-
-    t = _floats(args.t, "t")
+    not_used = _prepare(args)
+    _refuse_slow_acoustic(args, "response")
+    d = args.digits
+    t = _values(args.t, d, "--t")
     n = args.n
     if not 1 <= n <= args.modes:
         raise UsageError(f"--n = {n} is out of range: --n must be between 1 and --modes = {args.modes}")
-    H = response_functions(_fluid(args), args.W, args.M, np.array(t), N=args.modes, digits=args.digits, Q=args.fluid_modes)
-    out = {"n": n, "t": t, "H": [_number(v, args.digits) for v in H[:, n - 1]], "modes": args.modes}
+    import numpy as np
+
+    H, err = response_functions_estimated(_fluid(args), _value(args.W, d), _value(args.M, d),
+                                          t if d is not None else np.array(t), N=args.modes, digits=d,
+                                          Q=args.fluid_modes)
+    out = {"fluid": args.fluid, "n": n, "t": t if d is None else list(args.t),
+           "H": [_number(v, d) for v in H[:, n - 1]],
+           "error_estimate": [float(e) for e in np.asarray(err)[:, n - 1]], "modes": args.modes, "digits": d,
+           **_common_output(args, not_used),
+           "units": dict(t=T_UNIT, H=H_UNIT, error_estimate=ERROR_UNIT, **PARAMETER_UNITS)}
     _emit(out, args.json)
 
 
 def _cmd_kernel(args):
     from .kernels import fluid_kernel
 
-    t = _floats(args.t, "t")
-    if not t:
+    not_used = _prepare(args)
+    d = args.digits
+    if not args.t:
         raise UsageError("--t is empty: give comma-separated times >= 0")
+    t = _values(args.t, d, "--t")
     if args.name == "C" and (args.m is None or args.n is None):
         raise UsageError("--name C needs --m and --n (beam mode numbers >= 1)")
     if args.name == "C_i" and args.n is None:
         raise UsageError("--name C_i needs --n (beam mode number >= 1)")
-    k = fluid_kernel(_fluid(args), args.name, t, m=args.m, n=args.n, Q=args.fluid_modes, digits=args.digits)
-    out = {"t": t, args.name: [_number(v, args.digits) for v in k.regular], "delta_coefficient": float(k.delta),
-           "error_estimate": [float(e) for e in k.error_estimate], "method": k.method}
+    k = fluid_kernel(_fluid(args), args.name, list(t), m=args.m, n=args.n, Q=args.fluid_modes, digits=d)
+    out = {"fluid": args.fluid, "t": t if d is None else list(args.t),
+           args.name: [_number(v, d) for v in k.regular], "delta_coefficient": float(k.delta),
+           "error_estimate": [float(e) for e in k.error_estimate], "method": k.method, "digits": d,
+           "not_used": not_used, "parameters": _parameters(args, ("alpha", "gamma", "beta", "Omega")),
+           "units": dict({"t": T_UNIT, args.name: KERNEL_UNIT, "delta_coefficient": KERNEL_UNIT,
+                          "error_estimate": ERROR_UNIT}, **PARAMETER_UNITS)}
     _emit(out, args.json)
 
 
@@ -221,14 +428,17 @@ def _cmd_sweep(args):
         raise UsageError("--W is the swept parameter: give --from/--to instead of --W")
     if args.param != "W" and args.W is None:
         raise UsageError(f"--W is required when sweeping --param {args.param}")
+    not_used = _prepare(args, swept=args.param)
+    start, stop = float(args.start), float(args.stop)
     if args.log:
-        if args.start <= 0 or args.stop <= 0:
+        if start <= 0 or stop <= 0:
             raise UsageError("--log needs --from > 0 and --to > 0")
-        values = np.geomspace(args.start, args.stop, args.points)
+        values = np.geomspace(start, stop, args.points)
     else:
-        values = np.linspace(args.start, args.stop, args.points)
-    curve = sweep(args.fluid, args.param, values, W=args.W, M=args.M, alpha=args.alpha, gamma=args.gamma,
-                  beta=args.beta, Omega=args.Omega, N=args.modes, quantity=args.quantity)
+        values = np.linspace(start, stop, args.points)
+    curve = sweep(args.fluid, args.param, values, W=_value(args.W, None), M=float(args.M), alpha=_value(args.alpha, None),
+                  gamma=_value(args.gamma, None), beta=_value(args.beta, None), Omega=_value(args.Omega, None),
+                  N=args.modes, quantity=args.quantity)
     if args.out:
         import os
         import tempfile
@@ -241,8 +451,16 @@ def _cmd_sweep(args):
         finally:
             if os.path.exists(tmp):
                 os.remove(tmp)
-    _emit({"param": args.param, "values": [float(v) for v in values], "quantity": args.quantity,
-           "results": [float(v) for v in curve.values], "attrs": {k: str(v) for k, v in curve.attrs.items()}}, args.json)
+    params = _parameters(args)
+    params.update({"from": args.start, "to": args.stop})
+    _emit({"fluid": args.fluid, "param": args.param, "values": [float(v) for v in values], "quantity": args.quantity,
+           "results": [float(v) for v in curve.values],
+           "error_estimates": [float(e) for e in curve.coords["error_estimate"].values],
+           "modes": args.modes, "attrs": {k: str(v) for k, v in curve.attrs.items()}, "not_used": not_used,
+           "parameters": params,
+           "units": dict({"values": PARAMETER_UNITS[args.param], "results": SHOCK_UNITS[args.quantity],
+                          "error_estimates": ERROR_UNIT, "from": PARAMETER_UNITS[args.param],
+                          "to": PARAMETER_UNITS[args.param]}, **PARAMETER_UNITS)}, args.json)
 
 
 def _cmd_reproduce(args):
@@ -263,53 +481,114 @@ def _emit(out, as_json):
     if as_json:
         print(json.dumps(out))
     else:
-        for k, v in out.items():
-            print(f"{k}: {v}")
+        print(_table(out))
 
 
-def build_parser():
-    parser = _Parser(prog="python -m fsilib", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+#: list entries shown in full in the table; longer lists show their ends and their length
+TABLE_LIST_ITEMS = 6
 
+
+def _cell(v):
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, list):
+        if any(isinstance(x, (dict, list)) for x in v):
+            return f"{len(v)} entries (--json shows them)"
+        items = [_cell(x) for x in v]
+        if len(items) > TABLE_LIST_ITEMS:
+            items = items[:3] + ["..."] + items[-2:] + [f"({len(v)} values)"]
+        return ", ".join(items) if items else "(none)"
+    return str(v)
+
+
+def _table(out):
+    """The output as aligned rows name | value | unit; nested dicts flattened as parent.child."""
+    units = out.get("units", {})
+    rows = []
+
+    def walk(name, value, root):
+        if isinstance(value, dict) and value:
+            for k, v in value.items():
+                walk(f"{name}.{k}", v, root)
+            return
+        parts = name.split(".")
+        prefixes = [".".join(parts[:i]) for i in range(len(parts), 0, -1)]
+        if root in ("error_estimate", "parameters"):  # an estimate has the unit of its quantity
+            prefixes.insert(1, parts[-1])
+        unit = next((units[k] for k in prefixes if k in units), "")
+        rows.append((name, _cell(value) if value != {} else "-", unit))
+
+    for k, v in out.items():
+        if k != "units":
+            walk(k, v, k)
+    w0 = max(len(r[0]) for r in rows)
+    w1 = min(max(len(r[1]) for r in rows), 60)
+    return "\n".join(f"{a:<{w0}}  {b:<{w1}}  {c}".rstrip() for a, b, c in rows)
+
+
+def _add_solve(sub):
     p = sub.add_parser("solve", help="sine-wave shock (Eqs. 63-64): tip maxima")
     _model_arguments(p, auto_modes=True)
-    p.add_argument("--t-max", type=float, default=None, help="end of the window (default 2pi + 3 periods of mode 1)")
-    p.add_argument("--history", default=None, help="write the tip history to this CSV file")
+    _allow_slow_argument(p)
+    p.add_argument("--t-max", type=_decimal("--t-max", "> 0"), default=None,
+                   help="end of the window, > 0 (default 2pi + 3 periods of mode 1)")
+    p.add_argument("--history", default=None,
+                   help=f"write the tip history ({HISTORY_POINTS} times over the window, double precision, with "
+                        "error estimates) to this CSV file")
     p.set_defaults(run=_cmd_solve)
 
+
+def _add_response(sub):
     p = sub.add_parser("response", help="response functions H_n(t) (Eq. 42)")
     _model_arguments(p)
+    _allow_slow_argument(p)
     p.add_argument("--n", type=int, required=True, help="mode number n (1..modes)")
-    p.add_argument("--t", required=True, help="comma-separated times")
+    p.add_argument("--t", type=_decimal_list("--t", "times >= 0"), required=True, help="comma-separated times >= 0")
     p.set_defaults(run=_cmd_response)
 
+
+def _add_kernel(sub):
     p = sub.add_parser("kernel", help="fluid kernels c_i(t), C_m^n(t) (Eqs. 47, 54-56, 62)")
     _model_arguments(p, with_W=False)
-    p.add_argument("--name", required=True, choices=("c_i", "C_i", "C"), help="which kernel")
-    p.add_argument("--m", type=int, default=None)
-    p.add_argument("--n", type=int, default=None)
-    p.add_argument("--t", required=True, help="comma-separated times")
+    p.add_argument("--name", required=True, choices=("c_i", "C_i", "C"),
+                   help="which kernel: c_i (acoustic, Eq. 61), C_i (C_i^n, needs --n) or C (C_m^n, needs --m, --n)")
+    p.add_argument("--m", type=int, default=None, help="beam mode m of C_m^n (>= 1)")
+    p.add_argument("--n", type=int, default=None, help="beam mode n of C_i^n and C_m^n (>= 1)")
+    p.add_argument("--t", type=_decimal_list("--t", "times >= 0"), required=True, help="comma-separated times >= 0")
     p.set_defaults(run=_cmd_kernel)
 
+
+def _add_sweep(sub):
     p = sub.add_parser("sweep", help="design curve: a quantity over a swept parameter")
     _model_arguments(p, with_W=False)
-    p.add_argument("--W", type=float, default=None)
-    p.add_argument("--M", type=float, required=True)
-    p.add_argument("--param", required=True, choices=("W", "beta", "Omega"))
-    p.add_argument("--from", dest="start", type=float, required=True)
-    p.add_argument("--to", dest="stop", type=float, required=True)
-    p.add_argument("--points", type=int, required=True)
-    p.add_argument("--log", action="store_true")
+    p.add_argument("--W", type=_decimal("--W", "> 0"), default=None,
+                   help=PARAMETER_TEXT["W"] + "; required unless --param W")
+    p.add_argument("--M", type=_decimal("--M", ">= 0"), required=True,
+                   help=PARAMETER_TEXT["M"] + " (no effect with --fluid vacuo)")
+    p.add_argument("--param", required=True, choices=("W", "beta", "Omega"), help="the swept parameter")
+    p.add_argument("--from", dest="start", type=_decimal("--from", "> 0"), required=True,
+                   help="first value of the swept parameter, > 0")
+    p.add_argument("--to", dest="stop", type=_decimal("--to", "> 0"), required=True,
+                   help="last value of the swept parameter, > 0")
+    p.add_argument("--points", type=int, required=True, help="number of values, 1..100000")
+    p.add_argument("--log", action="store_true", help="geometric spacing of the values (default: linear)")
     p.add_argument("--quantity", default="max_tip_acceleration_ratio",
-                   choices=("max_tip_acceleration_ratio", "max_tip_displacement"))
-    p.add_argument("--out", default=None, help="NetCDF output file")
+                   choices=("max_tip_acceleration_ratio", "max_tip_displacement"),
+                   help="the design quantity (default max_tip_acceleration_ratio)")
+    p.add_argument("--out", default=None, help="NetCDF output file (with the error_estimate coordinate)")
     p.set_defaults(run=_cmd_sweep)
 
+
+def _add_reproduce(sub):
     p = sub.add_parser("reproduce", help="regenerate the paper's figures, data and REPORT.md")
     p.add_argument("--out", default="out", help="output folder (default out/)")
     p.add_argument("--quick", action="store_true", help="coarser grids (CI)")
     p.set_defaults(run=_cmd_reproduce)
 
+
+def _add_reference(sub):
     p = sub.add_parser("reference", help="validation data with provenance (CSV/NetCDF + JSON sidecar)")
     g = p.add_mutually_exclusive_group(required=True)
     g.add_argument("--case", default=None, help="a catalogued paper case (see --list)")
@@ -319,6 +598,22 @@ def build_parser():
     g.add_argument("--list", action="store_true", help="list the catalogue of cases")
     p.add_argument("--out", default="reference", help="output folder (default reference/)")
     p.set_defaults(run=_cmd_reference)
+
+
+#: the subcommands, in the order of the help: each function adds its parser to the subparsers
+SUBCOMMANDS = [_add_solve, _add_response, _add_kernel, _add_sweep, _add_reproduce, _add_reference]
+
+
+def build_parser():
+    from . import __version__
+
+    parser = _Parser(prog="python -m fsilib", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"fsilib {__version__}",
+                        help="print the version and exit")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="command",
+                                help="one of: solve, response, kernel, sweep, reproduce, reference")
+    for add in SUBCOMMANDS:
+        add(sub)
     return parser
 
 
@@ -339,7 +634,8 @@ def main(argv=None) -> int:
             with blas_threads(1):  # fsilib's matrix products are small: BLAS threads only spin (fsilib.parallel)
                 args.run(args)
         except UsageError as exc:
-            print(str(exc).splitlines()[0], file=sys.stderr)
+            line = str(exc).splitlines()[0]
+            print(line if line.startswith("python -m fsilib") else f"python -m fsilib: {line}", file=sys.stderr)
             return 2
         except ValueError as exc:  # validation errors name the parameter and its range
             print(f"python -m fsilib: {str(exc).splitlines()[0]}", file=sys.stderr)

@@ -607,3 +607,101 @@ def _excitation_derivative(excitation, t, m):
                 v = np.sin(tau + m * np.pi / 2)
             out[on] = out[on] + p.amplitude * v
     return out
+
+
+def _tail_shifted(kernels, digits):
+    """The instantaneous kernels with every entry of Ĉ moved by the added-mass series' tail bound
+    (the second setting of the modal error estimate, as in :func:`solve_shock`)."""
+    if digits is None:
+        moved = kernels.C + kernels.tail_estimate
+    else:
+        with mpmath.workdps(digits):  # object-array arithmetic rounds to the current precision
+            moved = kernels.C + mpmath.mpf(kernels.tail_estimate)
+    return type(kernels)(C_i=kernels.C_i, C=moved, Q=kernels.Q)
+
+
+def _modal_estimate(values, shifted_values, digits):
+    """Rounding (100 eps |value|) plus the change under the tail-shifted added mass, as floats."""
+    eps = 1e-15 if digits is None else 10.0 ** (-digits)
+    err = 100 * eps * np.abs(np.asarray(values, dtype=float))
+    if shifted_values is not None:
+        with mpmath.workdps(digits or 15):
+            diff = np.asarray(shifted_values) - np.asarray(values)
+        err = err + np.abs(np.asarray(diff, dtype=float))
+    return err
+
+
+def response_functions_estimated(fluid, W, M, t, N=6, digits=None, Q=None, method=None):
+    """H_n(t) of Eq. (42) with an error estimate of every value: (values, error_estimate), each (len(t), N).
+
+    Fluids without memory (method "modal"): the solution is exact but for rounding and the
+    added-mass series, so the estimate is 100 eps |H| plus the change of H when every added-mass
+    entry moves by the series' tail bound (as :func:`solve_shock` estimates its maxima). Fluids
+    with memory: the Laplace inversion's own estimate (:meth:`InvertedSolution.response_functions`).
+    Arguments and validation as :func:`response_functions`.
+    """
+    N = check_modes(N)
+    W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
+    M = check_real("M", M, lo=0, what="density ratio")
+    if digits is not None:
+        digits = check_digits(digits)
+    if not (isinstance(t, np.ndarray) and t.dtype == object):
+        t = check_times("t", t)
+    check_fluid(fluid, N, digits)
+    if method is None:
+        method = "modal" if fluid.instantaneous else "dehoog"
+    if method == "modal":
+        kernels = instantaneous_kernels(fluid, N, Q=Q, digits=digits)
+        H = ModalSolution(fluid, N, W, M, Q=Q, digits=digits, kernels=kernels).response_function(t)
+        H2 = None
+        if kernels.tail_estimate:
+            H2 = ModalSolution(fluid, N, W, M, Q=Q, digits=digits,
+                               kernels=_tail_shifted(kernels, digits)).response_function(t)
+        return H, _modal_estimate(H, H2, digits)
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    sol = InvertedSolution(fluid, N, W, M, float(t.max()) if t.max() > 0 else 1.0, Q=Q, digits=digits, method=method)
+    res = sol.response_functions(t)
+    return res.values, res.error_estimate
+
+
+def tip_history(fluid, N, W, M, t, t_max=None, Q=None, method=None, max_frequency=None):
+    """The sine-shock tip history in double precision on the times t (0 ≤ t ≤ t_max), with error estimates.
+
+    Returns a dict of arrays (len(t),): ``tip_displacement`` x(1, t), ``tip_absolute_acceleration``
+    ẍ_a(1, t), and their ``*_error_estimate``. Fluids without memory: the exact modal solution,
+    estimated as in :func:`response_functions_estimated`; fluids with memory: the Laplace inversion
+    of :class:`InvertedSolution` on the window t_max (default :func:`default_window`) with the
+    frequency coverage ``max_frequency`` (that of a :class:`ShockResult`'s settings, so that the
+    history and the maxima share the inversion's settings), and its own estimates.
+    """
+    N = check_modes(N)
+    W = float(check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency"))
+    M = float(check_real("M", M, lo=0, what="density ratio"))
+    t = check_times("t", t)
+    t_max = default_window(W) if t_max is None else float(check_real("t_max", t_max, lo=0, lo_open=True,
+                                                                       what="end of the time window"))
+    check_fluid(fluid, N, None)
+    if method is None:
+        method = "modal" if fluid.instantaneous else "dehoog"
+    exc = SineShock()
+    if method == "modal":
+        kernels = instantaneous_kernels(fluid, N, Q=Q)
+
+        def tip(k):
+            sol = ModalSolution(fluid, N, W, M, Q=Q, kernels=k)
+            return (sol.tip(sol.modal_response(exc, t, 0)),
+                    sol.tip(sol.modal_response(exc, t, 2)) + exc.acceleration(t))
+
+        x, a = tip(kernels)
+        x2, a2 = tip(_tail_shifted(kernels, None)) if kernels.tail_estimate else (None, None)
+        return {"tip_displacement": x, "tip_displacement_error_estimate": _modal_estimate(x, x2, None),
+                "tip_absolute_acceleration": a, "tip_absolute_acceleration_error_estimate": _modal_estimate(a, a2, None)}
+    sol = InvertedSolution(fluid, N, W, M, t_max, Q=Q, method=method, max_frequency=max_frequency)
+    x, a = sol.tip_displacement(t), sol.tip_acceleration(t)
+    return {"tip_displacement": np.asarray(x.values, dtype=float),
+            "tip_displacement_error_estimate": np.asarray(x.error_estimate, dtype=float),
+            "tip_absolute_acceleration": np.asarray(a.values, dtype=float),
+            "tip_absolute_acceleration_error_estimate": np.asarray(a.error_estimate, dtype=float)}
+
+
+__all__ += ["response_functions_estimated", "tip_history"]

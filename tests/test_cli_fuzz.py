@@ -83,9 +83,9 @@ def check_outcome(argv, rc, out, err):
 # ----------------------------------------------------------------------------------------------
 # 1. every subcommand with bad values
 # ----------------------------------------------------------------------------------------------
-SOLVE = "solve --fluid potential --W 1 --M 0.125 --modes 2"
-RESPONSE = "response --fluid potential --W 1 --M 0.125 --modes 2 --n 1 --t 0,1"
-KERNEL = "kernel --fluid potential --name C --m 1 --n 1 --t 1"
+SOLVE = "solve --fluid potential --W 1 --M 0.125 --alpha 2 --gamma 0.2 --modes 2"
+RESPONSE = "response --fluid potential --W 1 --M 0.125 --alpha 2 --gamma 0.2 --modes 2 --n 1 --t 0,1"
+KERNEL = "kernel --fluid potential --alpha 2 --gamma 0.2 --name C --m 1 --n 1 --t 1"
 SWEEP = "sweep --fluid vacuo --M 0.125 --param W --from 1 --to 2 --points 2 --modes 2"
 
 BAD = [  # (argument line, a word the one stderr line must contain)
@@ -111,10 +111,9 @@ BAD = [  # (argument line, a word the one stderr line must contain)
     (SOLVE.replace(" --modes 2", "") + " --tol abc", "--tol"),
     (SOLVE.replace(" --modes 2", "") + " --max-modes 2", "--max-modes = 2 is out of range"),
     (SOLVE.replace(" --modes 2", "") + " --max-modes 201", "--max-modes = 201 is out of range"),
-    (SOLVE.replace("potential", "viscous"), "--beta"), (SOLVE.replace("potential", "viscous") + " --beta 0", "beta = 0.0"),
+    (SOLVE.replace("potential", "viscous"), "--beta is required"), (SOLVE.replace("potential", "viscous") + " --beta 0", "beta = 0.0"),
     (SOLVE.replace("potential", "viscous") + " --beta nan", "beta = nan"),
-    (SOLVE.replace("potential", "viscous") + " --beta 1000 --history /tmp/x.csv", "--history"),
-    (SOLVE.replace("potential", "acoustic"), "--Omega"), (SOLVE.replace("potential", "acoustic") + " --Omega 0", "Omega = 0.0"),
+    (SOLVE.replace("potential", "acoustic"), "--Omega is required"), (SOLVE.replace("potential", "acoustic") + " --Omega 0", "Omega = 0.0"),
     (SOLVE.replace("potential", "water"), "--fluid"), ("solve", "required"),
     (RESPONSE.replace("--n 1", "--n 0"), "--n = 0"), (RESPONSE.replace("--n 1", "--n 3"), "--n = 3"),
     (RESPONSE.replace("0,1", "-1"), "t = -1.0"), (RESPONSE.replace("0,1", "nan"), "t contains non-finite"),
@@ -134,7 +133,7 @@ BAD = [  # (argument line, a word the one stderr line must contain)
     (SWEEP.replace("--param W", "--param beta"), "--W is required"),
     (SWEEP.replace("--param W", "--param beta") + " --W 1", "not a parameter of the vacuo model"),
     (SWEEP + " --W 1", "--W is the swept parameter"), (SWEEP + " --log --from -1", "--log"),
-    (SWEEP.replace("vacuo", "viscous"), "beta = None"), (SWEEP.replace("--M 0.125", "--M -1"), "M = -1.0"),
+    (SWEEP.replace("vacuo", "viscous"), "--alpha, --gamma and --beta are required"), (SWEEP.replace("--M 0.125", "--M -1"), "M = -1.0"),
     (SWEEP + " --digits 30", "--digits"), (SWEEP + " --fluid-modes 10", "--fluid-modes"),
     (SWEEP + " --out /nonexistent-dir/x.nc", "cannot write"), (SWEEP + " --quantity energy", "--quantity"),
     ("reproduce --bogus", "unrecognized"), ("reproduce extra", "unrecognized"),
@@ -142,7 +141,7 @@ BAD = [  # (argument line, a word the one stderr line must contain)
     ("reference --spec /nonexistent-dir/x.toml", "cannot read"), (f"reference --spec {GARBAGE}", "invalid TOML"),
     ("reference --from-sidecar /nonexistent-dir/x.json", "cannot read"),
     (f"reference --from-sidecar {GARBAGE}", "invalid JSON"), ("reference --list --case x", "not allowed"),
-    ("nonsense", "invalid choice"), ("", "required"), ("--version", "required: command"),
+    ("nonsense", "invalid choice"), ("", "required"),
 ]
 
 
@@ -158,12 +157,13 @@ def test_every_subcommand_rejects_bad_values_in_one_line(line, word):
 def test_warnings_are_one_line_each_after_success():
     argv = shlex.split(KERNEL.replace("potential", "viscous") + " --beta 10")  # beta^(1/2)(alpha-1) = 3.2 < 10
     rc, out, err = run(argv)
-    assert rc == 0 and '"delta_coefficient"' not in out and "C:" in out
+    assert rc == 0 and not out.startswith("{") and any(line.split()[0] == "C" for line in out.splitlines())  # a table
     assert len(err) == 1 and err[0].startswith("python -m fsilib: ValidityWarning: viscous boundary-layer"), err
 
 
 def test_subprocess_path_exit_2_one_line():
-    proc = subprocess.run([sys.executable, "-m", "fsilib", "solve", "--fluid", "potential", "--W", "nan", "--M", "0.1"],
+    proc = subprocess.run([sys.executable, "-m", "fsilib", "solve", "--fluid", "potential", "--W", "nan", "--M", "0.1",
+                           "--alpha", "2", "--gamma", "0.2"],
                           capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert proc.returncode == 2
     assert proc.stderr.splitlines() == ["python -m fsilib: W = nan is not finite: W must be > 0 (dimensionless frequency)"]
@@ -179,8 +179,8 @@ BAD_TIMES = ["-1", "nan", "inf", "", "1,,2", "a", "1e300", "0,-0.5", "1;2"]
 COMMON = {
     "--alpha": (["1.5", "2", "3"], BAD_FLOATS + ["1", "0.5", "1.0000001", "1e7"]),
     "--gamma": (["0.2", "0.5", "1"], BAD_FLOATS + ["1e-9"]),
-    "--beta": (["1000"], BAD_FLOATS),
-    "--Omega": (["0.4", "1"], BAD_FLOATS),
+    "--beta": ([], BAD_FLOATS),  # no good value: valid runs are in vacuo or potential flow, which refuse it
+    "--Omega": ([], BAD_FLOATS),
     "--modes": (["1", "2", "3"], BAD_INTS + ["201"]),
     "--fluid-modes": (["5", "40"], BAD_INTS),
 }
@@ -205,6 +205,8 @@ FLUIDS_CHEAP, FLUIDS_COSTLY = ["vacuo", "potential"], ["viscous", "acoustic"]
 # (solve with --modes: a fixed N keeps the valid solve runs cheap; the automatic N is tested in test_convergence)
 REQUIRED = {"solve": ["--W", "--M", "--modes"], "response": ["--W", "--M", "--n", "--t"], "kernel": ["--name", "--m", "--n", "--t"],
             "sweep": ["--M", "--param", "--from", "--to", "--points"]}
+for _required in REQUIRED.values():  # no default geometry: required for every fluid but vacuo
+    _required += ["--alpha", "--gamma"]
 
 
 @st.composite

@@ -170,12 +170,14 @@ def test_solve_history_csv_byte_identical(tmp_path):
         path = tmp_path / f"h{k}.csv"
         out, err = io.StringIO(), io.StringIO()
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            rc = main(["solve", "--fluid", "potential", "--W", "1", "--M", "0.125", "--modes", "3", "--history", str(path)])
+            rc = main(["solve", "--fluid", "potential", "--W", "1", "--M", "0.125", "--alpha", "2", "--gamma", "0.2", "--modes", "3",
+                       "--history", str(path)])
         assert rc == 0, err.getvalue()
         files.append(path.read_bytes())
     assert files[0] == files[1]
     lines = files[0].decode().splitlines()
-    assert lines[0] == "t_dimensionless,tip_displacement_dimensionless,tip_absolute_acceleration_dimensionless"
+    assert lines[0] == ("t_dimensionless,tip_displacement_dimensionless,tip_absolute_acceleration_dimensionless,"
+                        "tip_displacement_error_estimate_dimensionless,tip_absolute_acceleration_error_estimate_dimensionless")
     assert len(lines) == 2002
     assert not list(tmp_path.glob("*.tmp"))   # written atomically: no temporary file left behind
 
