@@ -243,7 +243,8 @@ def _common_output(args, not_used):
 
 def _model_arguments(p, with_W=True, auto_modes=False):
     p.add_argument("--fluid", required=True, choices=FLUIDS,
-                   help="fluid model: vacuo, potential, viscous (needs --beta) or acoustic (needs --Omega)")
+                   help="fluid model: vacuo, potential (needs --alpha, --gamma), viscous (also --beta) or acoustic "
+                        "(also --Omega)")
     if with_W:
         p.add_argument("--W", type=_decimal("--W", "> 0"), required=True, help=PARAMETER_TEXT["W"])
         p.add_argument("--M", type=_decimal("--M", ">= 0"), required=True,
@@ -272,8 +273,10 @@ def _fluid_arguments(p):
 
 
 def _digits_arguments(p):
+    from .validation import MAX_DIGITS, MIN_DIGITS
+
     p.add_argument("--digits", type=int, default=None,
-                   help="compute with mpmath at this many digits (15..1000; default: double precision); "
+                   help=f"compute with mpmath at this many digits ({MIN_DIGITS}..{MAX_DIGITS}; default: double precision); "
                         "numeric options are then taken exactly from their decimal text")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
 
@@ -611,7 +614,7 @@ def build_parser():
     parser.add_argument("--version", action="version", version=f"fsilib {__version__}",
                         help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="command",
-                                help="one of: solve, response, kernel, sweep, reproduce, reference")
+                                help="the subcommand (each has its own --help)")
     for add in SUBCOMMANDS:
         add(sub)
     return parser

@@ -96,6 +96,16 @@ def test_a_parameter_of_another_model_is_refused(capsys, command, fluid, option)
     assert ("viscous" if option == "--beta" else "acoustic") in line and "> 0" in line
 
 
+def test_a_swept_parameter_is_not_also_fixed(capsys):
+    argv = ["sweep", "--fluid", "viscous", "--W", "1", "--M", "0.125", "--param", "beta", "--from", "100", "--to", "1000",
+            "--points", "2"] + GEOMETRY
+    assert "--beta is the swept parameter" in refused(capsys, *argv, "--beta", "10")
+    # and sweeping it needs no fixed value: the physics checks pass (the sweep itself is not run here)
+    from fsilib.__main__ import _prepare
+
+    assert _prepare(build_parser().parse_args(argv), swept="beta") == []
+
+
 @pytest.mark.parametrize("command", ["solve", "response", "sweep"])
 def test_M_stays_required(capsys, command):
     argv = command_line(command, "potential")
@@ -157,6 +167,48 @@ def test_history_for_every_model(capsys, tmp_path, fluid):
                            max_frequency=2 * d["max_frequency"])
         assert np.all(np.abs(wide["tip_displacement"] - x) <= ex + 1e-14)
         assert np.all(np.abs(wide["tip_absolute_acceleration"] - a) <= ea + 1e-13)
+
+
+def test_modal_history_estimate_bounds_the_double_precision_error(capsys, tmp_path):
+    from fsilib.excitations import SineShock
+    from fsilib.modal import ModalSolution
+
+    path = tmp_path / "h.csv"
+    d = cli_json(capsys, "solve", "--fluid", "potential", "--W", "0.3", "--M", "0.125", "--modes", "3", "--history", path,
+                 *GEOMETRY)
+    data = np.genfromtxt(path, delimiter=",", names=True)[::100]
+    sol = ModalSolution(fluids.Potential(2, 0.2), 3, mpmath.mpf("0.3"), mpmath.mpf("0.125"), digits=30)
+    with mpmath.workdps(30):
+        t = np.array([mpmath.mpf(float(x)) for x in data["t_dimensionless"]], dtype=object)  # the CSV's own times
+        exact = sol.tip(sol.modal_response(SineShock(30), t, 0))
+        err = np.array([float(abs(a - b)) for a, b in zip(data["tip_displacement_dimensionless"], exact)])
+    assert np.all(err <= data["tip_displacement_error_estimate_dimensionless"]), err
+    assert d["history"]["precision"] == "double"
+
+
+def test_history_uses_the_solves_frequency_coverage(capsys, monkeypatch, tmp_path):
+    # a solve whose inversion covered twice the default frequencies (as converged_shock's doubling
+    # does): the history must be inverted with that coverage, not the default one
+    real = fsilib.responses.solve_shock
+    wide = {}
+
+    def doubled(fluid, W, M, **kw):
+        default = real(fluid, W, M, **kw).settings["max_frequency"]
+        wide["max_frequency"] = 2 * default
+        return real(fluid, W, M, max_frequency=2 * default, **kw)
+
+    monkeypatch.setattr(fsilib.responses, "solve_shock", doubled)
+    path = tmp_path / "h.csv"
+    d = cli_json(capsys, "solve", "--fluid", "viscous", "--W", "0.3", "--M", "0.125", "--modes", "3", "--history", path,
+                 *GEOMETRY, *OWN["viscous"])
+    assert d["max_frequency"] == wide["max_frequency"]
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    fluid = fluids.Viscous(2.0, 0.2, 1000.0)
+    t = data["t_dimensionless"]
+    same = tip_history(fluid, 3, 0.3, 0.125, t, d["t_max"], max_frequency=wide["max_frequency"])
+    default = tip_history(fluid, 3, 0.3, 0.125, t, d["t_max"])
+    assert np.array_equal(same["tip_displacement"], data["tip_displacement_dimensionless"])
+    assert not np.array_equal(default["tip_displacement"], data["tip_displacement_dimensionless"])
 
 
 # ----------------------------------------------------------------------------------------------
