@@ -75,18 +75,30 @@ EXIT_NOT_CONVERGED = 3
 #: digits at which a decimal option is converted with --digits: above validation.MAX_DIGITS (1000),
 #: so that the text, not a rounding of it, reaches the library's own precision
 EXACT_DPS = 1020
-#: why an acoustic solve/response at --digits is refused without --allow-slow. Measured (2 shared
-#: cores): solve --fluid acoustic --W 0.3 --M 0.125 --alpha 2 --gamma 0.2 --Omega 1 --modes 3
-#: --digits 20 did not finish in 5 minutes (killed: 277 s CPU, 1.4 GB resident; a 30-digit solve
-#: ran > 20 minutes, 3.6 GB), while kernel --fluid acoustic --digits 20 took 3.6 s (c_i, 2 times)
-#: and 7.8 s (C, m = n = 2, 1 time). The 2e-8 and the coverage^-5 are README's acoustic coverage
-#: study (W = 0.3, N = 3, 20 digits)
+#: why an acoustic solve/response at --digits is refused (response: without --allow-slow). Measured
+#: (2 shared cores, --W 0.3 --M 0.125 --alpha 2 --gamma 0.2 --Omega 1 --modes 3 --digits 20): solve
+#: did not finish in 5 minutes (killed: 277 s CPU, 1.4 GB resident; a 30-digit solve ran > 20
+#: minutes, 3.6 GB); response --n 1 --t 1,5 took 18 s with error estimates 3.1e-8 and 2.1e-5; kernel
+#: took 3.6 s (c_i, 2 times) and 7.8 s (C, m = n = 2, 1 time). The 2e-8 and the coverage^-5 are
+#: README's acoustic coverage study (W = 0.3, N = 3, 20 digits)
 ACOUSTIC_DIGITS_REFUSAL = (
     "--digits {digits} with --fluid acoustic is refused: the acoustic inversion's accuracy is limited by its "
     "frequency coverage, not by the digits (about 2e-8 relative at the default coverage, falling like "
-    "coverage^-5 for the tip displacement), and a {digits}-digit acoustic {command} takes very long (N = 3 at "
-    "20 digits did not finish in 5 minutes); run it in double precision and read error_estimate, or use "
-    "kernel --digits (seconds), or give --allow-slow to run it anyway")
+    "coverage^-5 for the tip displacement), {cost}; run it in double precision and read error_estimate, or use "
+    "kernel --digits (seconds){tail}")
+ACOUSTIC_DIGITS_COST = {
+    "solve": "and a {digits}-digit acoustic solve takes very long (N = 3 at 20 digits did not finish in 5 minutes)",
+    "response": "so a {digits}-digit acoustic response does not carry {digits} correct digits, and costs very long "
+                "for more than a few times (N = 3, 20 digits, t = 1, 5: error estimates 3e-8 and 2e-5, 18 s)",
+}
+#: why solve refuses --digits for the Laplace-inverted models (viscous; acoustic also for its cost):
+#: solve_shock's double-precision sampling pass is built from W and M as given, and exact (mpf) W, M
+#: make it fail (TypeError in numpy.linalg.solve); rounding them to doubles would break the exact
+#: inputs. response and kernel at --digits are not affected
+INVERTED_DIGITS_REFUSAL = (
+    "--digits {digits} with --fluid {fluid} is refused by solve: the Laplace inversion's maxima cannot take "
+    "the exact --W and --M yet (fsilib.responses.solve_shock's double-precision sampling pass fails on them); "
+    "run solve in double precision and read error_estimate, or use response or kernel with --digits")
 
 # units of the outputs (dimensionless; the unit in the paper's normalisation, Table 1a)
 T_UNIT = "dimensionless (unit 1/omega_i, Table 1a)"
@@ -214,8 +226,12 @@ def _prepare(args, swept=None):
 
 
 def _refuse_slow_acoustic(args, command):
-    if args.fluid == "acoustic" and args.digits is not None and not args.allow_slow:
-        raise UsageError(ACOUSTIC_DIGITS_REFUSAL.format(digits=args.digits, command=command))
+    """response: refused unless --allow-slow; solve: always (see INVERTED_DIGITS_REFUSAL)."""
+    if args.fluid == "acoustic" and args.digits is not None and not getattr(args, "allow_slow", False):
+        tail = ", or give --allow-slow to run it anyway" if command == "response" else \
+            "; solve cannot take the exact --W and --M in a Laplace inversion yet, --allow-slow is for response"
+        cost = ACOUSTIC_DIGITS_COST[command].format(digits=args.digits)
+        raise UsageError(ACOUSTIC_DIGITS_REFUSAL.format(digits=args.digits, cost=cost, tail=tail))
 
 
 def _fluid(args):
@@ -292,6 +308,8 @@ def _cmd_solve(args):
 
     not_used = _prepare(args)
     _refuse_slow_acoustic(args, "solve")
+    if args.digits is not None and args.fluid in ("viscous", "acoustic"):
+        raise UsageError(INVERTED_DIGITS_REFUSAL.format(digits=args.digits, fluid=args.fluid))
     if args.modes is not None:
         for opt, value in (("--tol", args.tol), ("--max-modes", args.max_modes)):
             if value is not None:
@@ -338,7 +356,6 @@ def _cmd_solve(args):
     if args.history:
         out["history"] = {"file": args.history, "points": HISTORY_POINTS, "columns": dict(HISTORY_COLUMNS),
                           "precision": "double"}
-        units["history"] = "the unit of each column is in history.columns"
         _write_history(args, fluid, res)
     out["units"] = units
     _emit(out, args.json)
@@ -534,7 +551,6 @@ def _table(out):
 def _add_solve(sub):
     p = sub.add_parser("solve", help="sine-wave shock (Eqs. 63-64): tip maxima")
     _model_arguments(p, auto_modes=True)
-    _allow_slow_argument(p)
     p.add_argument("--t-max", type=_decimal("--t-max", "> 0"), default=None,
                    help="end of the window, > 0 (default 2pi + 3 periods of mode 1)")
     p.add_argument("--history", default=None,

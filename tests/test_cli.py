@@ -326,21 +326,40 @@ def test_acoustic_digits_refused_with_the_reason(capsys, monkeypatch, command):
     monkeypatch.setattr(fsilib.responses, "solve_shock", lambda *a, **k: pytest.fail("computed before refusing"))
     monkeypatch.setattr(fsilib.responses, "response_functions_estimated", lambda *a, **k: pytest.fail("computed"))
     line = refused(capsys, *command_line(command, "acoustic"), "--digits", "20")
-    for piece in ("--digits 20 with --fluid acoustic", "frequency coverage", "2e-8", "coverage^-5", "very long",
+    for piece in ("--digits 20 with --fluid acoustic", "frequency coverage", "2e-8", "coverage^-5", "costs very long"
+                  if command == "response" else "takes very long",
                   "double precision", "error_estimate", "kernel --digits", "--allow-slow"):
         assert piece in line, piece
+    assert ("run it anyway" in line) == (command == "response")  # solve has no --allow-slow
 
 
 def test_acoustic_digits_runs_with_allow_slow(capsys, monkeypatch):
     calls = []
 
-    def stub(fluid, W, M, **kw):
+    def stub(fluid, W, M, t, **kw):
         calls.append((fluid.name, kw["digits"]))
-        raise ValueError("stub: the solve was reached")
+        raise ValueError("stub: the computation was reached")
 
-    monkeypatch.setattr(fsilib.responses, "solve_shock", stub)
-    line = refused(capsys, *command_line("solve", "acoustic"), "--digits", "20", "--allow-slow")
-    assert calls == [("acoustic", 20)] and "stub: the solve was reached" in line
+    monkeypatch.setattr(fsilib.responses, "response_functions_estimated", stub)
+    line = refused(capsys, *command_line("response", "acoustic"), "--digits", "20", "--allow-slow")
+    assert calls == [("acoustic", 20)] and "stub: the computation was reached" in line
+
+
+def test_solve_of_an_inverted_model_refuses_digits(capsys, monkeypatch):
+    monkeypatch.setattr(fsilib.responses, "solve_shock", lambda *a, **k: pytest.fail("computed before refusing"))
+    fluid = "viscous"
+    line = refused(capsys, *command_line("solve", fluid), "--digits", "20")
+    assert line.startswith(f"python -m fsilib: --digits 20 with --fluid {fluid} is refused by solve: ")
+    assert "exact --W and --M" in line and "response or kernel with --digits" in line
+
+
+def test_the_refusal_above_is_still_needed():
+    # the library limitation behind INVERTED_DIGITS_REFUSAL: when this stops raising, solve can pass
+    # exact W, M to the inverted models and the refusal should go
+    with mpmath.workdps(EXACT_DPS):
+        W, M = mpmath.mpf("0.3"), mpmath.mpf("0.125")
+    with pytest.raises(TypeError):
+        solve_shock(fluids.Viscous(2.0, 0.2, 1000.0), W, M, N=2, digits=20)
 
 
 def test_acoustic_sweep_refuses_digits(capsys):
