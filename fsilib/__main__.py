@@ -234,18 +234,32 @@ def _refuse_slow_acoustic(args, command):
         raise UsageError(ACOUSTIC_DIGITS_REFUSAL.format(digits=args.digits, cost=cost, tail=tail))
 
 
-def _fluid(args):
+def _fluid(args, N=None):
+    """The fluid model of the options, its parameters exact at --digits.
+
+    At --digits the model is first checked with double-precision parameters for ``N`` beam modes (the
+    largest N the command uses; an N out of range is left to the library's own message):
+    validation.check_fluid formats alpha - 1 with a float format when it refuses a geometry, which
+    fails (TypeError) on mpf parameters.
+    """
+    from .validation import MAX_MODES, check_fluid
+
+    if args.digits is not None and N is not None and 1 <= N <= MAX_MODES and args.fluid != "vacuo":
+        check_fluid(_fluid_model(args, None), N, args.digits)
+    return _fluid_model(args, args.digits)
+
+
+def _fluid_model(args, digits):
     from . import fluids
 
-    d = args.digits
     if args.fluid == "vacuo":
         return fluids.InVacuo()
-    a, g = _value(args.alpha, d), _value(args.gamma, d)
+    a, g = _value(args.alpha, digits), _value(args.gamma, digits)
     if args.fluid == "potential":
         return fluids.Potential(a, g)
     if args.fluid == "viscous":
-        return fluids.Viscous(a, g, _value(args.beta, d))
-    return fluids.Acoustic(a, g, _value(args.Omega, d))
+        return fluids.Viscous(a, g, _value(args.beta, digits))
+    return fluids.Acoustic(a, g, _value(args.Omega, digits))
 
 
 def _parameters(args, names=("W", "M", "alpha", "gamma", "beta", "Omega")):
@@ -315,7 +329,7 @@ def _cmd_solve(args):
             if value is not None:
                 raise UsageError(f"{opt} = {value} applies to the automatic N only: give --modes or {opt}, not both")
     d = args.digits
-    fluid = _fluid(args)
+    fluid = _fluid(args, args.modes or args.max_modes or N_MAX_DEFAULT)
     W, M, t_max = _value(args.W, d), _value(args.M, d), _value(args.t_max, d)
     convergence = None
     if args.modes is not None:
@@ -401,7 +415,7 @@ def _cmd_response(args):
         raise UsageError(f"--n = {n} is out of range: --n must be between 1 and --modes = {args.modes}")
     import numpy as np
 
-    H, err = response_functions_estimated(_fluid(args), _value(args.W, d), _value(args.M, d),
+    H, err = response_functions_estimated(_fluid(args, args.modes), _value(args.W, d), _value(args.M, d),
                                           t if d is not None else np.array(t), N=args.modes, digits=d,
                                           Q=args.fluid_modes)
     out = {"fluid": args.fluid, "n": n, "t": t if d is None else list(args.t),
@@ -424,7 +438,7 @@ def _cmd_kernel(args):
         raise UsageError("--name C needs --m and --n (beam mode numbers >= 1)")
     if args.name == "C_i" and args.n is None:
         raise UsageError("--name C_i needs --n (beam mode number >= 1)")
-    k = fluid_kernel(_fluid(args), args.name, list(t), m=args.m, n=args.n, Q=args.fluid_modes, digits=d)
+    k = fluid_kernel(_fluid(args, max(args.m or 1, args.n or 1)), args.name, list(t), m=args.m, n=args.n, Q=args.fluid_modes, digits=d)
     out = {"fluid": args.fluid, "t": t if d is None else list(args.t),
            args.name: [_number(v, d) for v in k.regular], "delta_coefficient": float(k.delta),
            "error_estimate": [float(e) for e in k.error_estimate], "method": k.method, "digits": d,

@@ -437,6 +437,14 @@ def test_numeric_options_must_be_decimal(capsys, option, value):
     assert line.startswith(f"python -m fsilib: {option} = {value!r} is not a decimal number: {option} must be "), line
 
 
+@pytest.mark.parametrize("command", ["solve", "response", "kernel"])
+def test_a_geometry_refused_at_digits_gives_the_librarys_message(capsys, command):
+    # gamma (alpha - 1) so small that the added-mass series needs too many directly summed modes
+    argv = command_line(command, "potential") + ["--gamma", "1e-300", "--digits", "20"]
+    line = refused(capsys, *argv)
+    assert line.startswith("python -m fsilib: alpha = 2.0, gamma = 1e-300 need Q0 = ") and "at digits = 20" in line, line
+
+
 def test_time_lists_must_be_decimal(capsys):
     line = refused(capsys, *command_line("response", "potential"), "--t", "1,x")
     assert line == "python -m fsilib: --t = '1,x' is not a comma-separated list of decimal numbers: --t must be times >= 0"
