@@ -26,8 +26,10 @@ and its unit in the paper's normalisation (Table 1a: time 1/omega_i, displacemen
 acceleration U_i omega_i) is named.
 
 The acoustic model at ``--digits``: its inversion's accuracy is set by the frequency coverage,
-not the digits, and a high-precision acoustic solve costs very long; ``solve`` and ``response``
-refuse it unless ``--allow-slow`` is given (see :data:`ACOUSTIC_DIGITS_REFUSAL`).
+not the digits, and a high-precision acoustic solve costs very long; ``response`` refuses it
+unless ``--allow-slow`` is given (see :data:`ACOUSTIC_DIGITS_REFUSAL`). ``solve`` refuses
+``--digits`` for both inverted models, viscous and acoustic, until the library's inversion takes
+exact W and M (see :data:`INVERTED_DIGITS_REFUSAL`).
 
 ``solve`` chooses the number of beam modes N itself unless ``--modes N`` fixes it: modes are added
 (:func:`fsilib.convergence.converged_shock`) until both design quantities change by less than
