@@ -41,7 +41,8 @@ DESIGN_QUANTITIES = ("max_tip_displacement", "max_tip_acceleration_ratio")
 #: default largest number of beam modes tried (cost grows like N^3 per solve; N = 20 ≈ 7 s modal)
 N_MAX_DEFAULT = 20
 #: relative tolerance of the automatic N of the command line (solve, design): met at N = 5-7 for the
-#: four fluids at W = 0.3, where 1e-4 needs N = 10-13 (benchmarks/convergence_in_N.py)
+#: four fluids at W = 0.3 (M = 1/8, alpha = 2, gamma = 0.2), where 1e-4 needs N = 10-13 at 2-4x the
+#: cost and 1e-5 is not reached by N = 20 (benchmarks/convergence_in_N.py)
 DEFAULT_TOL = 1e-3
 #: when N is converged but the inversion's error estimate is not below tol, the frequency coverage
 #: (``solve_shock(max_frequency=)``, default max(ω_N, 1)) is doubled up to this many times: the
