@@ -50,10 +50,9 @@ import sys
 
 __all__ = ["main", "build_parser"]
 
-FLUIDS = ("vacuo", "potential", "viscous", "acoustic")
-#: the fluid parameters of each model (Eqs. 16-17); the others are refused
-FLUID_PARAMETERS = {"vacuo": (), "potential": ("alpha", "gamma"), "viscous": ("alpha", "gamma", "beta"),
-                    "acoustic": ("alpha", "gamma", "Omega")}
+from .fluids import NAMES as FLUIDS  # noqa: E402  (the registry of fluid models)
+#: the fluid parameters of each model (Eqs. 16-17; the registry fsilib.fluids.PARAMETERS); the others are refused
+from .fluids import PARAMETERS as FLUID_PARAMETERS  # noqa: E402
 #: accepted with --fluid vacuo although the beam in vacuo does not depend on them (reported as not_used)
 VACUO_IGNORED = ("alpha", "gamma", "M")
 #: what each physics option is and its valid range (help texts and error messages)
@@ -203,6 +202,9 @@ def _prepare(args, swept=None):
                              f"{PARAMETER_TEXT[p]}, for --fluid {model} only; omit it")
         if p == swept and getattr(args, p) is not None:
             raise UsageError(f"--{p} is the swept parameter: give --from/--to instead of --{p}")
+    if getattr(args, "closure", None) is not None and name != "viscous":
+        raise UsageError(f"--closure = {args.closure} is an option of --fluid viscous only (the closure of its history "
+                         f"term), not of --fluid {name}; omit it")
     missing = [p for p in own if getattr(args, p) is None and p != swept]
     if missing:
         opts = (", ".join(f"--{p}" for p in missing[:-1]) + " and " if len(missing) > 1 else "") + f"--{missing[-1]}"
@@ -246,7 +248,7 @@ def _fluid_model(args, digits):
     if args.fluid == "potential":
         return fluids.Potential(a, g)
     if args.fluid == "viscous":
-        return fluids.Viscous(a, g, _value(args.beta, digits))
+        return fluids.Viscous(a, g, _value(args.beta, digits), closure=args.closure or "paper")
     return fluids.Acoustic(a, g, _value(args.Omega, digits))
 
 
@@ -256,7 +258,10 @@ def _parameters(args, names=("W", "M", "alpha", "gamma", "beta", "Omega")):
 
 
 def _common_output(args, not_used):
-    return {"not_used": not_used, "parameters": _parameters(args)}
+    out = {"not_used": not_used, "parameters": _parameters(args)}
+    if args.fluid == "viscous":  # the closure of the history term is part of the model
+        out["closure"] = args.closure or "paper"
+    return out
 
 
 def _model_arguments(p, with_W=True, auto_modes=False):
@@ -288,6 +293,9 @@ def _fluid_arguments(p):
                        help=PARAMETER_TEXT[name] + "; required for potential, viscous, acoustic (no effect in vacuo)")
     for name in ("beta", "Omega"):
         p.add_argument(f"--{name}", type=_decimal(f"--{name}", "> 0"), default=None, help=PARAMETER_TEXT[name])
+    p.add_argument("--closure", choices=("paper", "two-wall"), default=None,
+                   help="viscous model only: the history term of Eqs. (55)-(56) as published (paper, the default) or "
+                        "with both walls' boundary layers (two-wall: 1.5x the paper's at alpha = 2)")
 
 
 def _digits_arguments(p):
@@ -458,7 +466,7 @@ def _cmd_sweep(args):
         values = np.linspace(start, stop, args.points)
     curve = sweep(args.fluid, args.param, values, W=_value(args.W, None), M=float(args.M), alpha=_value(args.alpha, None),
                   gamma=_value(args.gamma, None), beta=_value(args.beta, None), Omega=_value(args.Omega, None),
-                  N=args.modes, quantity=args.quantity)
+                  N=args.modes, quantity=args.quantity, closure=args.closure)
     if args.out:
         import os
         import tempfile

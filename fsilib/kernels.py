@@ -178,7 +178,7 @@ def fluid_kernel(fluid, name, t, m=None, n=None, N=None, Q=None, digits=None, me
             return KernelValues(t, zeros, a, zeros, "closed form (Eq. 47)")
         if np.any(t == 0):
             raise ValueError("t contains 0: the viscous history term 2/sqrt(pi beta t) is singular at t = 0; every t must be > 0")
-        regular = 2 / np.sqrt(np.pi * float(fluid.beta) * t) * ((1.0 if m == n else 0.0) + a)
+        regular = 2 / np.sqrt(np.pi * fluid.history_beta() * t) * ((1.0 if m == n else 0.0) + a)
         return KernelValues(t, regular, a, np.abs(regular) * 1e-15, "closed form (Eqs. 55-56)")
     if kind != "acoustic":
         raise ValueError(f"fluid = {fluid!r} has no fluid kernels: fluid must be Potential, Viscous or Acoustic")
@@ -370,7 +370,7 @@ def _memo_kernels(fluid, s, N, Q, dps):
         skey = s.tobytes()
     else:
         skey = tuple((x.real, x.imag) for x in s)
-    key = (tuple(sorted(fluid.parameters().items())), N, Q, dps, skey)
+    key = (tuple(sorted(fluid.parameters().items())), tuple(sorted(fluid.options().items())), N, Q, dps, skey)
     if key not in _MEMO:
         if len(_MEMO) >= _MEMO_SIZE:
             _MEMO.pop(next(iter(_MEMO)))

@@ -122,7 +122,8 @@ MAX_NAME_BYTES = 200
 #: their error estimate moves the coupled frequencies by 8 ulp, i.e. ~2e-15 omega_N t relative: at 5e11
 #: that alone is 1e-3 of the values (and from ~1e300 the phases overflow to NaN)
 MAX_MODAL_PHASE = 5e11
-TOP_KEYS = ("name", "description", "fluid", "parameters", "dimensional", "excitation", "time", "outputs", "numerics")
+TOP_KEYS = ("name", "description", "fluid", "closure", "parameters", "dimensional", "excitation", "time", "outputs",
+            "numerics")
 OUTPUT_KEYS = ("tip_displacement", "tip_acceleration", "response_functions", "kernels", "field", "maxima")
 METHODS = ("auto", "modal", "dehoog", "fourier", "talbot")
 KERNELS = ("c_i", "C_i", "C")
@@ -330,6 +331,7 @@ class Resolved:
     exact: dict | None = None    # with digits: the parameters as exact mpf values (the computation's inputs)
     amplitude: dict | None = None  # the sine shock's U_i or peak_acceleration (SI), for SI columns
     sweep_given: list | None = None  # outputs.maxima.values as given (GivenFloat keeps the decimal text)
+    closure: str | None = None  # the viscous model's closure ("paper" or "two-wall"); None for the others
 
 
 def _check_name(name):
@@ -375,6 +377,14 @@ def resolve(spec):
         raise SpecError(f"fluid is missing: fluid must be one of {', '.join(FLUIDS)}")
     if not isinstance(fluid, str) or fluid not in FLUIDS:
         raise SpecError(f"fluid = {fluid!r} is unknown: fluid must be one of {', '.join(FLUIDS)}")
+    closure = spec.get("closure")
+    if closure is not None:
+        from .fluids.viscous import CLOSURES
+
+        if fluid != "viscous":
+            raise SpecError(f"closure = {closure!r} is an option of fluid 'viscous' only (its history term), not of {fluid!r}")
+        if not isinstance(closure, str) or closure not in CLOSURES:
+            raise SpecError(f"closure = {_short(closure)} is unknown: it must be one of {', '.join(map(repr, CLOSURES))}")
     outputs = _table("outputs", spec.get("outputs", {}), OUTPUT_KEYS)
     for k in ("tip_displacement", "tip_acceleration", "response_functions"):
         if k in outputs and not isinstance(outputs[k], bool):
@@ -450,7 +460,8 @@ def resolve(spec):
     Q_limit = MAX_DIRECT_FLUID_MODES["mpmath" if mp_series else "double"]
     Q = _int("numerics.Q", num["Q"], 1, Q_limit) if "Q" in num else None
     res = Resolved(spec=spec, name=name, fluid=fluid, params=params, derived=derived, t=None, outputs=outputs,
-                   N=N, Q=Q, digits=digits, method=method, excitation={}, dimensional=case)
+                   N=N, Q=Q, digits=digits, method=method, excitation={}, dimensional=case,
+                   closure=(closure or "paper") if fluid == "viscous" else None)
     if digits is not None:  # the exact values the D-digit computation uses
         res.exact = dimensionless_parameters(case, fluid, digits)[0] if case is not None and not swept_si else \
             {k: exact_mpf(v) for k, v in params.items()}
@@ -705,7 +716,8 @@ def _fluid(res, overrides=None):
     from . import fluids
 
     p = dict(_values(res), **(overrides or {}))
-    return fluids.from_name(res.fluid, **{k: p[k] for k in fluids.PARAMETERS[res.fluid]})
+    options = {"closure": res.closure} if res.closure is not None else {}
+    return fluids.from_name(res.fluid, **{k: p[k] for k in fluids.PARAMETERS[res.fluid]}, **options)
 
 
 def _eps(digits):
@@ -1220,6 +1232,7 @@ def _sidecar(res, info, files, command_line, source):
         "name": res.name,
         "description": res.spec.get("description", ""),
         "fluid": res.fluid,
+        "closure": res.closure,
         "parameters": {
             "given": given, "given_as": "dimensional (SI)" if "dimensional" in res.spec else "dimensionless",
             "dimensionless": res.params, "derived": res.derived,

@@ -59,7 +59,8 @@ MAX_POINTS = 10**5
 def _make_fluid(name, params):
     from . import fluids
 
-    return fluids.from_name(name, **{k: params[k] for k in fluids.PARAMETERS[name]})
+    return fluids.from_name(name, **{k: params[k] for k in fluids.PARAMETERS[name] + fluids.OPTIONS[name]
+                                     if k in params})
 
 
 #: fluid instances of this process, by (name, parameters): reused by every task a worker runs
@@ -224,7 +225,7 @@ class _Serial:
 
 
 def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, Omega=None, N=6,
-          quantity="max_tip_acceleration_ratio", executor=None, progress=None):
+          quantity="max_tip_acceleration_ratio", executor=None, progress=None, closure=None):
     """A design curve: ``quantity`` of the sine-shock response for each value of ``param``.
 
     Parameters
@@ -237,6 +238,7 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     quantity : "max_tip_acceleration_ratio" (max_t |ẍ_a(1,t)| / ½) or "max_tip_displacement"
     executor : None (process pool, one worker per core), "serial", or an Executor / dask Client
     progress : None (a bar on a terminal only), True or False
+    closure : viscous model only: "paper" (None: the default) or "two-wall" (:class:`fsilib.fluids.Viscous`)
 
     Returns
     -------
@@ -264,6 +266,10 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     if param != "W":
         W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
     fixed = dict(alpha=alpha, gamma=gamma, beta=beta, Omega=Omega)
+    if closure is not None:
+        if fluid != "viscous":
+            raise ValueError(f"closure = {closure!r} is an option of the viscous model, not of fluid = {fluid!r}")
+        fixed["closure"] = closure
     tasks = []  # (function, arguments, indices of the values it computes)
     if param == "W" and not _cached_fluid(fluid, fixed).instantaneous:
         # fluids with memory: one task per chunk of W sharing an s-grid (kernels once per chunk)

@@ -17,7 +17,7 @@ from .vacuo import InVacuo
 from .viscous import Viscous
 
 __all__ = ["FluidKernels", "FluidModel", "InVacuo", "Potential", "Viscous", "Acoustic", "NAMES", "PARAMETERS",
-           "from_name"]
+           "OPTIONS", "from_name"]
 
 #: name -> model class, in the paper's order
 REGISTRY = {"vacuo": InVacuo, "potential": Potential, "viscous": Viscous, "acoustic": Acoustic}
@@ -26,6 +26,8 @@ NAMES = tuple(REGISTRY)
 #: the dimensionless parameters of each model's constructor, in order
 PARAMETERS = {"vacuo": (), "potential": ("alpha", "gamma"), "viscous": ("alpha", "gamma", "beta"),
               "acoustic": ("alpha", "gamma", "Omega")}
+#: the non-numeric options of each model's constructor (keyword arguments with a default)
+OPTIONS = {"vacuo": (), "potential": (), "viscous": ("closure",), "acoustic": ()}
 
 
 def from_name(name, **params):
@@ -36,6 +38,7 @@ def from_name(name, **params):
     if name not in REGISTRY:
         raise ValueError(f"fluid = {name!r} is unknown: fluid must be one of {', '.join(NAMES)}")
     need = PARAMETERS[name]
+    options = {k: params.pop(k) for k in list(params) if k in OPTIONS[name] and params[k] is not None}
     for k in params:
         if k not in need:
             takes = ", ".join(need) if need else "no parameters"
@@ -43,4 +46,4 @@ def from_name(name, **params):
     for k in need:
         if params.get(k) is None:
             raise ValueError(f"{k} is missing: fluid {name!r} needs {', '.join(need)}")
-    return REGISTRY[name](*(params[k] for k in need))
+    return REGISTRY[name](*(params[k] for k in need), **options)

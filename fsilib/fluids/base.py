@@ -66,6 +66,10 @@ class FluidModel:
         """The model's dimensionless parameters, by their paper names (an exact mpf for a string)."""
         return {}
 
+    def options(self) -> dict:
+        """The model's non-numeric choices (e.g. the viscous closure), part of any cache key; {} if none."""
+        return {}
+
     def _remember(self, **given):
         """Keep the parameters as given (strings stripped) in ``given``."""
         self.given = {k: v.strip() if isinstance(v, str) else v for k, v in given.items()}

@@ -13,7 +13,12 @@ the layer's displacement effect (derivations.boundary_layer shows both, and that
 for an unbounded fluid; in the confined strip the displacement pressure is c₀(1 + c₀)/√(βs)
 rather than the paper's (1 + c₀)/√(βs), and the outer wall's layer adds as much again at the same
 order: the exact 2-D annulus gives 4α(α³+1)/(α²−1)² where Eq. (55) gives 4α²/(α²−1), i.e. 1.5×
-the paper's damping at α = 2 — the paper's kernels are implemented, as published).
+the paper's damping at α = 2). ``Viscous(..., closure="paper")`` (the default) implements the
+paper's kernels as published; ``closure="two-wall"`` multiplies their history factor by
+ρ(α) = (α³ + 1)/(α(α² − 1)), the ratio of the two coefficients — exact in the strip limit γ → 0,
+where every mode sees c₀, with the modal structure of Eqs. (55)–(56) kept for the other modes
+(equivalently: the paper's kernels at the Stokes number β/ρ², :meth:`Viscous.history_beta`). The
+velocity field of Eq. (51) keeps the physical β either way.
 
 The expressions are printed by :mod:`derivations.boundary_layer` into
 ``fsilib/_generated/boundary_layer.py``; nothing is re-derived here.
@@ -32,12 +37,16 @@ import numpy as np
 
 from .. import beam
 from .._generated import boundary_layer as _g
-from ..validation import check_digits, check_int, check_real
+from ..validation import check_choice, check_digits, check_int, check_real
 from ..warnings import ValidityWarning
 from .base import FluidKernels, FluidModel
 from .potential import Potential
 
-__all__ = ["Viscous", "VALIDITY_THRESHOLD"]
+__all__ = ["Viscous", "VALIDITY_THRESHOLD", "CLOSURES"]
+
+#: the closures of the history term: the paper's Eqs. (55)-(56), or with both walls' layers
+#: (derivations.boundary_layer.two_wall_closure)
+CLOSURES = ("paper", "two-wall")
 
 #: β^{1/2}(α − 1) below which a ValidityWarning is issued (the layer is not thin compared with the gap)
 VALIDITY_THRESHOLD = 10.0
@@ -88,6 +97,9 @@ class Viscous(FluidModel):
         Aspect ratio R1/L (> 0), Eq. (16).
     beta : float or decimal string
         Stokes number R1²ω_i/ν (> 0), Eq. (16). The model assumes β^{1/2}(α − 1) ≫ 1.
+    closure : "paper" or "two-wall"
+        The history term of Eqs. (55)–(56) as published (default), or with both walls' boundary
+        layers (the factor ρ(α) of the module docstring; 1.5 at α = 2).
 
     Accepts decimal strings; with digits they are taken exactly (:mod:`fsilib.precision`).
     """
@@ -95,11 +107,12 @@ class Viscous(FluidModel):
     name = "viscous"
     instantaneous = False
 
-    def __init__(self, alpha, gamma, beta):
+    def __init__(self, alpha, gamma, beta, closure="paper"):
         self.alpha = check_real("alpha", alpha, lo=1, lo_open=True, what="confinement ratio R2/R1")
         self.gamma = check_real("gamma", gamma, lo=0, lo_open=True, what="aspect ratio R1/L")
         self.beta = check_real("beta", beta, lo=0, lo_open=True, what="Stokes number R1^2 omega_i/nu")
-        self._remember(alpha=alpha, gamma=gamma, beta=beta)
+        self.closure = check_choice("closure", closure, CLOSURES)
+        self._remember(alpha=alpha, gamma=gamma, beta=beta, **({} if closure == "paper" else {"closure": closure}))
         self.potential = Potential(alpha, gamma)
         self.validity = float(mpmath.sqrt(float(self.beta)) * (float(self.alpha) - 1))
         if self.validity < VALIDITY_THRESHOLD:
@@ -112,6 +125,20 @@ class Viscous(FluidModel):
     def parameters(self) -> dict:
         return {"alpha": self.alpha, "gamma": self.gamma, "beta": self.beta}
 
+    def options(self) -> dict:
+        return {"closure": self.closure}
+
+    def history_beta(self, digits=None):
+        """The Stokes number of the history term 2/√(βs): β with the paper's closure (Eqs. 55–56),
+        β/ρ(α)² with both walls' layers, ρ = (α³ + 1)/(α(α² − 1)) (1.5 at α = 2; generated from
+        :func:`derivations.boundary_layer.two_wall_closure`). A float, or an mpf at ``digits``."""
+        if digits is None:
+            b = float(self.beta)
+            return b if self.closure == "paper" else b / _g.two_wall_ratio_np(float(self.alpha)) ** 2
+        with mpmath.workdps(digits):
+            b = mpmath.mpf(self.beta)
+            return b if self.closure == "paper" else b / _g.two_wall_ratio_mp(mpmath.mpf(self.alpha)) ** 2
+
     # ------------------------------------------------------------------ Laplace-domain kernels
     def added_mass(self, N, Q=None, digits=None):
         """A_mn = Σ_q φ_m^q φ_n^q c_q (Eq. 46): the potential part, from :class:`Potential`."""
@@ -122,9 +149,9 @@ class Viscous(FluidModel):
         digits = None if digits is None else check_digits(digits)
         s = _check_s(s, digits)
         if digits is None:
-            return _g.history_factor_np(float(self.beta), s)
+            return _g.history_factor_np(self.history_beta(), s)
         with mpmath.workdps(digits):
-            b = mpmath.mpf(self.beta)
+            b = self.history_beta(digits)
             return np.array([_g.history_factor_mp(b, v) for v in s], dtype=object)
 
     def history_kernel(self, t, digits=None):
@@ -133,11 +160,12 @@ class Viscous(FluidModel):
             t = np.asarray(t, dtype=float)
             if not np.all(np.isfinite(t)) or np.any(t <= 0):
                 raise ValueError(f"t = {t!r} is out of range: every t must be > 0 (time)")
-            return _g.history_kernel_np(float(self.beta), t)
+            return _g.history_kernel_np(self.history_beta(), t)
         digits = check_digits(digits)
         with mpmath.workdps(digits):
             tt = [check_real("t", v, lo=0, lo_open=True, what="time") for v in np.atleast_1d(np.asarray(t, dtype=object))]
-            return np.array([_g.history_kernel_mp(mpmath.mpf(self.beta), mpmath.mpf(v)) for v in tt], dtype=object)
+            b = self.history_beta(digits)
+            return np.array([_g.history_kernel_mp(b, mpmath.mpf(v)) for v in tt], dtype=object)
 
     def kernels(self, s, N, Q=None, digits=None) -> FluidKernels:
         """Ĉ_i(s) (Eq. 54) and Ĉ(s) = A + (2/√(βs))(I + A) (Eqs. 55–56) on the array s.
@@ -167,16 +195,17 @@ class Viscous(FluidModel):
         if digits is None:
             A = A.real.astype(float) if np.iscomplexobj(A) else A.astype(float)
             A = (A + A.T) / 2          # A_mn = A_nm (Eq. 46); removes rounding asymmetry
-            h = _g.history_factor_np(float(self.beta), s)
-            C_diag = _g.C_diag_np(np.diag(A)[None, :], float(self.beta), s[:, None])
-            C = _g.C_offdiag_np(A[None, :, :], float(self.beta), s[:, None, None])
+            b = self.history_beta()
+            h = _g.history_factor_np(b, s)
+            C_diag = _g.C_diag_np(np.diag(A)[None, :], b, s[:, None])
+            C = _g.C_offdiag_np(A[None, :, :], b, s[:, None, None])
             idx = np.arange(N)
             C[:, idx, idx] = C_diag
             C_i = np.broadcast_to(phi0.astype(complex), (s.size, N)).copy()
             tail = float(pk.tail_estimate) * float(np.max(np.abs(1 + h)))
         else:
             with mpmath.workdps(digits):
-                b = mpmath.mpf(self.beta)
+                b = self.history_beta(digits)
                 C = np.empty((s.size, N, N), dtype=object)
                 C_i = np.empty((s.size, N), dtype=object)
                 hmax = 0
@@ -189,7 +218,8 @@ class Viscous(FluidModel):
                             C[k, n, m] = mpmath.mpc(f(A[n, m], b, sk))
                 tail = float(pk.tail_estimate) * float(hmax)
         return FluidKernels(C_i=C_i, C=C, Q=pk.Q, tail_estimate=tail,
-                            settings={"beta": self.beta, **dict(getattr(pk, "settings", {}) or {})})
+                            settings={"beta": self.beta, "closure": self.closure,
+                                      **dict(getattr(pk, "settings", {}) or {})})
 
     # ------------------------------------------------------------------ velocity kernel Q_m (Eq. 51)
     def _potential_factor(self, m, r, z, Q):
