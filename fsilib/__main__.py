@@ -308,6 +308,8 @@ def build_parser():
     from .design import add_parser as add_design
 
     add_design(sub)
+    from .compare import add_parser as add_compare
+    add_compare(sub)
 
     p = sub.add_parser("reproduce", help="regenerate the paper's figures, data and REPORT.md")
     p.add_argument("--out", default="out", help="output folder (default out/)")

@@ -199,6 +199,8 @@ def _catalogue():
 
 #: the paper's cases by name (each a spec dict in the TOML schema); acoustic cases need fsilib.fluids.Acoustic
 CASES = _catalogue()
+from .compare import VALIDATION_CASES  # noqa: E402 (solver-validation cases in SI, fsilib.compare)
+CASES.update(VALIDATION_CASES)
 
 
 # ---------------------------------------------------------------------------------------------
