@@ -110,8 +110,14 @@ SI_UNITS = {"tip_displacement": ("m", "m"), "tip_acceleration": ("m_s2", "m/s^2"
 # ---------------------------------------------------------------------------------------------
 _ROD = {"R1": 0.01, "R2": 0.02, "L": 0.05, "E": 2.0e11, "rho_s": 8000.0, "rho_f": 1000.0, "omega_i": 1.0e4}
 _SHOCK = {"kind": "sine-shock", "peak_acceleration": 1000.0}
-_ROD_TEXT = ("steel rod R1 = 0.01 m, L = 0.05 m, E = 2e11 Pa, rho_s = 8000 kg/m^3, clamped at the base; "
-             "sine shock (Eq. 63) omega_i = 1e4 rad/s, peak base acceleration 1000 m/s^2 (U_i = 0.2 m/s)")
+_UNITS = {"R1": "m", "R2": "m", "L": "m", "E": "Pa", "rho_s": "kg/m^3", "rho_f": "kg/m^3", "nu": "m^2/s", "c_f": "m/s",
+          "omega_i": "rad/s"}
+
+
+def _si_text(dim):
+    """The SI definition written out: every field with its unit, and the shock's peak acceleration."""
+    return ", ".join(f"{k} = {dim[k]:g} {u}" for k, u in _UNITS.items() if k in dim) + \
+        f", peak base acceleration {_SHOCK['peak_acceleration']:g} m/s^2"
 
 
 def _validation_case(name, fluid, extra, fluid_text, difficulty, t_max=20.0, points=2001, N=6):
@@ -119,7 +125,8 @@ def _validation_case(name, fluid, extra, fluid_text, difficulty, t_max=20.0, poi
     if fluid == "vacuo":
         dim.pop("R2")
     return name, {"name": name, "fluid": fluid, "dimensional": dim, "excitation": dict(_SHOCK),
-                  "description": f"Solver validation, {fluid}: {_ROD_TEXT}; {fluid_text}; window 0 <= t <= {t_max:g} "
+                  "description": f"Solver validation, {fluid}. SI: {_si_text(dim)}. A steel rod clamped at the base, "
+                                 f"sine shock of Eq. 63 (U_i = 2 a_peak/omega_i); {fluid_text}; window 0 <= t <= {t_max:g} "
                                  f"({t_max / _ROD['omega_i']:g} s), N = {N}. Difficulty: {difficulty}",
                   "time": {"t_max": t_max, "points": points},
                   "outputs": {"tip_displacement": True, "tip_acceleration": True},
@@ -129,24 +136,24 @@ def _validation_case(name, fluid, extra, fluid_text, difficulty, t_max=20.0, poi
 #: solver-validation cases in SI (TOML schema of fsilib.reference), one per fluid model
 VALIDATION_CASES = dict([
     _validation_case("validation-vacuo", "vacuo", {},
-                     "no fluid (rho_f = 1000 kg/m^3 enters only M, which multiplies zero kernels)",
+                     "no fluid (rho_f enters only M, which multiplies zero kernels)",
                      "none from the fluid: the jerk of the shock jumps at t = 0 and 2 pi, and the absolute tip "
                      "acceleration converges slowly with the number of beam modes"),
     _validation_case("validation-potential", "potential", {},
-                     "inviscid incompressible fluid rho_f = 1000 kg/m^3 filling the annulus between the rod and a rigid tube "
-                     "R2 = 0.02 m, closed by rigid planes at z = 0 and z = L (no flux); tube and planes move with the base",
+                     "inviscid incompressible fluid filling the annulus between the rod and a rigid tube of radius R2, "
+                     "closed by rigid planes at z = 0 and z = L (no flux); tube and planes move with the base",
                      "added-mass coupling: the 3D added mass (below the 2D strip value rho_f pi R1^2 (alpha^2+1)/(alpha^2-1) "
                      "near the free end) couples the modes and lowers the first frequency"),
     _validation_case("validation-viscous-beta1000", "viscous", {"nu": 1.0e-3},
-                     "viscous incompressible fluid rho_f = 1000 kg/m^3, nu = 1e-3 m^2/s (beta = 1000), annulus as for potential "
+                     "viscous incompressible fluid (beta = 1000), annulus as for potential "
                      "flow, a laminar boundary layer on the rod (Eqs. 55-56)",
                      "boundary-layer memory: the viscous force is a convolution with a 1/sqrt(t) kernel (Eqs. 54-56), "
                      "so damping and added mass depend on the whole past (a time stepper needs the history term)"),
     _validation_case("validation-acoustic-Omega1", "acoustic", {"c_f": 100.0},
-                     "compressible inviscid fluid rho_f = 1000 kg/m^3, c_f = 100 m/s (a bubbly liquid; Omega = 1), "
+                     "compressible inviscid fluid (c_f of a bubbly liquid; Omega = 1), "
                      "annulus as for potential flow; round trip rod-tube-rod 2 Omega (alpha - 1) = 2 (2e-4 s), six times inside the window",
                      "wave fronts: pressure waves radiate from the rod and reflect from the outer wall every 2e-4 s, "
-                     "so the tip acceleration has fronts (kinks) and the fluid mesh must resolve c_f dt",
+                     "so the tip acceleration has fronts (kinks): mesh and time step must resolve them (c_f dt within a fluid cell)",
                      t_max=12.0, points=1201, N=4),
 ])
 
@@ -228,17 +235,20 @@ def read_results(path, quantity=None):
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw[:exc.start].count(b"\n") + 1
-        raise ComparisonError(f"{label}: line {line}: not UTF-8 text (byte {exc.start}: {exc.reason})") from None
+        start = raw.rfind(b"\n", 0, exc.start) + 1
+        column = raw[start:exc.start].count(b",") + 1
+        raise ComparisonError(f"{label}: line {line}, column {column}: not UTF-8 text (byte {exc.start}: {exc.reason})") from None
     lines = text.splitlines()
     while lines and not lines[-1].strip():  # blank lines at the end only
         lines.pop()
     if not lines:
-        raise ComparisonError(f"{label}: the file is empty: it needs the header t_dimensionless,<quantity>_dimensionless "
+        raise ComparisonError(f"{label}: line 1, column 1: the file is empty: it needs the header t_dimensionless,<quantity>_dimensionless "
                               "(or t_s,<quantity>_<SI unit>) and one row per time")
     header = [c.strip() for c in lines[0].lstrip("\ufeff").split(",")]
     if len(header) != 2:
-        raise ComparisonError(f"{label}: line 1: the header has {len(header)} column(s): a results file has two, "
-                              "the time and the value (e.g. t_dimensionless,tip_displacement_dimensionless)")
+        where = "column 2 is missing" if len(header) < 2 else f"column 3 ({header[2][:40]!r}) is one too many"
+        raise ComparisonError(f"{label}: line 1, {where}: a results file has two columns, the time and the value "
+                              "(e.g. t_dimensionless,tip_displacement_dimensionless)")
     tname, vname = header
     if tname not in ("t_dimensionless", "t_s"):
         why = f"unit {tname[2:]!r} is not accepted" if tname.startswith("t_") else "it is not the time"
@@ -249,15 +259,16 @@ def read_results(path, quantity=None):
                               f"{'in SI' if si else 'dimensionless'}: both columns in one system "
                               "(t_dimensionless with _dimensionless, t_s with _m or _m_s2)")
     rows = len(lines) - 1
-    if rows == 0:
-        raise ComparisonError(f"{label}: no data rows after the header (line 1)")
     if rows < MIN_POINTS or rows > MAX_TIMES:
-        raise ComparisonError(f"{label}: {rows} data rows: a results file has {MIN_POINTS} to {MAX_TIMES} rows")
+        line = rows + 2 if rows < MIN_POINTS else MAX_TIMES + 2
+        raise ComparisonError(f"{label}: line {line}, column 1: {rows} data rows: a results file has {MIN_POINTS} to "
+                              f"{MAX_TIMES} rows after the header")
     data = np.empty((rows, 2))
     for i, line in enumerate(lines[1:]):
         cells = line.split(",")
         if len(cells) != 2:
-            raise ComparisonError(f"{label}: line {i + 2}: {len(cells)} cell(s), the header has 2"
+            where = "column 2 is missing" if len(cells) < 2 else "column 3 is one too many"
+            raise ComparisonError(f"{label}: line {i + 2}, {where}: {len(cells)} cell(s), the header has 2"
                                   + (" (an empty line)" if not line.strip() else ""))
         for j, cell in enumerate(cells):
             where = f"{label}: line {i + 2}, column {j + 1} ({header[j]})"
