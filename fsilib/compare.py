@@ -90,6 +90,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -102,6 +103,8 @@ __all__ = ["VALIDATION_CASES", "ComparisonError", "read_results", "compare", "fi
 MIN_POINTS = 3
 #: fewest paired zero crossings for the shift and frequency figures (a line through >= 3 points)
 MIN_CROSSINGS = 3
+#: a cell: a decimal number with optional exponent and surrounding blanks (no NaN, inf, or 1_000)
+_NUMBER = re.compile(r"[ \t]*[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?[ \t]*")
 QUANTITIES = {"tip_displacement": "tip_displacement", "tip_acceleration": "tip_absolute_acceleration"}
 SI_UNITS = {"tip_displacement": ("m", "m"), "tip_acceleration": ("m_s2", "m/s^2")}
 
@@ -272,14 +275,18 @@ def read_results(path, quantity=None):
                                   + (" (an empty line)" if not line.strip() else ""))
         for j, cell in enumerate(cells):
             where = f"{label}: line {i + 2}, column {j + 1} ({header[j]})"
+            if _NUMBER.fullmatch(cell):
+                data[i, j] = float(cell)
+                if math.isfinite(data[i, j]):
+                    continue
+                raise ComparisonError(f"{where}: {cell.strip()[:40]!r} is not finite (beyond double precision)")
+            shown = cell.strip() if len(cell.strip()) <= 40 else cell.strip()[:37] + "..."
             try:
-                v = float(cell)
+                finite = math.isfinite(float(cell))
             except ValueError:
-                shown = cell.strip() if len(cell.strip()) <= 40 else cell.strip()[:37] + "..."
-                raise ComparisonError(f"{where}: {shown!r} is not a number") from None
-            if not math.isfinite(v):
-                raise ComparisonError(f"{where}: {cell.strip()!r} is not finite (NaN or infinity)")
-            data[i, j] = v
+                finite = True
+            raise ComparisonError(f"{where}: {shown!r} is " + ("not a decimal number" if finite else
+                                                                 "not finite (NaN or infinity)"))
     t = data[:, 0]
     steps = np.diff(t)
     if np.any(steps <= 0):
@@ -323,8 +330,8 @@ def _reference(spec, results):
     q = results.quantity
     if results.si and base.dimensional is None:
         raise ComparisonError(f"{label}: line 1, column 1 ({results.time_column}): SI columns need a spec with a "
-                              f"[dimensional] table; case {base.name!r} is dimensionless: use t_dimensionless and "
-                              f"{results.value_column.rsplit('_', 1)[0] if not results.value_column.endswith('m_s2') else 'tip_absolute_acceleration'}_dimensionless")
+                              f"[dimensional] table; case {base.name!r} is dimensionless: use t_dimensionless and a "
+                              "_dimensionless value column")
     omega = base.dimensional.si["omega_i"] if results.si else 1.0
     if results.si and not base.amplitude:
         raise ComparisonError(f"{label}: line 1, column 2 ({results.value_column}): SI values need the shock's amplitude "
@@ -340,7 +347,6 @@ def _reference(spec, results):
         unit = f" s (t_max = {t_max:g} dimensionless)" if results.si else " dimensionless"
         raise ComparisonError(f"{label}: line {results.lines[k]}, column 1 ({results.time_column}): t = {results.t[k]!r} "
                               f"is outside the case's window 0 <= t <= {t_max / omega:.17g}{unit}")
-    t = np.minimum(t, t_max)
     spec = copy.deepcopy(base.spec)
     spec["time"] = {"values": [float(x) for x in t]}
     spec["outputs"] = {"response_functions": True} if q.startswith("H") else {q: True}
@@ -470,7 +476,7 @@ def compare(spec, against, quantity=None, source=None):
     """Compare a results file with the reference of ``spec`` (a :data:`fsilib.reference.CASES` entry or
     :func:`fsilib.reference.load_spec`'s result) at the file's times: a :class:`Comparison`."""
     results = read_results(against, quantity)
-    res, t_dim, r, e, t_max = _reference(spec, results)
+    res, _, r, e, t_max = _reference(spec, results)
     t = results.t
     u = results.values
     omega = res.dimensional.si["omega_i"] if results.si else 1.0
@@ -500,7 +506,7 @@ def figure(comp):
     rep = comp.report
     t, u, r, e = comp.t, comp.user, comp.reference, comp.error_estimate
     tu, vu = rep["units"]["time"], rep["units"]["value"]
-    fig = Figure(figsize=(8, 7.5), dpi=90, layout="constrained")
+    fig = Figure(figsize=(8, 7.5), dpi=80, layout="constrained")
     FigureCanvasAgg(fig)
     a, b, c = fig.subplots(3, 1, sharex=True)
     a.plot(t, r, "k-", lw=1.2, label="reference (fsilib)")
@@ -511,7 +517,7 @@ def figure(comp):
     b.fill_between(t, -e, e, color="C0", alpha=0.35, lw=0, label="reference error estimate ±e")
     b.plot(t, u - r, "C3-", lw=0.8, label="results − reference")
     b.set_ylabel(f"difference [{vu}]")
-    b.legend(fontsize=8, loc="upper right")
+    b.legend(fontsize=8, loc="best")
     ad = np.abs(u - r)
     c.semilogy(t, np.where(ad > 0, ad, np.nan), "C3-", lw=0.8, label="|results − reference|")
     c.semilogy(t, np.where(e > 0, e, np.nan), "C0-", lw=0.8, label="reference error estimate e")

@@ -231,6 +231,8 @@ BAD = [
     ("nan", GOOD + "2.0,nan\n", "line 5, column 2"),
     ("inf", GOOD + "inf,0.0\n", "line 5, column 1"),
     ("non-numeric", GOOD + "2.0,0.0x\n", "line 5, column 2"),
+    ("underscore", GOOD + "2.0,1_0\n", "line 5, column 2"),
+    ("overflow", GOOD + "2.0,1e400\n", "line 5, column 2"),
     ("empty-cell", GOOD + "2.0,\n", "line 5, column 2"),
     ("missing-column", "t_dimensionless\n0.0\n0.5\n1.0\n", "line 1, column 2"),
     ("extra-column", "t_dimensionless,tip_displacement_dimensionless,x\n0,0,0\n", "line 1, column 3"),
