@@ -43,8 +43,10 @@ the case documents and its error estimates cover; a spec without histories has n
 
 Figures (u the user's values, r the reference, e its error estimate, all at the user's t_k)
 -----------------------------------------------------------------------------------------
-``max_abs_error``          max_k |u_k − r_k|; reference estimate max_k e_k
-``max_rel_error``          max_k |u_k − r_k| / max_k |r_k|; estimate max_k e_k / max_k |r_k|
+``max_abs_error``          max_k |u_k − r_k|; reference estimate max_k e_k; verdict pointwise: above
+                           when some |u_k − r_k| > e_k (each point against its own error bar)
+``max_rel_error``          max_k |u_k − r_k| / max_k |r_k|; estimate max_k e_k / max_k |r_k|; verdict
+                           as for max_abs_error
 ``l2_rel_error``           ‖u − r‖₂ / ‖r‖₂ (discrete sums over k); estimate ‖e‖₂ / ‖r‖₂
 ``peak_value_error``       |û| − |r̂|, û, r̂ the 3-point parabolic vertices at the largest |u_k|, |r_k|;
                            estimate e at r's largest sample
@@ -69,8 +71,9 @@ Figures (u the user's values, r the reference, e its error estimate, all at the 
 * ``units``: {"time", "value", and one per figure}: "dimensionless", "s", "m", "m/s^2", "1" or
   "rad/<time unit>";
 * ``figures``: {name: {"value", "reference_error_estimate", "above_reference_accuracy", "unit"}}
-  for the figures above (value None, with "why", when there are fewer than
+  for the figures above, the verdict |value| > estimate unless said otherwise (value None, with "why", when there are fewer than
   :data:`MIN_CROSSINGS` paired crossings);
+* ``points_above_error_estimate``: how many k have |u_k − r_k| > e_k;
 * ``peak``: {"user": {"t", "value"}, "reference": {"t", "value"}};
 * ``first_mode``: {"reference_frequency", "user_frequency", "crossings", "t_from"} (frequencies
   π / mean spacing of the crossings, in rad per time unit; None without crossings);
@@ -403,12 +406,13 @@ def _crossings(t, v, t_from):
     return np.array(out), np.array(slopes)
 
 
-def _figure(value, estimate, unit, why=None):
+def _figure(value, estimate, unit, why=None, above=None):
+    """One figure; ``above`` overrides the verdict |value| > estimate (the pointwise one of the max errors)."""
     if value is None:
         return {"value": None, "reference_error_estimate": None, "above_reference_accuracy": None, "unit": unit,
                 "why": why}
     return {"value": float(value), "reference_error_estimate": float(estimate),
-            "above_reference_accuracy": bool(abs(value) > estimate), "unit": unit}
+            "above_reference_accuracy": bool(abs(value) > estimate) if above is None else bool(above), "unit": unit}
 
 
 def _figures(t, u, r, e, t_from, time_unit, value_unit):
@@ -418,9 +422,10 @@ def _figures(t, u, r, e, t_from, time_unit, value_unit):
     rl2 = float(np.sqrt(np.sum(r * r)))
     scale_max = rmax if rmax > 0 else 1.0
     scale_l2 = rl2 if rl2 > 0 else 1.0
+    pointwise = int(np.sum(np.abs(d) > e))  # points outside the reference's error bar
     fig = {
-        "max_abs_error": _figure(np.max(np.abs(d)), np.max(e), value_unit),
-        "max_rel_error": _figure(np.max(np.abs(d)) / scale_max, np.max(e) / scale_max, "1"),
+        "max_abs_error": _figure(np.max(np.abs(d)), np.max(e), value_unit, above=pointwise > 0),
+        "max_rel_error": _figure(np.max(np.abs(d)) / scale_max, np.max(e) / scale_max, "1", above=pointwise > 0),
         "l2_rel_error": _figure(np.sqrt(np.sum(d * d)) / scale_l2, np.sqrt(np.sum(e * e)) / scale_l2, "1"),
     }
     ku, kr = int(np.argmax(np.abs(u))), int(np.argmax(np.abs(r)))
@@ -458,7 +463,7 @@ def _figures(t, u, r, e, t_from, time_unit, value_unit):
         fig["zero_crossing_shift"] = _figure(None, None, time_unit, why)
         fig["frequency_error"] = _figure(None, None, "1", why)
     peak = {"user": {"t": tu, "value": pu}, "reference": {"t": tr, "value": pr}}
-    return fig, peak, first, per
+    return fig, peak, first, per, pointwise
 
 
 @dataclass
@@ -481,7 +486,7 @@ def compare(spec, against, quantity=None, source=None):
     u = results.values
     omega = res.dimensional.si["omega_i"] if results.si else 1.0
     t_from = _excitation_end(res, results.quantity) / omega
-    fig, peak, first, per = _figures(t, u, r, e, t_from, results.time_unit, results.value_unit)
+    fig, peak, first, per, pointwise = _figures(t, u, r, e, t_from, results.time_unit, results.value_unit)
     above = [k for k, f in fig.items() if f["above_reference_accuracy"]]
     report = {
         "case": res.name, "source": source or {}, "fluid": res.fluid, "quantity": results.quantity,
@@ -490,7 +495,7 @@ def compare(spec, against, quantity=None, source=None):
         "N": res.N, "method": res.method,
         "units": {"time": results.time_unit, "value": results.value_unit,
                   **{k: f["unit"] for k, f in fig.items()}, "frequency": per},
-        "figures": fig, "peak": peak, "first_mode": first,
+        "figures": fig, "points_above_error_estimate": pointwise, "peak": peak, "first_mode": first,
         "verdict": "differs from the reference above its accuracy" if above else "within the reference's accuracy",
         "above": above, "figure": None,
     }
@@ -612,6 +617,7 @@ def run(args):
     if fm["reference_frequency"] is not None:
         print(f"first coupled mode from {fm['crossings']} zero crossings after t = {fm['t_from']:.6g}: "
               f"reference {fm['reference_frequency']:.6g}, results {fm['user_frequency']:.6g} {rep['units']['frequency']}")
+    print(f"points outside the reference's error bar |u - r| > e: {rep['points_above_error_estimate']} of {rep['points']}")
     print(f"verdict: {rep['verdict']}" + (f" ({', '.join(rep['above'])})" if rep["above"] else ""))
     if rep["figure"]:
         print(rep["figure"])

@@ -83,9 +83,11 @@ def test_own_dataset_errors_at_rounding_level_and_json_keys(case, tmp_path, caps
             assert f[k]["above_reference_accuracy"] is False
         assert abs(f["peak_time_error"]["value"]) <= 2.0**-53 * 20 and f["zero_crossing_shift"]["value"] == 0.0
         assert rep["verdict"] == "within the reference's accuracy" and rep["above"] == []
+        assert rep["points_above_error_estimate"] == 0
         # the documented keys, and units for every figure
         for k in ("case", "source", "fluid", "quantity", "column", "against", "points", "t_first", "t_last", "window",
-                  "N", "method", "units", "figures", "peak", "first_mode", "verdict", "above", "figure"):
+                  "N", "method", "units", "figures", "points_above_error_estimate", "peak", "first_mode", "verdict",
+                  "above", "figure"):
             assert k in rep, k
         assert rep["units"]["time"] == "dimensionless" and rep["units"]["value"] == "dimensionless"
         assert set(compare.FIGURE_LABELS) == set(f) and all(rep["units"][k] == f[k]["unit"] for k in f)
@@ -296,3 +298,22 @@ def test_command_line_real_exit_code_and_text_report(tmp_path):
                        env=env, capture_output=True, text=True, timeout=120)
     assert p.returncode == 0 and "verdict: differs from the reference above its accuracy" in p.stdout
     assert "paired zero crossings" in p.stdout  # the window of 0.49 ends before the shock does
+
+
+def test_pointwise_verdict_against_the_error_bar(tmp_path, capsys):
+    """Within the dataset's own error bar (r + e/2, rounding of r ~ 1e-17 << e/2 ~ 1e-15) the verdict is
+    'within'; one point moved by 2 e is outside it, and only that one."""
+    rows = _dataset(tmp_path, CASE, capsys)
+    h = rows[0]
+    data = np.array([[float(c) for c in r] for r in rows[1:]])
+    t = data[:, h.index("t_dimensionless")]
+    r = data[:, h.index("tip_displacement_dimensionless")]
+    e = data[:, h.index("tip_displacement_error_estimate_dimensionless")]
+    rep = compare.compare(reference.CASES[CASE], _write(tmp_path / "in.csv", t, r + e / 2)).report
+    assert rep["points_above_error_estimate"] == 0
+    assert not rep["figures"]["max_abs_error"]["above_reference_accuracy"]
+    k = 1234
+    u = r.copy()
+    u[k] += 2 * e[k]
+    rep = compare.compare(reference.CASES[CASE], _write(tmp_path / "out.csv", t, u)).report
+    assert rep["points_above_error_estimate"] == 1 and rep["figures"]["max_abs_error"]["above_reference_accuracy"]
