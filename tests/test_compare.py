@@ -317,3 +317,59 @@ def test_pointwise_verdict_against_the_error_bar(tmp_path, capsys):
     u[k] += 2 * e[k]
     rep = compare.compare(reference.CASES[CASE], _write(tmp_path / "out.csv", t, u)).report
     assert rep["points_above_error_estimate"] == 1 and rep["figures"]["max_abs_error"]["above_reference_accuracy"]
+
+
+VACUO_SI = """
+name = "rod-vacuo-si"
+fluid = "vacuo"
+[dimensional]
+R1 = "10 mm"
+L = "50 mm"
+E = "200 GPa"
+rho_s = 8000.0
+rho_f = 1000.0
+omega_i = "10000 rad/s"
+[excitation]
+kind = "sine-shock"
+peak_acceleration = 1000.0
+[time]
+t_max = 20.0
+points = 11
+[outputs]
+tip_displacement = true
+[numerics]
+N = 6
+"""
+
+
+def test_spec_si_against_the_in_vacuo_closed_form(tmp_path, capsys):
+    """Second method: in vacuo x_n'' + omega_n^2 x_n = -phi_n^0 x_i'' (Eq. 40 without fluid), x_i'' = sin(t)/2
+    on [0, 2 pi] (Eq. 63) gives x_n = g_n(t) - g_n(t - 2 pi) u(t - 2 pi), g_n = -phi_n^0 (sin t - sin(omega_n t)/omega_n)
+    / (2 (omega_n^2 - 1)); tip x(1, t) = sum phi_n(1) x_n (Eq. 41); SI by Table 1(a): t / omega_i, x U_i/omega_i
+    with U_i = 2 a_peak / omega_i. Only the spec's window (t_max = 20) matters, not its 11 points."""
+    from fsilib import beam
+
+    spec = tmp_path / "vacuo.toml"
+    spec.write_text(VACUO_SI)
+    omega_i, a_peak = 1e4, 1000.0
+    U = 2 * a_peak / omega_i
+    t_s = np.linspace(0.0, 20.0 / omega_i, 1501)
+    t = t_s * omega_i  # the dimensionless times compare uses
+    om = beam.frequencies(6, 1.0)  # W = sqrt(E R1^2/(4 rho_s L^4))/omega_i = 1 exactly for these numbers
+    phi0, tip = beam.phi0(6), np.array([beam.mode_shape(n, 1.0) for n in range(1, 7)])
+
+    def g(tt):
+        tt = np.asarray(tt)[:, None]
+        return -phi0 * (np.sin(tt) - np.sin(om * tt) / om) / (2 * (om**2 - 1))
+
+    late = t > 2 * np.pi
+    x = g(t)
+    x[late] -= g(t[late] - 2 * np.pi)
+    path = _write(tmp_path / "si.csv", t_s, (x @ tip) * U / omega_i, "tip_displacement_m", "t_s")
+    rep = _compare_json(capsys, "--spec", str(spec), "--against", str(path))
+    assert rep["units"]["time"] == "s" and rep["units"]["value"] == "m" and rep["case"] == "rod-vacuo-si"
+    # the closed form's own rounding: sin(omega_6 t) at omega_6 t <= 6e3 rad, ~1e-12 of its term
+    assert rep["figures"]["max_rel_error"]["value"] < 1e-12
+    assert abs(rep["figures"]["frequency_error"]["value"]) < 1e-10
+    # in vacuo the first coupled mode is omega_1 = W lambda_1^2, here in rad/s
+    assert rep["first_mode"]["reference_frequency"] == pytest.approx(om[0] * omega_i, rel=1e-3)
