@@ -52,7 +52,7 @@ Figures (u the user's values, r the reference, e its error estimate, all at the 
                            estimate e at r's largest sample
 ``peak_rel_error``         the same over |r̂|
 ``peak_time_error``        t(û) − t(r̂); estimate sqrt(2 e / |r''|) (the time over which the parabola
-                           falls by e)
+                           falls by e; the local step when the peak is the first or last sample)
 ``zero_crossing_shift``    mean of t_u,j − t_r,j over paired zero crossings after the excitation
                            ends (2π for the sine shock of Eq. 63, the record's last sample, 0 for
                            H_n); crossings located by a cubic through 4 samples; estimate
@@ -68,18 +68,22 @@ Figures (u the user's values, r the reference, e its error estimate, all at the 
 * ``case`` (name), ``source`` ({"case": NAME} or {"spec_file": PATH}), ``fluid``, ``quantity``,
   ``column`` (column 2's name), ``against`` (the file), ``points``, ``t_first``, ``t_last``,
   ``window`` ({"t_max": in the time unit}), ``N``, ``method``;
-* ``units``: {"time", "value", and one per figure}: "dimensionless", "s", "m", "m/s^2", "1" or
-  "rad/<time unit>";
+* ``units``: {"time", "value", "frequency", and one per figure}: "dimensionless", "s", "m",
+  "m/s^2", "1" (relative), "rad/s" or "rad/dimensionless time";
 * ``figures``: {name: {"value", "reference_error_estimate", "above_reference_accuracy", "unit"}}
-  for the figures above, the verdict |value| > estimate unless said otherwise (value None, with "why", when there are fewer than
-  :data:`MIN_CROSSINGS` paired crossings);
+  for the figures above, the verdict |value| > estimate unless said otherwise (value None, with
+  "why", when there are fewer than :data:`MIN_CROSSINGS` paired crossings);
 * ``points_above_error_estimate``: how many k have |u_k − r_k| > e_k;
 * ``peak``: {"user": {"t", "value"}, "reference": {"t", "value"}};
 * ``first_mode``: {"reference_frequency", "user_frequency", "crossings", "t_from"} (frequencies
   π / mean spacing of the crossings, in rad per time unit; None without crossings);
 * ``verdict``: "within the reference's accuracy" or "differs from the reference above its accuracy",
   and ``above``: the names of the figures above the reference's accuracy;
-* ``figure``: the PNG path written to ``--out`` (None without ``--out``).
+* ``figure``: the PNG written to ``--out`` as ``<case>_<quantity>_compare.png`` (None without
+  ``--out``): the histories overlaid, u − r with the band ±e, and |u − r| against e (log scale).
+
+The exit code is 0 whatever the verdict (2 for bad input): the verdict is information, not a
+test threshold.
 
 Solver-validation cases
 -----------------------
@@ -87,7 +91,18 @@ Solver-validation cases
 SI, one per fluid model: a steel rod clamped at the base of a tube, R1 = 10 mm, R2 = 20 mm,
 L = 50 mm, E = 200 GPa, rho_s = 8000 kg/m^3, omega_i = 1e4 rad/s, peak base acceleration
 1000 m/s^2 (the sine shock of Eq. 63: a_i(t~) = 1000 sin(omega_i t~) m/s² for 0 <= t~ <= 2π/omega_i),
-fluid water-like rho_f = 1000 kg/m^3 (W = 1, M = 1/8, alpha = 2, gamma = 0.2; Fig. 2's numbers).
+fluid water-like rho_f = 1000 kg/m^3 (W = 1, M = 1/8, alpha = 2, gamma = 0.2; Fig. 2's numbers):
+
+* ``validation-vacuo``: no fluid; difficulty: the jerk jumps at t = 0 and 2π, the absolute tip
+  acceleration converges slowly in N;
+* ``validation-potential``: difficulty: added-mass coupling (the 3-D added mass, A_11 = 1.41, below
+  the 2-D strip value (alpha² + 1)/(alpha² − 1) = 5/3);
+* ``validation-viscous-beta1000``: nu = 1e-3 m^2/s (beta = 1000); difficulty: boundary-layer
+  memory (the 1/sqrt(t) history kernel of Eqs. 54-56);
+* ``validation-acoustic-Omega1``: c_f = 100 m/s (Omega = 1), window 12 (1.2 ms), N = 4; difficulty:
+  wave fronts reflected by the outer wall every 2 Omega (alpha − 1) = 2 (0.2 ms).
+
+Each runs in seconds (measured: potential 0.2 s, vacuo 0.3 s, viscous 0.5 s, acoustic 6 s).
 """
 from __future__ import annotations
 

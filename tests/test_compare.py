@@ -373,3 +373,16 @@ def test_spec_si_against_the_in_vacuo_closed_form(tmp_path, capsys):
     assert abs(rep["figures"]["frequency_error"]["value"]) < 1e-10
     # in vacuo the first coupled mode is omega_1 = W lambda_1^2, here in rad/s
     assert rep["first_mode"]["reference_frequency"] == pytest.approx(om[0] * omega_i, rel=1e-3)
+
+
+def test_response_function_column_of_a_dataset(tmp_path, capsys):
+    """H_2 (Eq. 42) of fig2-potential against its own dataset: zero; crossings counted from t = 0 (impulse)."""
+    rows = _dataset(tmp_path, "fig2-potential", capsys)
+    path = _columns(tmp_path, rows, ["t_dimensionless", "H2_dimensionless"])
+    rep = _compare_json(capsys, "--case", "fig2-potential", "--against", str(path), "--quantity", "H2")
+    assert rep["quantity"] == "H2" and rep["figures"]["max_rel_error"]["value"] == 0.0
+    assert rep["first_mode"]["t_from"] == 0.0 and rep["first_mode"]["crossings"] >= MIN_H_CROSSINGS
+
+
+#: H_2 oscillates mostly at Omega_2 ~ 21 over 0 <= t <= 30: far more than 100 crossings
+MIN_H_CROSSINGS = 100
