@@ -56,7 +56,12 @@ Figures (u the user's values, r the reference, e its error estimate, all at the 
 ``zero_crossing_shift``    mean of t_u,j − t_r,j over paired zero crossings after the excitation
                            ends (2π for the sine shock of Eq. 63, the record's last sample, 0 for
                            H_n); crossings located by a cubic through 4 samples; estimate
-                           max_j e/|r'| at the crossings
+                           max_j e/|r'| at the crossings. With fewer than :data:`MIN_CROSSINGS`
+                           paired crossings (a free vibration about an offset: the acoustic case),
+                           the extrema instead (3-point vertices; estimate sqrt(2 e/|r''|)); these
+                           include the wiggles of higher modes and wave fronts, so their frequency
+                           is the history's dominant one (acoustic case: 4.0; potential Omega_1 = 3.24),
+                           while the frequency error still measures a time scaling of the history
 ``frequency_error``        1/(1 + b) − 1 with b the slope of the least-squares line
                            t_u,j − t_r,j = a + b t_r,j: the relative error of the first coupled
                            mode's frequency (the crossings of x(1, t) after the shock are those of
@@ -75,8 +80,9 @@ Figures (u the user's values, r the reference, e its error estimate, all at the 
   "why", when there are fewer than :data:`MIN_CROSSINGS` paired crossings);
 * ``points_above_error_estimate``: how many k have |u_k − r_k| > e_k;
 * ``peak``: {"user": {"t", "value"}, "reference": {"t", "value"}};
-* ``first_mode``: {"reference_frequency", "user_frequency", "crossings", "t_from"} (frequencies
-  π / mean spacing of the crossings, in rad per time unit; None without crossings);
+* ``first_mode``: {"reference_frequency", "user_frequency", "crossings", "events", "t_from"}
+  (frequencies π / mean spacing of the events, in rad per time unit; ``crossings`` the number of
+  paired events, ``events`` "zero crossings" or "extrema"; None without them);
 * ``verdict``: "within the reference's accuracy" or "differs from the reference above its accuracy",
   and ``above``: the names of the figures above the reference's accuracy;
 * ``figure``: the PNG written to ``--out`` as ``<case>_<quantity>_compare.png`` (None without
@@ -399,26 +405,50 @@ def _vertex(t, v, k):
     return float(tv), float(v0 + d01 * (tv - t0) + a * (tv - t0) * (tv - t1)), float(2 * a)
 
 
-def _crossings(t, v, t_from):
-    """Zero crossings of v after t_from: (times, |slope| there), each by a cubic through 4 samples."""
+def _crossings(t, v, e, t_from):
+    """Zero crossings of v after t_from, each by a cubic through 4 samples: (times, time uncertainty
+    e/|v'| there)."""
     s = np.sign(v)
     idx = np.flatnonzero((s[:-1] * s[1:] < 0) & (t[:-1] >= t_from))
-    out, slopes = [], []
+    out, sig = [], []
     for i in idx:
         lo, hi = max(i - 1, 0), min(i + 3, len(t))
-        tt, vv = t[lo:hi] - t[i], v[lo:hi]
-        if len(tt) >= 4:
-            c = np.polyfit(tt / (t[i + 1] - t[i]), vv, 3)
-            roots = [r.real for r in np.roots(c) if abs(r.imag) < 1e-9 and -1e-9 <= r.real <= 1 + 1e-9]
+        h = t[i + 1] - t[i]
+        x, slope = v[i] / (v[i] - v[i + 1]), abs(v[i + 1] - v[i]) / h  # linear, unless the cubic has a root
+        if hi - lo >= 4:
+            c = np.polyfit((t[lo:hi] - t[i]) / h, v[lo:hi], 3)
+            roots = [z.real for z in np.roots(c) if abs(z.imag) < 1e-9 and -1e-9 <= z.real <= 1 + 1e-9]
             if roots:
-                x = min(roots, key=lambda r: abs(r - 0.5))
-                out.append(t[i] + x * (t[i + 1] - t[i]))
-                slopes.append(abs(np.polyval(np.polyder(c), x)) / (t[i + 1] - t[i]))
-                continue
-        x = v[i] / (v[i] - v[i + 1])  # linear when the cubic has no root in the interval
-        out.append(t[i] + x * (t[i + 1] - t[i]))
-        slopes.append(abs(v[i + 1] - v[i]) / (t[i + 1] - t[i]))
-    return np.array(out), np.array(slopes)
+                x = min(roots, key=lambda z: abs(z - 0.5))
+                slope = abs(np.polyval(np.polyder(c), x)) / h
+        out.append(t[i] + x * h)
+        sig.append(max(e[i], e[i + 1]) / max(slope, 1e-300))
+    return np.array(out), np.array(sig)
+
+
+def _extrema(t, v, e, t_from):
+    """Local extrema of v after t_from, each the 3-point parabolic vertex: (times, time uncertainty
+    sqrt(2 e / |v''|)); for histories whose free vibration does not cross zero (an offset)."""
+    dv = np.sign(np.diff(v))
+    idx = np.flatnonzero((dv[:-1] * dv[1:] < 0) & (t[1:-1] >= t_from)) + 1
+    out, sig = [], []
+    for k in idx:
+        tv, _, curv = _vertex(t, v, k)
+        out.append(tv)
+        sig.append(math.sqrt(2 * e[k] / abs(curv)) if curv else float(t[k + 1] - t[k - 1]))
+    return np.array(out), np.array(sig)
+
+
+def _pairs(cr, cu):
+    """(t_r, t_u, index in cr) for each reference event with a user event within a quarter spacing."""
+    pairs = []
+    if cr.size >= 2 and cu.size:
+        half = float(np.mean(np.diff(cr)))
+        for j, tc in enumerate(cr):
+            k = int(np.argmin(np.abs(cu - tc)))
+            if abs(cu[k] - tc) < half / 2:
+                pairs.append((tc, cu[k], j))
+    return pairs
 
 
 def _figure(value, estimate, unit, why=None, above=None):
@@ -451,29 +481,25 @@ def _figures(t, u, r, e, t_from, time_unit, value_unit):
     step = float(np.max(np.diff(t[max(kr - 1, 0):kr + 2])))
     t_est = math.sqrt(2 * e[kr] / abs(curv)) if curv else step
     fig["peak_time_error"] = _figure(tu - tr, t_est, time_unit)
-    cu, _ = _crossings(t, u, t_from)
-    cr, slope = _crossings(t, r, t_from)
     per = f"rad/{'s' if time_unit == 's' else 'dimensionless time'}"
-    first = {"reference_frequency": None, "user_frequency": None, "crossings": 0, "t_from": float(t_from)}
-    pairs = []
-    if cr.size >= 2 and cu.size:
-        half = float(np.mean(np.diff(cr)))
-        for j, tc in enumerate(cr):
-            k = int(np.argmin(np.abs(cu - tc)))
-            if abs(cu[k] - tc) < half / 2:
-                pairs.append((tc, cu[k], j))
+    first = {"reference_frequency": None, "user_frequency": None, "crossings": 0, "events": None, "t_from": float(t_from)}
+    for events, find in (("zero crossings", _crossings), ("extrema", _extrema)):
+        cu, _ = find(t, u, e, t_from)
+        cr, sig = find(t, r, e, t_from)
+        pairs = _pairs(cr, cu)
+        if len(pairs) >= MIN_CROSSINGS:
+            break
     if len(pairs) >= MIN_CROSSINGS:
         trj, tuj, js = (np.array(x) for x in zip(*pairs))
-        sig = e[np.searchsorted(t, trj).clip(0, len(t) - 1)] / np.maximum(slope[js], 1e-300)
         b, a = np.polyfit(trj, tuj - trj, 1)
         span = float(trj[-1] - trj[0])
-        fig["zero_crossing_shift"] = _figure(np.mean(tuj - trj), np.max(sig), time_unit)
-        fig["frequency_error"] = _figure(1 / (1 + b) - 1, 2 * np.max(sig) / span if span else np.inf, "1")
+        fig["zero_crossing_shift"] = _figure(np.mean(tuj - trj), np.max(sig[js]), time_unit)
+        fig["frequency_error"] = _figure(1 / (1 + b) - 1, 2 * np.max(sig[js]) / span if span else np.inf, "1")
         first = {"reference_frequency": math.pi * (len(trj) - 1) / span if span else None,
                  "user_frequency": math.pi * (len(tuj) - 1) / float(tuj[-1] - tuj[0]) if tuj[-1] > tuj[0] else None,
-                 "crossings": len(pairs), "t_from": float(t_from)}
+                 "crossings": len(pairs), "events": events, "t_from": float(t_from)}
     else:
-        why = (f"{len(pairs)} paired zero crossings after t = {t_from:.6g} (at least {MIN_CROSSINGS}): "
+        why = (f"{len(pairs)} paired zero crossings or extrema after t = {t_from:.6g} (at least {MIN_CROSSINGS}): "
                "the window ends too early for the first mode")
         fig["zero_crossing_shift"] = _figure(None, None, time_unit, why)
         fig["frequency_error"] = _figure(None, None, "1", why)
@@ -630,7 +656,7 @@ def run(args):
                   f"{'yes' if f['above_reference_accuracy'] else 'no'}")
     fm = rep["first_mode"]
     if fm["reference_frequency"] is not None:
-        print(f"first coupled mode from {fm['crossings']} zero crossings after t = {fm['t_from']:.6g}: "
+        print(f"first coupled mode from {fm['crossings']} {fm['events']} after t = {fm['t_from']:.6g}: "
               f"reference {fm['reference_frequency']:.6g}, results {fm['user_frequency']:.6g} {rep['units']['frequency']}")
     print(f"points outside the reference's error bar |u - r| > e: {rep['points_above_error_estimate']} of {rep['points']}")
     print(f"verdict: {rep['verdict']}" + (f" ({', '.join(rep['above'])})" if rep["above"] else ""))

@@ -211,14 +211,20 @@ def test_validation_cases_listed_with_their_si_definition_and_hand_conversions(c
     assert fluids == {"vacuo", "potential", "viscous", "acoustic"}
 
 
-def test_acoustic_case_against_its_own_si_acceleration(tmp_path, capsys):
+def test_acoustic_case_against_its_own_dataset(tmp_path, capsys):
     rows = _dataset(tmp_path, "validation-acoustic-Omega1", capsys)
     path = _columns(tmp_path, rows, ["t_dimensionless", "tip_absolute_acceleration_dimensionless"])
     rep = _compare_json(capsys, "--case", "validation-acoustic-Omega1", "--against", str(path), "--out", str(tmp_path / "fig"))
     assert rep["figures"]["max_rel_error"]["value"] == 0.0 and rep["verdict"] == "within the reference's accuracy"
+    assert rep["first_mode"]["events"] == "zero crossings" and rep["figures"]["frequency_error"]["value"] == 0.0
     png = Path(rep["figure"])
     assert png.parent == tmp_path / "fig" and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert os.listdir(tmp_path / "fig") == [png.name]  # no temporary left
+    # the displacement's free vibration after the shock crosses zero too rarely before t = 12: extrema
+    path = _columns(tmp_path, rows, ["t_dimensionless", "tip_displacement_dimensionless"], "x.csv")
+    rep = _compare_json(capsys, "--case", "validation-acoustic-Omega1", "--against", str(path))
+    assert rep["first_mode"]["events"] == "extrema" and rep["first_mode"]["crossings"] >= compare.MIN_CROSSINGS
+    assert rep["figures"]["max_rel_error"]["value"] == 0.0 and rep["figures"]["frequency_error"]["value"] == 0.0
 
 
 # ---------------------------------------------------------------------------------------------
