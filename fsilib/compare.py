@@ -357,9 +357,10 @@ def _reference(spec, results):
                               f"[dimensional] table; case {base.name!r} is dimensionless: use t_dimensionless and a "
                               "_dimensionless value column")
     omega = base.dimensional.si["omega_i"] if results.si else 1.0
-    if results.si and not base.amplitude:
+    record_U = base.excitation.get("kind") == "record" and base.excitation.get("U_i") is not None
+    if results.si and not (base.amplitude or record_U):
         raise ComparisonError(f"{label}: line 1, column 2 ({results.value_column}): SI values need the shock's amplitude "
-                              f"(excitation.peak_acceleration or excitation.U_i) in spec {base.name!r}")
+                              f"(excitation.peak_acceleration or excitation.U_i; a record's U_i) in spec {base.name!r}")
     if q.startswith("H") and int(q[1:]) > base.N:
         raise ComparisonError(f"--quantity {q}: spec {base.name!r} has numerics.N = {base.N} beam modes: H1..H{base.N}")
     t = results.t * omega if results.si else results.t.copy()
@@ -453,6 +454,8 @@ def _pairs(cr, cu):
 
 def _figure(value, estimate, unit, why=None, above=None):
     """One figure; ``above`` overrides the verdict |value| > estimate (the pointwise one of the max errors)."""
+    if value is not None and not (math.isfinite(value) and math.isfinite(estimate)):
+        value, why = None, "beyond double precision (the results' values are too large)"
     if value is None:
         return {"value": None, "reference_error_estimate": None, "above_reference_accuracy": None, "unit": unit,
                 "why": why}
@@ -460,18 +463,24 @@ def _figure(value, estimate, unit, why=None, above=None):
             "above_reference_accuracy": bool(abs(value) > estimate) if above is None else bool(above), "unit": unit}
 
 
+def _l2(x):
+    """sqrt(sum x_k^2), scaled by max |x_k| so that no square overflows or underflows."""
+    m = float(np.max(np.abs(x)))
+    return m * float(np.sqrt(np.sum((x / m) ** 2))) if m > 0 and math.isfinite(m) else m
+
+
 def _figures(t, u, r, e, t_from, time_unit, value_unit):
     """Every figure of the module docstring, as a dict, plus the peak and first-mode details."""
     d = u - r
     rmax = float(np.max(np.abs(r)))
-    rl2 = float(np.sqrt(np.sum(r * r)))
+    rl2 = _l2(r)
     scale_max = rmax if rmax > 0 else 1.0
     scale_l2 = rl2 if rl2 > 0 else 1.0
     pointwise = int(np.sum(np.abs(d) > e))  # points outside the reference's error bar
     fig = {
         "max_abs_error": _figure(np.max(np.abs(d)), np.max(e), value_unit, above=pointwise > 0),
         "max_rel_error": _figure(np.max(np.abs(d)) / scale_max, np.max(e) / scale_max, "1", above=pointwise > 0),
-        "l2_rel_error": _figure(np.sqrt(np.sum(d * d)) / scale_l2, np.sqrt(np.sum(e * e)) / scale_l2, "1"),
+        "l2_rel_error": _figure(_l2(d) / scale_l2, _l2(e) / scale_l2, "1"),
     }
     ku, kr = int(np.argmax(np.abs(u))), int(np.argmax(np.abs(r)))
     tu, pu, _ = _vertex(t, u, ku)
@@ -503,7 +512,8 @@ def _figures(t, u, r, e, t_from, time_unit, value_unit):
                "the window ends too early for the first mode")
         fig["zero_crossing_shift"] = _figure(None, None, time_unit, why)
         fig["frequency_error"] = _figure(None, None, "1", why)
-    peak = {"user": {"t": tu, "value": pu}, "reference": {"t": tr, "value": pr}}
+    finite = lambda x: x if x is None or math.isfinite(x) else None  # noqa: E731 (JSON has no inf)
+    peak = {"user": {"t": finite(tu), "value": finite(pu)}, "reference": {"t": tr, "value": pr}}
     return fig, peak, first, per, pointwise
 
 
@@ -527,7 +537,8 @@ def compare(spec, against, quantity=None, source=None):
     u = results.values
     omega = res.dimensional.si["omega_i"] if results.si else 1.0
     t_from = _excitation_end(res, results.quantity) / omega
-    fig, peak, first, per, pointwise = _figures(t, u, r, e, t_from, results.time_unit, results.value_unit)
+    with np.errstate(all="ignore"):  # values near the double range: those figures become None, with why
+        fig, peak, first, per, pointwise = _figures(t, u, r, e, t_from, results.time_unit, results.value_unit)
     above = [k for k, f in fig.items() if f["above_reference_accuracy"]]
     report = {
         "case": res.name, "source": source or {}, "fluid": res.fluid, "quantity": results.quantity,
@@ -643,7 +654,7 @@ def run(args):
         comp.report["figure"] = _write_png(comp, args.out)
     rep = comp.report
     if args.json:
-        print(json.dumps(rep))
+        print(json.dumps(rep, allow_nan=False))
         return
     print(f"compare {rep['case']} ({rep['fluid']}, N = {rep['N']}, {rep['method']}): {rep['quantity']} [{rep['units']['value']}] "
           f"against {rep['against']} ({rep['points']} points, t = {rep['t_first']:.6g} .. {rep['t_last']:.6g} {rep['units']['time']})")

@@ -392,3 +392,17 @@ def test_response_function_column_of_a_dataset(tmp_path, capsys):
 
 #: H_2 oscillates mostly at Omega_2 ~ 21 over 0 <= t <= 30: far more than 100 crossings
 MIN_H_CROSSINGS = 100
+
+
+def test_values_near_the_double_range_give_strict_json(tmp_path, capsys):
+    path = _write_text(tmp_path / "huge.csv", "t_dimensionless,tip_displacement_dimensionless\n0,0\n1,1.7e308\n"
+                                              "2,-1.7e308\n3,1.7e308\n")
+    assert main(["compare", "--case", CASE, "--against", str(path), "--json"]) == 0
+    out = capsys.readouterr()
+
+    def refuse(name):
+        raise AssertionError(f"{name} in the JSON")
+
+    rep = json.loads(out.out, parse_constant=refuse)
+    assert rep["figures"]["max_abs_error"]["value"] == 1.7e308 and rep["figures"]["l2_rel_error"]["value"] is None
+    assert "double precision" in rep["figures"]["l2_rel_error"]["why"] and out.err == ""
