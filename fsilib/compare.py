@@ -316,8 +316,8 @@ def read_results(path, quantity=None):
     if np.any(steps <= 0):
         k = int(np.argmax(steps <= 0)) + 1
         what = "repeats" if steps[k - 1] == 0 else "is smaller than"
-        raise ComparisonError(f"{label}: line {k + 2}, column 1 ({tname}): t = {t[k]!r} {what} the time of line {k + 1} "
-                              f"({t[k - 1]!r}): the times must increase strictly")
+        raise ComparisonError(f"{label}: line {k + 2}, column 1 ({tname}): t = {float(t[k])!r} {what} the time of line {k + 1} "
+                              f"({float(t[k - 1])!r}): the times must increase strictly")
     return Results(path=str(path), t=t, values=data[:, 1], time_column=tname, value_column=vname, quantity=q, si=si,
                    lines=np.arange(2, rows + 2))
 
@@ -343,7 +343,8 @@ def _excitation_end(res, quantity):
 
 
 def _reference(spec, results):
-    """(resolved spec, t dimensionless, r, e in the results' units) at the results' times."""
+    """(resolved spec, t dimensionless, r, e in the results' units, window end in the time unit) at the
+    results' times; the window and the units are checked against the spec here."""
     import copy
 
     from . import reference
@@ -370,8 +371,13 @@ def _reference(spec, results):
     if bad.size:
         k = int(bad[0])
         unit = f" s (t_max = {t_max:g} dimensionless)" if results.si else " dimensionless"
-        raise ComparisonError(f"{label}: line {results.lines[k]}, column 1 ({results.time_column}): t = {results.t[k]!r} "
+        raise ComparisonError(f"{label}: line {results.lines[k]}, column 1 ({results.time_column}): t = {float(results.t[k])!r} "
                               f"is outside the case's window 0 <= t <= {t_max / omega:.17g}{unit}")
+    same = np.flatnonzero(np.diff(t) <= 0)
+    if same.size:  # seconds closer than the rounding of t_s omega_i
+        k = int(same[0]) + 1
+        raise ComparisonError(f"{label}: line {results.lines[k]}, column 1 ({results.time_column}): t = {float(results.t[k])!r} "
+                              f"and the time before it are the same dimensionless time t_s omega_i = {float(t[k])!r}")
     spec = copy.deepcopy(base.spec)
     spec["time"] = {"values": [float(x) for x in t]}
     spec["outputs"] = {"response_functions": True} if q.startswith("H") else {q: True}

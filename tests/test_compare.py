@@ -236,6 +236,7 @@ BAD = [
     ("repeated", GOOD + "1.0,0.0\n", "line 5, column 1"),
     ("negative", "t_dimensionless,tip_displacement_dimensionless\n-0.1,0.0\n0.5,0.01\n1.0,0.02\n", "line 2, column 1"),
     ("beyond", GOOD + "20.5,0.0\n", "line 5, column 1"),
+    ("beyond-si", "t_s,tip_displacement_m\n0,0\n1e-4,0\n2.1e-3,0\n", "line 4, column 1"),
     ("nan", GOOD + "2.0,nan\n", "line 5, column 2"),
     ("inf", GOOD + "inf,0.0\n", "line 5, column 1"),
     ("non-numeric", GOOD + "2.0,0.0x\n", "line 5, column 2"),
@@ -267,6 +268,7 @@ def test_bad_results_file_exit_2_one_line_naming_file_line_column(text, where, t
     err = capsys.readouterr()
     assert err.out == "" and err.err.count("\n") == 1 and "Traceback" not in err.err
     assert repr(str(path)) in err.err and where in err.err, err.err
+    assert "np." not in err.err  # numbers printed as Python floats
     assert not out.exists()
 
 
