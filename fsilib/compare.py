@@ -175,7 +175,9 @@ VALIDATION_CASES = dict([
                      "viscous incompressible fluid (beta = 1000), annulus as for potential "
                      "flow, a laminar boundary layer on the rod (Eqs. 55-56)",
                      "boundary-layer memory: the viscous force is a convolution with a 1/sqrt(t) kernel (Eqs. 54-56), "
-                     "so damping and added mass depend on the whole past (a time stepper needs the history term)"),
+                     "so damping and added mass depend on the whole past (a time stepper needs the history term); the "
+                     "paper's kernels have no layer on the outer wall (a no-slip tube adds damping: 1.5x at alpha = 2 "
+                     "for the exact 2-D annulus, fsilib.fluids.viscous), a modelling difference, not reference error"),
     _validation_case("validation-acoustic-Omega1", "acoustic", {"c_f": 100.0},
                      "compressible inviscid fluid (c_f of a bubbly liquid; Omega = 1), "
                      "annulus as for potential flow; round trip rod-tube-rod 2 Omega (alpha - 1) = 2 (2e-4 s), six times inside the window",
