@@ -1,4 +1,4 @@
-"""Command line: ``python -m fsilib {solve,design,response,kernel,sweep,reproduce,reference} ...``.
+"""Command line: ``python -m fsilib {solve,design,response,kernel,sweep,reproduce,reference,compare} ...``.
 
 Every command validates its arguments; a bad argument ends with exit code 2 and one line on stderr
 naming the argument and its valid range (never a traceback). ``--json`` prints one JSON object on
@@ -633,14 +633,22 @@ def _add_design(sub):
     add_parser(sub)
 
 
+def _add_compare(sub):
+    from .compare import add_parser
+
+    add_parser(sub)
+
+
 #: the subcommands, in the order of the help: each function adds its parser to the subparsers
-SUBCOMMANDS = [_add_solve, _add_design, _add_response, _add_kernel, _add_sweep, _add_reproduce, _add_reference]
+SUBCOMMANDS = [_add_solve, _add_design, _add_response, _add_kernel, _add_sweep, _add_reproduce, _add_reference,
+               _add_compare]
 
 
 def build_parser():
     from . import __version__
 
-    parser = _Parser(prog="python -m fsilib", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="python -m fsilib", description="fsilib: the transient response of a clamped-free elastic "
+                     "cylinder in a coaxial tube of fluid (the semi-analytical model of the paper)")
     parser.add_argument("--version", action="version", version=f"fsilib {__version__}",
                         help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="command",

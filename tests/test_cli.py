@@ -292,7 +292,7 @@ def test_every_option_has_help_text():
 
     n_checked = []
     walk(build_parser(), "python -m fsilib")
-    assert n_checked == [7]  # the walk reached the seven subcommands (design included)
+    assert n_checked == [8]  # the walk reached the eight subcommands (design and compare included)
 
 
 def test_version(capsys):
