@@ -461,8 +461,8 @@ def test_time_lists_must_be_decimal(capsys):
 def test_readme_command_lines_are_accepted():
     from fsilib.__main__ import _prepare
 
-    lines = [line.split("#")[0].strip() for line in (ROOT / "README.md").read_text().splitlines()
-             if line.strip().startswith("python -m fsilib ")]
+    text = (ROOT / "README.md").read_text() + (ROOT / "docs" / "cli.md").read_text()
+    lines = [line.split("#")[0].strip() for line in text.splitlines() if line.strip().startswith("python -m fsilib ")]
     checked = 0
     for line in lines:
         argv = shlex.split(line)[3:]
