@@ -3,8 +3,10 @@
 Writes into ``out/`` (or ``--out DIR``): one PNG and one CSV per figure (columns named with
 "dimensionless" or units, described in ``<figure>.columns.txt``), and ``REPORT.md`` with one line per
 quantitative claim of the paper: the claim, fsilib's value, and a verdict — PASS (the claim holds),
-DIFFERS (fsilib's converged value does not bear the text out; the numbers are given) or FAIL (a
-computation broke). Files are written to temporary names and renamed when complete.
+DIFFERS (fsilib's converged value does not bear the text out; the numbers are given), NOT RESOLVED
+(the feature is outside the computed range or at its edge: the grid cannot decide) or FAIL (a
+computation broke). The verdicts are those of :mod:`fsilib.claims`, the extremes located by its
+:class:`~fsilib.claims.Refiner`. Files are written to temporary names and renamed when complete.
 """
 from __future__ import annotations
 
@@ -17,12 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import beam, cases, figures
+from . import claims, figures
 
 __all__ = ["reproduce"]
 
-#: the paper's "slightly" (Figs. 7(b), 8(b)) read as a relative change below this
-SLIGHTLY = 0.15
 #: quick mode (CI): points per swept curve of Figs. 9-10 (each an acoustic solve of ~2-15 s), and the
 #: Fig. 8 grid (acoustic solves over W)
 QUICK_POINTS = 6
@@ -57,7 +57,7 @@ def _save(out: Path, name: str, fig, data: dict, description: str):
                 w.writerow([_cell(v) for v in row])
 
     _atomic_write(out / f"{name}.csv", write_csv)
-    if any(k.endswith(ERROR_SUFFIX) for k in data) and "_error" not in description:
+    if any(k.endswith(claims.ERROR_SUFFIX) for k in data) and "_error" not in description:
         description = description.strip() + " *_error columns: each point's own error estimate (same units)."
     _atomic_write(out / f"{name}.columns.txt",
                   lambda p: Path(p).write_text(description.strip() + "\n\ncolumns: " + ", ".join(data) + "\n"))
@@ -79,6 +79,20 @@ class _Report:
         # a "|" inside a cell (|H_1|, |c_i|) would split the Markdown table: escaped as "\|"
         cells = [str(c).replace("|", "\\|") for c in (where, claim, value, f"**{verdict}**", reason)]
         self.lines.append("| " + " | ".join(cells) + " |")
+
+    def add(self, verdicts):
+        if callable(verdicts):  # a claims call that locates extremes: its time is reported, a crash is a FAIL line
+            t0 = time.perf_counter()
+            try:
+                verdicts = verdicts()
+            except Exception as exc:  # noqa: BLE001 - reported as FAIL with the reason
+                self.claim("locating extremes", "extremes located", "—", "FAIL",
+                           f"{type(exc).__name__}: {str(exc).splitlines()[0][:160]}")
+                return
+            finally:
+                self.timings["locating extremes"] = self.timings.get("locating extremes", 0.0) + time.perf_counter() - t0
+        for v in verdicts:
+            self.claim(v.where, v.claim, v.value, v.verdict, v.reason)
 
     def text(self, header):
         table = ["| where | claim of the paper | fsilib | verdict | evidence |", "|---|---|---|---|---|"]
@@ -115,13 +129,11 @@ def reproduce(out="out", quick=False, executor=None):
     report.timings = {}
     npts = QUICK_POINTS if quick else 200
     ex = executor
+    # extremes located by the solver: claims.Refiner's defaults, or its coarse-grid setting in quick mode
+    refiner = claims.Refiner.quick(N=6, executor=ex) if quick else claims.Refiner(N=6, executor=ex)
 
     # §2: the eigenvalues
-    lam = beam.eigenvalues(5)
-    for n, (printed, ours) in enumerate(zip(cases.PAPER_LAMBDAS, lam), start=1):
-        ok = round(float(ours), 4) == printed
-        report.claim("§2", f"λ_{n} = {printed}", f"{float(ours):.10f}", "PASS" if ok else "DIFFERS",
-                     "" if ok else "rounded to 4 decimals it differs from the printed value")
+    report.add(claims.eigenvalues())
 
     # Fig. 2
     r = _timed(report, "Fig. 2(a)", figures.fig2a)
@@ -129,33 +141,13 @@ def reproduce(out="out", quick=False, executor=None):
         fig, data = r
         _save(out, "fig2a", fig, data, "Fig. 2(a): H_1(t) (Eq. 42), potential flow and in vacuo, W = 1, M = 1/8, "
               "alpha = 2, gamma = 0.2; exact modal solution, N = 6.")
-        vac, pot = np.abs(data["H1_vacuo_dimensionless"]).max(), np.abs(data["H1_potential_dimensionless"]).max()
-        report.claim("§4.2, Fig. 2(a)", "the fluid reduces the amplitude of H_1", f"max|H_1| {pot:.4f} vs {vac:.4f} in vacuo",
-                     "PASS" if pot < vac else "DIFFERS", "tested: max_t |H_1| with potential flow < in vacuo")
-        from .fluids import Potential
-        from .modal import ModalSolution
-
-        p = cases.FIG2
-        Om1 = float(ModalSolution(Potential(p["alpha"], p["gamma"]), 6, p["W"], p["M"]).coupled_frequencies[0])
-        w1 = p["W"] * float(beam.eigenvalue(1)) ** 2
-        report.claim("§4.2, Fig. 2(a)", "... and its frequency", f"Ω_1 = {Om1:.4f} vs ω_1 = {w1:.4f}",
-                     "PASS" if Om1 < w1 else "DIFFERS", "tested: first coupled frequency < first in vacuo frequency")
+        report.add(claims.fig2a(data))
     r = _timed(report, "Fig. 2(b)", figures.fig2b)
     if r:
         fig, data = r
         _save(out, "fig2b", fig, data, "Fig. 2(b): H_1(t), potential flow vs the viscous model (beta = 1000, 250), "
               "W = 1, M = 1/8, alpha = 2, gamma = 0.2; de Hoog inversion, N = 6; *_error columns: error estimates.")
-        t = data["t_dimensionless"]
-        cols = {k: v for k, v in data.items() if k.startswith("H1_viscous") and "error" not in k}
-        pot = data["H1_potential_dimensionless"]
-        late = t >= 20
-        amps = {k: float(np.abs(v[late]).max()) for k, v in cols.items()}
-        pot_late = float(np.abs(pot[late]).max())
-        ordered = sorted(amps.items())
-        report.claim("§4.3, Fig. 2(b)", "viscosity damps H_1, the faster the lower β",
-                     ", ".join(f"{k}: {v:.4f}" for k, v in ordered) + f"; potential {pot_late:.4f} (max over t ≥ 20)",
-                     "PASS" if all(v < pot_late for v in amps.values()) else "DIFFERS",
-                     "tested: every viscous amplitude (max over t ≥ 20) below the potential one")
+        report.add(claims.fig2b(data))
 
     # Figs. 3-6: fields and acoustic kernels
     small = dict(fig3=dict(nr=16, nz=33), fig4=dict(nr=13, nz=21), fig5=dict(points=121), fig6=dict(t_end=20.0, points=201))
@@ -170,7 +162,7 @@ def reproduce(out="out", quick=False, executor=None):
             fig, data = r[0], r[1]
             _save(out, name, fig, data, desc)
             if name == "fig5":
-                _claims_fig5(report, data)
+                report.add(claims.fig5(data))
 
     # Fig. 7
     r = _timed(report, "Fig. 7(a)", lambda: figures.fig7a(points=40 if quick else 200, executor=ex))
@@ -178,21 +170,15 @@ def reproduce(out="out", quick=False, executor=None):
         fig, data = r
         _save(out, "fig7a", fig, data, "Fig. 7(a): max over the window of |absolute tip acceleration| / (1/2); sine shock "
               "(Eqs. 63-64); alpha = 2, gamma = 0.2, M = 1/8; N = 6; log-spaced W in [0.02, 10]; exact modal solution.")
-        vac, pot, W = data["max_acc_ratio_vacuo_dimensionless"], data["max_acc_ratio_potential_dimensionless"], data["W_dimensionless"]
-        report.claim("§5.2, Fig. 7(a)", "first-mode peak in vacuo is above 5", f"{vac.max():.4f} at W = {W[vac.argmax()]:.3f}",
-                     "PASS" if vac.max() > 5 else "DIFFERS", "tested: max of the in vacuo curve > 5")
-        report.claim("§5.2, Fig. 7(a)", "with potential flow it is 'barely 4'", f"{pot.max():.4f} at W = {W[pot.argmax()]:.3f}",
-                     "PASS" if 3.5 <= pot.max() <= 4.1 else "DIFFERS", "read as: between 3.5 and 4.1")
-        report.claim("§5.2, Fig. 7(a)", "the curves tend to 1 for large W", f"at W = {W[-1]:.1f}: {vac[-1]:.4f}, {pot[-1]:.4f}",
-                     "PASS" if abs(vac[-1] - 1) < 0.1 and abs(pot[-1] - 1) < 0.1 else "DIFFERS", "within 0.1 of 1 at W = 10")
-        _claim_estimates(report, "estimates, Fig. 7(a)", data)
+        report.add(lambda: claims.fig7a(data, refiner))
+        report.add(claims.estimates("estimates, Fig. 7(a)", data))
     r = _timed(report, "Fig. 7(b)", lambda: figures.fig7b(points=QUICK_FIG7B_POINTS if quick else 200, executor=ex))
     if r:
         fig, data = r
         _save(out, "fig7b", fig, data, "Fig. 7(b): as Fig. 7(a), potential flow vs viscous beta = 1000 (de Hoog inversion), "
               "W in [0.003, 10] log-spaced.")
-        _claims_fig7b(report, data)
-        _claim_estimates(report, "estimates, Fig. 7(b)", data)
+        report.add(lambda: claims.fig7b(data, refiner))
+        report.add(claims.estimates("estimates, Fig. 7(b)", data))
     # quick: the acoustic W sweep covers the first pseudo-resonance only, W in [0.1, 1] (below, the
     # windows 2π + 3·2π/ω₁ grow like 1/W; above, ω_N = W λ_N² and the propagating fluid modes
     # ~ Ω ω_N/(πγ) make each point cost 10-100 s)
@@ -201,35 +187,30 @@ def reproduce(out="out", quick=False, executor=None):
     if r:
         fig, data = r
         _save(out, "fig8", fig, data, "Fig. 8: as Fig. 7, acoustic model Omega = 1 (vs in vacuo) and 0.4 (vs potential).")
-        _claims_fig8(report, data)
-        _claim_estimates(report, "estimates, Fig. 8", data)
+        report.add(lambda: claims.fig8(data, refiner))
+        report.add(claims.estimates("estimates, Fig. 8", data))
     r = _timed(report, "Fig. 9", lambda: figures.fig9(points=npts, executor=ex))
     if r:
-        fig, data_a, data_b = r
-        _save(out, "fig9", fig, data_a, "Fig. 9(a): max_t |x(1,t)| of the viscous model / potential, over beta; W = 0.3, "
+        _, data_a, data_b = r
+        fig_a, fig_b = figures.fig9_panels(data_a, data_b)
+        _save(out, "fig9", fig_a, data_a, "Fig. 9(a): max_t |x(1,t)| of the viscous model / potential, over beta; W = 0.3, "
               "gamma = 0.2, M = 1/8, alpha = 2 and 1.5; N = 6.")
-        _save(out, "fig9b", fig, data_b, "Fig. 9(b): max_t |x(1,t)| of the acoustic model / potential, over Omega; the in vacuo "
+        _save(out, "fig9b", fig_b, data_b, "Fig. 9(b): max_t |x(1,t)| of the acoustic model / potential, over Omega; the in vacuo "
               "level for reference.")
-        _claims_fig9(report, data_a, data_b)
-        _claim_estimates(report, "estimates, Fig. 9", data_a, data_b)
+        report.add(lambda: claims.fig9(data_a, data_b, refiner))
+        report.add(claims.estimates("estimates, Fig. 9", data_a, data_b))
     r = _timed(report, "Fig. 10", lambda: figures.fig10(points=npts, executor=ex))
     if r:
         fig, data = r
         _save(out, "fig10", fig, data, "Fig. 10: max_t |x(1,t)| / potential over the dimensional omega_i (1/s); R1 = 0.2 m, "
               "nu = 1e-6 m^2/s, c_f = 1500 m/s, gamma = 0.2, M = 1/8, W = 0.3; viscous and acoustic models on the whole range.")
-        _claims_fig10(report, data)
-        _claim_estimates(report, "estimates, Fig. 10", data)
+        report.add(claims.fig10(data))
+        report.add(claims.estimates("estimates, Fig. 10", data))
 
     _timed(report, "convergence", lambda: _convergence(report, ex))
 
     # §4.3: the viscous coefficient of Eqs. (55)-(56), against matched asymptotics with both walls
-    a = 2.0
-    c0 = (a * a + 1) / (a * a - 1)
-    paper, both = 2 * (1 + c0), 4 * a * (a**3 + 1) / (a * a - 1) ** 2
-    report.claim("§4.3, Eqs. (55)-(56)", "strip-limit viscous coefficient 2(1 + c_0) (α = 2)", f"{paper:.4f}; with both walls' "
-                 f"boundary layers {both:.4f}", "DIFFERS", "derivations.boundary_layer: the displacement pressure of the inner "
-                 "layer and the outer wall's layer act at the same order; the exact 2-D Stokes annulus solution gives 8.0000 "
-                 "(notebook 04). fsilib implements the paper's Eqs. (55)-(56).")
+    report.add(claims.viscous_coefficient())
 
     header = (
         "# fsilib reproduction report\n\n"
@@ -240,7 +221,10 @@ def reproduce(out="out", quick=False, executor=None):
         "mode, then refined around the largest sampled maxima). N = 6 beam modes; vertical fluid modes chosen by each "
         "model to double precision (closed-form tail of the q-series). The `convergence` lines re-solve one point "
         "per family of claims with N = 9, twice the fluid modes, 48 samples per period and a 20 % longer window. "
-        f"{f'Quick mode: coarse grids ({npts} points per swept curve of Figs. 9-10, 40 for Fig. 7(a), {QUICK_FIG7B_POINTS} for Fig. 7(b), {QUICK_FIG8_POINTS} for Fig. 8 over W in [{QUICK_FIG8_W_RANGE[0]:g}, {QUICK_FIG8_W_RANGE[1]:g}]); claims on coarse grids are indicative, not converged.' if quick else 'Full run: 200 points per swept curve.'}\n\n"
+        f"{f'Quick mode: coarse grids ({npts} points per swept curve of Figs. 9-10, 40 for Fig. 7(a), {QUICK_FIG7B_POINTS} for Fig. 7(b), {QUICK_FIG8_POINTS} for Fig. 8 over W in [{QUICK_FIG8_W_RANGE[0]:g}, {QUICK_FIG8_W_RANGE[1]:g}]); claims on coarse grids are indicative, not converged; acoustic extremes are grid points.' if quick else 'Full run: 200 points per swept curve.'} "
+        "Peaks and minima of the design curves are located in the swept parameter around the grid's extreme (a scan "
+        "over the grid steps around it, then a bounded search), each given with the grid point it moved from; a claim whose "
+        "feature is outside the grid or at its edge is NOT RESOLVED.\n\n"
     )
     path = out / "REPORT.md"
     _atomic_write(path, lambda p: Path(p).write_text(report.text(header)))
@@ -255,9 +239,8 @@ CONVERGENCE_POINTS = (
     ("Fig. 8(a) peak", "acoustic", {"Omega": 1.0}, 0.34, "max_tip_acceleration_ratio"),
     ("Fig. 9(b)", "acoustic", {"Omega": 1.0}, 0.3, "max_tip_displacement"),
 )
-#: relative change below which a value counts as converged: the claims compare values that differ
-#: by ≥ 0.5 % (the tightest: Fig. 9(a)'s 0.5 % band, Fig. 10's hand-over)
-CONVERGENCE_TOL = 1e-3
+#: relative change below which a value counts as converged (:data:`fsilib.claims.TOLERANCE`)
+CONVERGENCE_TOL = claims.TOLERANCE
 
 
 def _convergence_solve(fluid_name, params, W, quantity, settings):
@@ -274,7 +257,7 @@ def _convergence_solve(fluid_name, params, W, quantity, settings):
 
 
 def _convergence(report, executor=None):
-    """Convergence of the reported values in N, Q, sampling and window (issue 5), one line per point.
+    """Convergence of the reported values in N, Q, sampling and window, one line per point.
 
     Each point of CONVERGENCE_POINTS (α = 2, γ = 0.2, M = 1/8) is solved as in the figures (N = 6,
     Q automatic, 24 samples per period of the highest mode, the default window) and again with
@@ -305,180 +288,3 @@ def _convergence(report, executor=None):
                      "PASS" if ok else "DIFFERS",
                      f"tested: every truncation change < {CONVERGENCE_TOL:g} relative (claims compare values ≥ 0.5 % apart); "
                      "the longer window is shown, not tested (the max over a longer window is another quantity)")
-
-
-def _claims_fig5(report, data):
-    """Fig. 5(a) claims on the long-format data of figures.fig5 (columns kernel, alpha, t, value)."""
-    kernel, alpha = np.asarray(data["kernel"]), np.asarray(data["alpha_dimensionless"], dtype=float)
-    t, value = np.asarray(data["t_dimensionless"], dtype=float), np.asarray(data["value_dimensionless"], dtype=float)
-    curves = {a: (t[(kernel == "c_i") & (alpha == a)], value[(kernel == "c_i") & (alpha == a)]) for a in (2.0, 1.5)}
-    if any(c[0].size == 0 for c in curves.values()):
-        return
-    start = [float(v[np.argmin(tt)]) for tt, v in curves.values()]
-    report.claim("§4.4, Fig. 5(a)", "c_i(0⁺) = −1/Ω (Ω = 1): the kernel starts with the radiation jump",
-                 ", ".join(f"{v:.6f}" for v in start), "PASS" if all(abs(v + 1) < 1e-6 for v in start) else "DIFFERS",
-                 "tested: the first sample of c_i (α = 2, 1.5) within 1e-6 of −1/Ω")
-    (t2, v2), (t15, v15) = curves[2.0], curves[1.5]
-    early = t2 < 0.5  # before the outer wall's rarefaction reaches the beam for α = 1.5: t = (α − 1)Ω
-    dev = float(np.max(np.abs(v2[early] - np.interp(t2[early], t15, v15)))) if early.any() else float("nan")
-    report.claim("§4.4, Fig. 5(a)", "before the first reflection c_i does not depend on α", f"max |c_i(α=2) − c_i(α=1.5)| "
-                 f"for t < 0.5: {dev:.2e}", "PASS" if dev < 1e-6 else "DIFFERS",
-                 "tested: below 1e-6 before the rarefaction from the outer wall reaches the beam for α = 1.5")
-
-
-def mode_peaks(W, values, modes=5):
-    """The pseudo-resonance peak of each beam mode n on a design curve over W: (W, value) pairs.
-
-    Mode n resonates with the shock near ω_n = W λ_n² ≈ 1, i.e. W_n = 1/λ_n²; its peak is the
-    largest value between the geometric midpoints of consecutive W_n (above W_1: up to 4 W_1).
-    """
-    W, v = np.asarray(W), np.asarray(values)
-    centres = 1.0 / np.asarray(beam.eigenvalues(modes + 1), dtype=float) ** 2
-    edges = np.concatenate(([4 * centres[0]], np.sqrt(centres[:-1] * centres[1:])))
-    out = []
-    for n in range(modes):
-        sel = (W <= edges[n]) & (W > edges[n + 1])
-        if not sel.any():
-            return out
-        k = np.flatnonzero(sel)[np.argmax(v[sel])]
-        out.append((float(W[k]), float(v[k])))
-    return out
-
-
-#: suffix of the columns holding each point's error estimate (the value column ends in "_dimensionless")
-ERROR_SUFFIX = "_error_dimensionless"
-
-
-def _curves(data):
-    """(column, values) of a figure's data without its error-estimate columns."""
-    return [(k, v) for k, v in data.items() if not k.endswith(ERROR_SUFFIX)]
-
-
-def _claim_estimates(report, where, *datas):
-    """One line: every swept point's own error estimate is below CONVERGENCE_TOL of its value (the
-    worst point named by its abscissa, the first column of its data, and the count above)."""
-    worst, name, at, above, total = 0.0, None, None, 0, 0
-    for data in datas:
-        x_name = next(iter(data))
-        for k, e in data.items():
-            if not k.endswith(ERROR_SUFFIX):
-                continue
-            v = np.abs(np.asarray(data[k[: -len(ERROR_SUFFIX)] + "_dimensionless"], dtype=float))
-            rel = np.asarray(e, dtype=float) / v
-            rel = np.where(np.isfinite(rel), rel, np.inf)
-            above += int(np.sum(rel >= CONVERGENCE_TOL))
-            total += rel.size
-            i = int(np.argmax(rel))
-            if name is None or rel[i] > worst:
-                worst, name = float(rel[i]), k[: -len(ERROR_SUFFIX)]
-                at = f"{x_name.split('_')[0]} = {float(np.asarray(data[x_name])[i]):.3g}"
-    if name is None:
-        return
-    report.claim(where, "every swept point is accurate enough for the claims", f"largest relative error estimate "
-                 f"{worst:.1e} ({name}, {at}); {above} of {total} points at or above {CONVERGENCE_TOL:g}",
-                 "PASS" if above == 0 else "DIFFERS",
-                 f"tested: each point's own error estimate (inversion, fluid-mode tail, rounding) < {CONVERGENCE_TOL:g} "
-                 "of its value on every curve; the truncation in N is the convergence lines' business")
-
-
-def _claims_fig7b(report, data):
-    W = data["W_dimensionless"]
-    pot = data["max_acc_ratio_potential_dimensionless"]
-    vis = next(v for k, v in _curves(data) if k.startswith("max_acc_ratio_viscous"))
-    pp, vp = mode_peaks(W, pot), mode_peaks(W, vis)
-    if len(pp) < 5 or len(vp) < 5:
-        report.claim("§5.2, Fig. 7(b)", "viscosity lowers the peaks slightly, the 4th more than the 5th",
-                     f"{min(len(pp), len(vp))} peaks resolved", "DIFFERS", "W range too short for five peaks")
-        return
-    red = [1 - v[1] / p[1] for p, v in zip(pp, vp)]
-    report.claim("§5.2, Fig. 7(b)", "viscosity (β = 1000) lowers every peak slightly",
-                 "reductions " + ", ".join(f"{100 * r:.2f} %" for r in red),
-                 "PASS" if all(0 < r < SLIGHTLY for r in red) else "DIFFERS",
-                 f"peak of mode n = max of the curve around W_n = 1/λ_n²; 'slightly': < {100 * SLIGHTLY:g} %")
-    report.claim("§5.2, Fig. 7(b)", "the 4th peak is reduced more than the 5th", f"{100 * red[3]:.2f} % vs {100 * red[4]:.2f} %",
-                 "PASS" if red[3] > red[4] else "DIFFERS",
-                 "tested: relative reduction of the mode-4 peak > that of the mode-5 peak (peaks as above)")
-
-
-def _claims_fig8(report, data):
-    """Fig. 8 claims on the peaks of each beam mode (:func:`mode_peaks`; local maxima of the curves
-    are not used: at large W the curves carry small wiggles whose local maxima are ~1.05)."""
-    W = data["W_dimensionless"]
-    vac = mode_peaks(W, data["max_acc_ratio_vacuo_dimensionless"])
-    pot = mode_peaks(W, data["max_acc_ratio_potential_dimensionless"])
-    a1 = mode_peaks(W, next(v for k, v in _curves(data) if "Omega1_" in k))
-    a04 = mode_peaks(W, next(v for k, v in _curves(data) if "Omega0.4_" in k))
-    n = min(len(vac), len(a1))
-    if n:
-        higher = all(a1[k][1] > vac[k][1] for k in range(n))
-        report.claim("§5.2, Fig. 8(a)", "Ω = 1: peaks higher than in vacuo",
-                     "; ".join(f"mode {k + 1}: {a1[k][1]:.4f} vs {vac[k][1]:.4f}" for k in range(n)),
-                     "PASS" if higher else "DIFFERS",
-                     f"tested: the peak of each of the {n} beam modes in the W range (max around W_n = 1/λ_n²) above in vacuo")
-    if pot and a04:
-        report.claim("§5.2, Fig. 8(b)", "Ω = 0.4: lower first peak than potential",
-                     f"{a04[0][1]:.4f} (W = {a04[0][0]:.3f}) vs {pot[0][1]:.4f} (W = {pot[0][0]:.3f})",
-                     "PASS" if a04[0][1] < pot[0][1] else "DIFFERS", "tested: the mode-1 peaks (max around W_1 = 1/λ_1²)")
-    m = min(len(pot), len(a04))
-    if m < 2:
-        report.claim("§5.2, Fig. 8(b)", "Ω = 0.4: the other peaks slightly higher than potential",
-                     f"{m} mode peak(s) in the W range", "DIFFERS", "W range too short for a second mode peak")
-    else:
-        rise = [a04[k][1] / pot[k][1] - 1 for k in range(1, m)]
-        report.claim("§5.2, Fig. 8(b)", "Ω = 0.4: the other peaks slightly higher than potential",
-                     "; ".join(f"mode {k + 2}: {100 * r:+.1f} %" for k, r in enumerate(rise)),
-                     "PASS" if all(0 < r < SLIGHTLY for r in rise) else "DIFFERS",
-                     f"tested: the peaks of modes 2..{m} (as above) above potential by less than {100 * SLIGHTLY:g} % "
-                     "('slightly', as for Fig. 7(b))")
-
-
-def _claims_fig9(report, data_a, data_b):
-    beta = data_a["beta_dimensionless"]
-    for k, v in _curves(data_a):
-        if k.startswith("max_disp_ratio_viscous"):
-            sel = beta >= 4e4
-            dev = float(np.max(np.abs(1 - v[sel]))) if sel.any() else float("nan")
-            report.claim("§5.3, Fig. 9(a)", f"β ≥ 4·10⁴: viscous within 0.5 % of potential ({k.split('_')[-2]})",
-                         f"max deviation {100 * dev:.3f} %", "PASS" if dev < 0.005 else "DIFFERS",
-                         "tested: max over the swept β ≥ 4·10⁴ of |1 − viscous/potential| < 0.5 %")
-    Om = data_b["Omega_dimensionless"]
-    mins = {}
-    for k, v in _curves(data_b):
-        if k.startswith("max_disp_ratio_acoustic"):
-            al = k.split("_")[-2]
-            vac = float(data_b[f"max_disp_ratio_vacuo_{al}_dimensionless"][0])
-            low, high = v[Om < 0.1], v[Om > 10]
-            report.claim("§5.3, Fig. 9(b)", f"Ω < 0.1 → potential, Ω > 10 → in vacuo ({al})",
-                         f"at Ω = {Om[0]:.2g}: {v[0]:.4f}; at Ω = {Om[-1]:.3g}: {v[-1]:.4f} (in vacuo {vac:.4f})",
-                         "PASS" if abs(v[0] - 1) < 0.02 and abs(v[-1] - vac) < 0.05 * vac else "DIFFERS",
-                         "within 2 % of 1 and 5 % of the in vacuo level at the ends of the range")
-            mins[al] = (float(v.min()), float(v.max()), vac)
-    if len(mins) == 2:
-        (m2, M2, v2), (m15, M15, v15) = mins.get("alpha2", (0, 0, 0)), mins.get("alpha1.5", (0, 0, 0))
-        report.claim("§5.3, Fig. 9(b)", "a minimum below 1, lower for α = 1.5", f"α = 2: {m2:.4f}, α = 1.5: {m15:.4f}",
-                     "PASS" if m2 < 1 and m15 < m2 else "DIFFERS",
-                     "tested: min over Ω of the ratio < 1 for α = 2, and lower for α = 1.5")
-        report.claim("§5.3, Fig. 9(b)", "then a peak above the in vacuo value, higher for α = 2",
-                     f"α = 2: {M2:.4f} (vacuo {v2:.4f}), α = 1.5: {M15:.4f} (vacuo {v15:.4f})",
-                     "PASS" if M2 > v2 and M15 > v15 and M2 > M15 else "DIFFERS",
-                     "tested: max over Ω above the in vacuo ratio for both α, and higher for α = 2")
-
-
-def _claims_fig10(report, data):
-    w = data["omega_i_per_second"]
-    for al in ("alpha2", "alpha1.5"):
-        vis = data.get(f"max_disp_ratio_viscous_{al}_dimensionless")
-        aco = data.get(f"max_disp_ratio_acoustic_{al}_dimensionless")
-        if vis is None or aco is None:
-            continue
-        dev_v = np.abs(1 - vis) > 0.02
-        dev_a = np.abs(1 - aco) > 0.02
-        vb = float(w[dev_v][-1]) if dev_v.any() else float("nan")
-        ab = float(w[dev_a & (w > 1)][0]) if (dev_a & (w > 1)).any() else float("nan")
-        report.claim("§5.4, Fig. 10", f"2 % bounds: viscous below ω_i ≈ 0.1 s⁻¹, acoustic above ≈ 10³ s⁻¹ ({al})",
-                     f"viscous deviates > 2 % up to ω_i = {vb:.3g} s⁻¹; acoustic from ω_i = {ab:.3g} s⁻¹",
-                     "PASS" if 0.01 <= vb <= 1 and 1e2 <= ab <= 1e4 else "DIFFERS", "'about': within a decade")
-        k = int(np.argmin(np.abs(np.log(w / 50.0))))
-        report.claim("§5.4, Fig. 10", f"smooth hand-over of the viscous and acoustic curves at 50 s⁻¹ ({al})",
-                     f"at ω_i = {w[k]:.3g}: viscous {vis[k]:.5f}, acoustic {aco[k]:.5f}",
-                     "PASS" if abs(vis[k] - aco[k]) < 0.005 else "DIFFERS", "within 0.5 % of each other")

@@ -1,13 +1,17 @@
-"""`python -m fsilib reproduce --quick` end to end (issue 5: CI checks the quick REPORT).
+"""`python -m fsilib reproduce --quick` end to end (CI checks the quick REPORT).
 
 The run is the CLI's own (a subprocess, as a user runs it). What must hold:
 
 * REPORT.md has no FAIL line (FAIL = a computation broke or did not converge);
-* every claim line has a verdict and a value with a number; every DIFFERS line carries its evidence
-  (the numbers in the value column and a one-line reason: what was tested);
+* every claim line has a verdict and a value with a number; every DIFFERS and NOT RESOLVED line
+  carries its evidence (the numbers in the value column and a one-line reason: what was tested, or
+  where the grid stops);
+* a feature outside the quick grid is NOT RESOLVED (Fig. 8's mode 2, whose resonance 1/λ_2² ≈ 0.045
+  lies below the quick W range [0.1, 1]);
 * the figures 2–10 are written as PNG + CSV + columns description, every CSV column named with
-  "dimensionless" or a unit, no temporary file left behind;
-* at least the claims issue 5 lists are reported.
+  "dimensionless" or a unit, no temporary file left behind; fig9.png (panel a) and fig9b.png
+  (panel b) are different figures;
+* at least the claims of §2 and §5 are reported.
 
 It costs ~2-4 min on 2 cores (the acoustic sweeps of Figs. 8-10); it is the slowest test of the suite.
 """
@@ -49,16 +53,23 @@ def test_report_has_no_fail_and_differs_carry_evidence(quick_run):
     rows = _claim_rows((quick_run / "REPORT.md").read_text())
     assert len(rows) >= 20
     verdicts = [r["verdict"] for r in rows]
-    assert all(v in ("**PASS**", "**DIFFERS**", "**FAIL**") for v in verdicts), verdicts
+    assert all(v in ("**PASS**", "**DIFFERS**", "**NOT RESOLVED**", "**FAIL**") for v in verdicts), verdicts
     fails = [r for r in rows if r["verdict"] == "**FAIL**"]
     assert not fails, fails
     for r in rows:
         assert re.search(r"\d", r["value"]), r        # every verdict rests on a number
-        if r["verdict"] == "**DIFFERS**":
-            assert r["evidence"], r                   # the one-line reason: what was tested
+        if r["verdict"] in ("**DIFFERS**", "**NOT RESOLVED**"):
+            assert r["evidence"], r                   # the one-line reason: what was tested, where the grid stops
 
 
-def test_report_covers_the_claims_of_issue_5(quick_run):
+def test_features_outside_the_quick_grid_are_not_resolved(quick_run):
+    rows = {r["claim"]: r for r in _claim_rows((quick_run / "REPORT.md").read_text())}
+    other = rows["Ω = 0.4: the other peaks slightly higher than potential"]
+    assert other["verdict"] == "**NOT RESOLVED**" and "mode 2" in other["evidence"], other
+    assert "mode 2 Ω = 1" in rows["Ω = 1: peaks higher than in vacuo"]["evidence"]
+
+
+def test_report_covers_the_claims_of_sections_2_and_5(quick_run):
     text = (quick_run / "REPORT.md").read_text()
     for where in ("§2", "Fig. 7(a)", "Fig. 7(b)", "Fig. 8(a)", "Fig. 8(b)", "Fig. 9(a)", "Fig. 9(b)", "Fig. 10"):
         assert f"{where}" in text, where
@@ -81,3 +92,4 @@ def test_figures_and_data_are_complete(quick_run):
         for col in header:
             assert any(u in col for u in UNITS) or col in LABELS, (name, col)
     assert not list(Path(quick_run).glob("*.tmp"))
+    assert (quick_run / "fig9.png").read_bytes() != (quick_run / "fig9b.png").read_bytes()

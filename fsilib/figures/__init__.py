@@ -3,7 +3,8 @@
 Every function returns ``(fig, data)``: a :class:`matplotlib.figure.Figure` made with the object
 API (no pyplot global state, no rcParams changes) and a dict of column name → 1-D array (names
 carry "dimensionless" or units) ready for CSV — except :func:`fig9`, which returns
-``(fig, data_a, data_b)``: its panels (a) over β and (b) over Ω have different abscissae, one CSV each.
+``(fig, data_a, data_b)``: its panels (a) over β and (b) over Ω have different abscissae, one CSV each
+(:func:`fig9_panels` draws them as two figures).
 """
 from ._common import design_curve, new_figure
 from .fig2 import fig2a, fig2b
@@ -13,7 +14,7 @@ from .fig5 import fig5
 from .fig6 import fig6
 from .fig7 import fig7a, fig7b, peaks
 from .fig8 import fig8
-from .fig9 import fig9
+from .fig9 import fig9, fig9_panels
 from .fig10 import fig10
 
-__all__ = ["design_curve", "new_figure", "fig2a", "fig2b", "fig3", "fig4", "fig5", "fig6", "fig7a", "fig7b", "peaks", "fig8", "fig9", "fig10"]
+__all__ = ["design_curve", "new_figure", "fig2a", "fig2b", "fig3", "fig4", "fig5", "fig6", "fig7a", "fig7b", "peaks", "fig8", "fig9", "fig9_panels", "fig10"]

@@ -63,7 +63,7 @@ def peaks(W, values, count=6):
     On a coarse grid the k-th of them from the large-W end is the pseudo-resonance of mode k
     (near W_k ≈ 1/λ_k²); on a fine grid (200 points over [0.003, 10]) the curves' small wiggles at
     large W are local maxima too (values ~1.05) and come first. To find mode peaks use
-    :func:`fsilib.reproduce.mode_peaks` (the maximum around each W_n), as the claim checkers do.
+    :func:`fsilib.claims.mode_extremes` (the maximum around each W_n), as the claim checkers do.
     """
     W, v = np.asarray(W), np.asarray(values)
     idx = [i for i in range(1, len(v) - 1) if v[i] >= v[i - 1] and v[i] > v[i + 1]]

@@ -29,28 +29,55 @@ def normalised_maxima(fluid, param, values, alpha, N=6, executor=None, progress=
     return curve / ref, vac / ref, err / ref
 
 
+def _draw_a(ax, data_a):
+    betas = data_a["beta_dimensionless"]
+    for alpha, style in zip(cases.FIG9_ALPHAS, ("-", "--")):
+        ax.semilogx(betas, data_a[f"max_disp_ratio_viscous_alpha{alpha:g}_dimensionless"], style, label=rf"$\alpha={alpha:g}$")
+    ax.set_xlabel(r"$\beta$")
+    ax.set_ylabel(r"$\max_t|x(1,t)|$ / potential")
+    ax.set_title(r"Fig. 9(a) viscous: $\mathcal{W}=0.3$")
+    ax.legend()
+
+
+def _draw_b(ax, data_b):
+    Omegas = data_b["Omega_dimensionless"]
+    for alpha, style, color in zip(cases.FIG9_ALPHAS, ("-", "--"), ("C0", "C1")):
+        ax.semilogx(Omegas, data_b[f"max_disp_ratio_acoustic_alpha{alpha:g}_dimensionless"], style, color=color,
+                    label=rf"acoustic, $\alpha={alpha:g}$")
+        # the in vacuo level of the same alpha (normalised by that alpha's potential maximum)
+        ax.axhline(data_b[f"max_disp_ratio_vacuo_alpha{alpha:g}_dimensionless"][0], ls="-.", lw=0.8, color=color,
+                   label=rf"in vacuo, $\alpha={alpha:g}$")
+    ax.set_xlabel(r"$\Omega$")
+    ax.set_ylabel(r"$\max_t|x(1,t)|$ / potential")
+    ax.set_title(r"Fig. 9(b) acoustic: $\mathcal{W}=0.3$")
+    ax.legend(fontsize=8)
+
+
+def fig9_panels(data_a, data_b):
+    """Panels (a) and (b) of Fig. 9 as two single-panel figures, drawn from the data of :func:`fig9`."""
+    fig_a, ax_a = new_figure()
+    _draw_a(ax_a, data_a)
+    fig_b, ax_b = new_figure()
+    _draw_b(ax_b, data_b)
+    return fig_a, fig_b
+
+
 def fig9(points=200, N=6, beta_range=(1e2, 1e7), Omega_range=(1e-2, 1e2), executor=None, progress=None):
-    """Fig. 9 (a) and (b): returns ``(fig, data_a, data_b)``, one dict of columns per panel (abscissae β, Ω)."""
+    """Fig. 9 (a) and (b): returns ``(fig, data_a, data_b)``, one dict of columns per panel (abscissae β, Ω);
+    :func:`fig9_panels` draws each panel on its own figure."""
     betas = np.geomspace(*beta_range, points)
     Omegas = np.geomspace(*Omega_range, points)
-    fig, (a, b) = new_figure(1, 2, size=(11, 4))
     data_a = {"beta_dimensionless": betas}
     data_b = {"Omega_dimensionless": Omegas}
-    for alpha, style in zip(cases.FIG9_ALPHAS, ("-", "--")):
+    for alpha in cases.FIG9_ALPHAS:
         vis, vac, vis_err = normalised_maxima("viscous", "beta", betas, alpha, N, executor, progress)
         aco, _, aco_err = normalised_maxima("acoustic", "Omega", Omegas, alpha, N, executor, progress)
-        a.semilogx(betas, vis, style, label=rf"$\alpha={alpha:g}$")
-        b.semilogx(Omegas, aco, style, label=rf"$\alpha={alpha:g}$")
-        b.axhline(vac, ls="-.", lw=0.8, color="k")
         data_a[f"max_disp_ratio_viscous_alpha{alpha:g}_dimensionless"] = vis
         data_b[f"max_disp_ratio_acoustic_alpha{alpha:g}_dimensionless"] = aco
         data_b[f"max_disp_ratio_vacuo_alpha{alpha:g}_dimensionless"] = np.full(points, vac)
         data_a[f"max_disp_ratio_viscous_alpha{alpha:g}_error_dimensionless"] = vis_err
         data_b[f"max_disp_ratio_acoustic_alpha{alpha:g}_error_dimensionless"] = aco_err
-    a.set_xlabel(r"$\beta$")
-    b.set_xlabel(r"$\Omega$")
-    for ax, tag in ((a, "(a) viscous"), (b, "(b) acoustic")):
-        ax.set_ylabel(r"$\max_t|x(1,t)|$ / potential")
-        ax.set_title(f"Fig. 9{tag}: $\\mathcal{{W}}=0.3$")
-        ax.legend()
+    fig, (a, b) = new_figure(1, 2, size=(11, 4))
+    _draw_a(a, data_a)
+    _draw_b(b, data_b)
     return fig, data_a, data_b

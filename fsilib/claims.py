@@ -1,0 +1,652 @@
+"""The paper's quantitative claims, checked on fsilib's figure data: one function per figure.
+
+Each function takes the data of a figure function of :mod:`fsilib.figures` (dicts of columns) and
+returns a list of :class:`Verdict`: where, the claim, fsilib's value, the verdict and its reason.
+
+* PASS: the claim holds; DIFFERS: fsilib's value does not bear the text out (the numbers are given);
+  NOT RESOLVED: the feature the claim is about is not inside the computed range or sits at its edge
+  (an extreme at the first or last grid point, a limit claimed beyond the last point), so the data
+  cannot decide — the reason says where the grid stops.
+* Extremes of the design curves (peaks, minima) are found on the grid and, given a :class:`Refiner`,
+  located in the swept parameter by the solver (:func:`refine`): the curves are maxima over a fixed
+  window of undamped histories, jagged on any grid, so a grid point is not the extreme.
+
+``python -m fsilib reproduce`` writes these verdicts into REPORT.md; the notebooks assert them.
+"""
+from __future__ import annotations
+
+import math
+import re
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import beam, cases
+
+__all__ = ["PASS", "DIFFERS", "NOT_RESOLVED", "Verdict", "Extreme", "Unresolved", "Refiner", "find_extreme",
+           "mode_extremes", "mode_peaks", "refine", "locate", "eigenvalues", "fig2a", "fig2b", "fig5", "fig7a", "fig7b",
+           "fig8", "fig9", "fig10", "estimates", "viscous_coefficient", "by_claim", "SLIGHTLY", "TOLERANCE"]
+
+PASS, DIFFERS, NOT_RESOLVED = "PASS", "DIFFERS", "NOT RESOLVED"
+#: the paper's "slightly" (Figs. 7(b), 8(b)) read as a relative change below this
+SLIGHTLY = 0.15
+#: relative error estimate below which a swept point is accurate enough: the claims compare values
+#: that differ by ≥ 0.5 % (the tightest: Fig. 9(a)'s 0.5 % band, Fig. 10's hand-over)
+TOLERANCE = 1e-3
+#: suffix of the columns holding each point's error estimate (the value column ends in "_dimensionless")
+ERROR_SUFFIX = "_error_dimensionless"
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One claim of the paper and fsilib's verdict on it; ``details`` holds the numbers behind it."""
+
+    where: str
+    claim: str
+    value: str
+    verdict: str
+    reason: str = ""
+    details: dict = field(default_factory=dict, compare=False, repr=False)
+
+    def __str__(self):
+        return f"{self.where} | {self.claim} | {self.value} | {self.verdict} | {self.reason}"
+
+
+def by_claim(verdicts):
+    """{claim text: verdict} of a list of :class:`Verdict` (for asserts)."""
+    return {v.claim: v.verdict for v in verdicts}
+
+
+@dataclass(frozen=True)
+class Extreme:
+    """A peak (``kind="max"``) or minimum of a curve: where and how large, on the grid and located."""
+
+    kind: str
+    name: str
+    x: float
+    value: float
+    grid_x: float
+    grid_value: float
+    evaluations: int = 0
+
+    resolved = True
+
+    @property
+    def on_grid(self):
+        """The same extreme as found on the grid (the value compared when another extreme was not located)."""
+        return Extreme(self.kind, self.name, self.grid_x, self.grid_value, self.grid_x, self.grid_value)
+
+    @property
+    def moved(self):
+        """Relative shift of the abscissa from the grid point to the located extreme."""
+        return self.x / self.grid_x - 1
+
+    def describe(self):
+        at = f"{self.value:.4f} at {self.name} = {self.x:.4g}"
+        if not self.evaluations:
+            return at + " (grid point)"
+        return (at + f" (grid {self.grid_value:.4f} at {self.name} = {self.grid_x:.4g}; located with {self.evaluations} solves: "
+                f"{self.name} {100 * self.moved:+.2f} %, value {100 * (self.value / self.grid_value - 1):+.2f} %)")
+
+
+@dataclass(frozen=True)
+class Unresolved:
+    """An extreme the grid does not resolve, and why."""
+
+    reason: str
+
+    resolved = False
+
+    def describe(self):
+        return f"not resolved: {self.reason}"
+
+
+def _short(name):
+    return name.split("_")[0]
+
+
+def find_extreme(x, values, kind="max", within=None, name="W"):
+    """The largest (``kind="max"``) or smallest value of a curve over the grid points in ``within``
+    (lo, hi] (None: all), as an :class:`Extreme` at a grid point — or :class:`Unresolved` when there
+    is no point there, when it is the grid's first or last point (the curve may go on beyond), or
+    when it is not a local extreme of the curve (it sits at the edge of ``within``)."""
+    x, v = np.asarray(x, dtype=float), np.asarray(values, dtype=float)
+    sel = np.ones(x.size, bool) if within is None else (x > within[0]) & (x <= within[1])
+    if not sel.any():
+        return Unresolved(f"no grid point in {name} ∈ ({within[0]:.3g}, {within[1]:.3g}]; the grid spans "
+                          f"[{x[0]:.3g}, {x[-1]:.3g}]")
+    idx = np.flatnonzero(sel)
+    k = int(idx[np.argmax(v[idx]) if kind == "max" else np.argmin(v[idx])])
+    if k in (0, x.size - 1):
+        return Unresolved(f"the {'largest' if kind == 'max' else 'smallest'} value is at the grid's "
+                          f"{'first' if k == 0 else 'last'} point {name} = {x[k]:.3g}")
+    sign = 1 if kind == "max" else -1
+    if sign * (v[k] - v[k - 1]) < 0 or sign * (v[k] - v[k + 1]) < 0:
+        return Unresolved(f"no local {kind}imum in {name} ∈ ({within[0]:.3g}, {within[1]:.3g}] (its "
+                          f"{'largest' if kind == 'max' else 'smallest'} value, at {name} = {x[k]:.3g}, is on the flank of "
+                          "a neighbouring extreme)")
+    return Extreme(kind, name, float(x[k]), float(v[k]), float(x[k]), float(v[k]))
+
+
+def _mode_windows(modes):
+    """(lo, hi] of W around each mode's pseudo-resonance W_n = 1/λ_n² (geometric midpoints; mode 1 up to 4 W_1)."""
+    centres = 1.0 / np.asarray(beam.eigenvalues(modes + 1), dtype=float) ** 2
+    edges = np.concatenate(([4 * centres[0]], np.sqrt(centres[:-1] * centres[1:])))
+    return [(float(edges[n + 1]), float(edges[n])) for n in range(modes)]
+
+
+def mode_extremes(W, values, modes=5):
+    """The pseudo-resonance peak of each beam mode n = 1..``modes`` on a design curve over W.
+
+    Mode n resonates with the shock near ω_n = W λ_n² ≈ 1, i.e. W_n = 1/λ_n²; its peak is the
+    largest value between the geometric midpoints of consecutive W_n (above W_1: up to 4 W_1), an
+    :class:`Extreme` — or :class:`Unresolved` when no grid point lies there or the largest is at the
+    grid's edge (:func:`find_extreme`).
+    """
+    return [find_extreme(W, values, "max", window) for window in _mode_windows(modes)]
+
+
+def mode_peaks(W, values, modes=5):
+    """The resolved mode peaks of :func:`mode_extremes` as (W, value) grid pairs, up to the first
+    mode the grid does not resolve."""
+    out = []
+    for e in mode_extremes(W, values, modes):
+        if not e.resolved:
+            break
+        out.append((e.x, e.value))
+    return out
+
+
+def refine(extreme, evaluate, x, values, scan=12, maxiter=10, xatol=2e-4, span=1):
+    """Locate ``extreme`` (found at a grid point of the curve ``x``, ``values``) by the solver.
+
+    ``evaluate(xs)`` returns the curve at the abscissae ``xs`` (an array; one call for the scan, one
+    per step of the search). The curve is scanned at ``scan`` points log-spaced between the grid
+    points ``span`` steps either side of the extreme's (1: its neighbours; a jagged curve can hide a
+    narrow extreme between two grid points a few steps away), then searched by a bounded scalar
+    minimisation (Brent's, in log x, at most ``maxiter`` solves, to ``xatol`` in log x) between the
+    neighbours of the best point scanned. ``maxiter=0`` stops after the scan. Returns an
+    :class:`Extreme` with the number of solves.
+    """
+    if not extreme.resolved:
+        return extreme
+    from scipy.optimize import minimize_scalar
+
+    x, v = np.asarray(x, dtype=float), np.asarray(values, dtype=float)
+    k = int(np.flatnonzero(x == extreme.grid_x)[0])
+    lo, hi = max(k - span, 0), min(k + span, x.size - 1)
+    sign = 1.0 if extreme.kind == "max" else -1.0
+    xs, vs = list(x[lo:hi + 1]), list(v[lo:hi + 1])
+    count = 0
+    if scan:
+        fine = np.geomspace(x[lo], x[hi], scan + 2)[1:-1]
+        xs += list(fine)
+        vs += list(np.asarray(evaluate(fine), dtype=float))
+        count += len(fine)
+    order = np.argsort(xs)
+    xs, vs = np.asarray(xs)[order], np.asarray(vs)[order]
+    j = int(np.argmax(sign * vs))
+    best_x, best_v = float(xs[j]), float(vs[j])
+    if maxiter and 0 < j < len(xs) - 1:
+        calls = []
+
+        def objective(u):
+            val = float(np.asarray(evaluate(np.array([math.exp(u)])), dtype=float)[0])
+            calls.append((math.exp(u), val))
+            return -sign * val
+
+        minimize_scalar(objective, bounds=(math.log(xs[j - 1]), math.log(xs[j + 1])), method="bounded",
+                        options=dict(maxiter=maxiter, xatol=xatol))
+        count += len(calls)
+        for cx, cv in calls:
+            if sign * cv > sign * best_v:
+                best_x, best_v = cx, cv
+    return Extreme(extreme.kind, extreme.name, best_x, best_v, extreme.grid_x, extreme.grid_value, count)
+
+
+_COLUMN = re.compile(r"max_(acc|disp)_ratio_(vacuo|potential|viscous|acoustic)(?:_(beta|Omega|alpha)([0-9.e+-]+))?_dimensionless$")
+
+
+class Refiner:
+    """Evaluates the design curves of Figs. 7–9 at new abscissae with the solver
+    (:func:`fsilib.sweeps.sweep`, the figures' own parameters), to locate their extremes (:func:`refine`).
+
+    The defaults scan 24 points over three grid steps either side and search with 8 solves: on the
+    full Fig. 9(b) grid (200 points over [0.01, 100]) the α = 2 minimum, 0.8702 at the grid point
+    Ω = 0.4449, is 0.8595 at Ω = 0.4387 between its neighbours (span 1, 8 points) and 0.8530 at
+    Ω = 0.4985 two and a half steps away (span 3), measured.
+
+    ``N``: beam modes (those of the figure data); ``executor``: as for :func:`fsilib.sweeps.sweep` (the
+    scan runs on it, the search in this process); ``scan``, ``maxiter``, ``xatol``, ``span``: as for :func:`refine`;
+    ``fluids``: the fluid models whose extremes are located (None: all; the others stay at their grid point).
+    """
+
+    def __init__(self, N=6, executor="serial", scan=24, maxiter=8, xatol=2e-4, span=3, fluids=None):
+        self.N, self.executor, self.scan, self.maxiter, self.xatol, self.span = N, executor, scan, maxiter, xatol, span
+        self.fluids = fluids
+        self._references = {}
+
+    @classmethod
+    def quick(cls, N=6, executor="serial"):
+        """The coarse-grid setting (``reproduce --quick``, the notebooks' fast mode): 6 points between the
+        grid point's neighbours and 4 search steps, the acoustic extremes left at their grid points
+        (an acoustic solve costs 2-7 s at W = 0.3, measured)."""
+        return cls(N, executor, scan=6, maxiter=4, span=1, fluids=("vacuo", "potential", "viscous"))
+
+    def curve(self, x_name, column):
+        """``evaluate(xs)`` of the curve ``column`` over ``x_name`` (names as in the figures' data)."""
+        from .sweeps import sweep
+        from .warnings import ValidityWarning
+
+        m = _COLUMN.match(column)
+        if m is None:
+            raise ValueError(f"column {column!r} is not a design curve of Figs. 7-9")
+        quantity, fluid, key, number = m.groups()
+        param = _short(x_name)
+        if quantity == "acc":  # Figs. 7-8: over W at alpha = 2, gamma = 0.2, M = 1/8
+            fixed = dict(M=cases.FIG7["M"], alpha=cases.FIG7["alpha"], gamma=cases.FIG7["gamma"])
+            if key is not None:
+                fixed[key] = float(number)
+            scale = 1.0
+            name = "max_tip_acceleration_ratio"
+        else:  # Fig. 9: over beta or Omega at W = 0.3, normalised by the potential-flow value
+            alpha = float(number)
+            fixed = dict(W=cases.FIG9["W"], M=cases.FIG9["M"], alpha=alpha, gamma=cases.FIG9["gamma"])
+            scale = 1.0 / self._reference(alpha)
+            name = "max_tip_displacement"
+
+        def evaluate(xs):
+            ex = self.executor if len(xs) > 1 else "serial"
+            with warnings.catch_warnings():  # the figure's own points near these carry the same validity warnings
+                warnings.simplefilter("ignore", ValidityWarning)
+                return np.asarray(sweep(fluid, param, np.asarray(xs, dtype=float), N=self.N, quantity=name, executor=ex,
+                                        progress=False, **fixed).values) * scale
+
+        return evaluate
+
+    def _reference(self, alpha):
+        if alpha not in self._references:
+            from .responses import solve_shock
+            from .sweeps import _cached_fluid
+
+            p = cases.FIG9
+            fluid = _cached_fluid("potential", {"alpha": alpha, "gamma": p["gamma"]})
+            self._references[alpha] = float(solve_shock(fluid, p["W"], p["M"], N=self.N).max_tip_displacement)
+        return self._references[alpha]
+
+    def __call__(self, extreme, x_name, column, x, values):
+        m = _COLUMN.match(column)
+        if self.fluids is not None and m is not None and m.group(2) not in self.fluids:
+            return extreme
+        return refine(extreme, self.curve(x_name, column), x, values, self.scan, self.maxiter, self.xatol, self.span)
+
+
+def locate(data, column, kind="max", within=None, refiner=None):
+    """The extreme of ``data[column]`` over the data's first column (its abscissa): on the grid
+    (:func:`find_extreme`), then located by ``refiner`` (a :class:`Refiner`; None: the grid point)."""
+    x_name = next(iter(data))
+    x, v = data[x_name], data[column]
+    e = find_extreme(x, v, kind, within, _short(x_name))
+    return refiner(e, x_name, column, x, v) if refiner is not None and e.resolved else e
+
+
+def _mode_peaks(data, column, refiner, modes=5):
+    x_name = next(iter(data))
+    found = mode_extremes(data[x_name], data[column], modes)
+    if refiner is None:
+        return found
+    return [refiner(e, x_name, column, data[x_name], data[column]) if e.resolved else e for e in found]
+
+
+def _same_footing(*extremes):
+    """The extremes of one comparison, all located or all on the grid: when one of them was left at its
+    grid point (a :class:`Refiner` restricted to some fluids), the others are compared at theirs too
+    (a located peak is never below its grid value, so mixing the two biases the comparison)."""
+    if all(e.evaluations for e in extremes) or not any(e.evaluations for e in extremes):
+        return extremes
+    return tuple(e.on_grid for e in extremes)
+
+
+def _curves(data):
+    """(column, values) of a figure's data without its error-estimate columns."""
+    return [(k, v) for k, v in data.items() if not k.endswith(ERROR_SUFFIX)]
+
+
+def _column(data, prefix, contains=""):
+    return next(k for k, _ in _curves(data) if k.startswith(prefix) and contains in k)
+
+
+def _unresolved(where, claim, items, grid, details=None):
+    """A NOT RESOLVED verdict: ``items`` are (label, Unresolved) pairs; ``grid`` the abscissa's array and name."""
+    x, name = grid
+    value = f"grid {name} ∈ [{x[0]:.3g}, {x[-1]:.3g}], {len(x)} points"
+    return Verdict(where, claim, value, NOT_RESOLVED, "; ".join(f"{label}: {u.reason}" for label, u in items), details or {})
+
+
+def _points(n):
+    return f"{n} point{'s' if n != 1 else ''}"
+
+
+# -- §2, Figs. 2 and 5 ------------------------------------------------------------------------------
+
+def eigenvalues():
+    """§2: the printed eigenvalues λ_1..λ_5 of the clamped-free beam, to their 4 decimals."""
+    out = []
+    for n, (printed, ours) in enumerate(zip(cases.PAPER_LAMBDAS, beam.eigenvalues(5)), start=1):
+        ok = round(float(ours), 4) == printed
+        out.append(Verdict("§2", f"λ_{n} = {printed}", f"{float(ours):.10f}", PASS if ok else DIFFERS,
+                           "" if ok else "rounded to 4 decimals it differs from the printed value"))
+    return out
+
+
+def fig2a(data):
+    """§4.2: potential flow lowers the amplitude and the frequency of H_1 (data of :func:`fsilib.figures.fig2a`)."""
+    from .fluids import Potential
+    from .modal import ModalSolution
+
+    vac, pot = np.abs(data["H1_vacuo_dimensionless"]).max(), np.abs(data["H1_potential_dimensionless"]).max()
+    p = cases.FIG2
+    Om1 = float(ModalSolution(Potential(p["alpha"], p["gamma"]), 6, p["W"], p["M"]).coupled_frequencies[0])
+    w1 = p["W"] * float(beam.eigenvalue(1)) ** 2
+    return [Verdict("§4.2, Fig. 2(a)", "the fluid reduces the amplitude of H_1", f"max|H_1| {pot:.4f} vs {vac:.4f} in vacuo",
+                    PASS if pot < vac else DIFFERS, "tested: max_t |H_1| with potential flow < in vacuo"),
+            Verdict("§4.2, Fig. 2(a)", "... and its frequency", f"Ω_1 = {Om1:.4f} vs ω_1 = {w1:.4f}",
+                    PASS if Om1 < w1 else DIFFERS, "tested: first coupled frequency < first in vacuo frequency")]
+
+
+def fig2b(data):
+    """§4.3: viscosity damps H_1 (data of :func:`fsilib.figures.fig2b`)."""
+    t = data["t_dimensionless"]
+    cols = {k: v for k, v in data.items() if k.startswith("H1_viscous") and "error" not in k}
+    late = t >= 20
+    amps = {k: float(np.abs(v[late]).max()) for k, v in cols.items()}
+    pot_late = float(np.abs(data["H1_potential_dimensionless"][late]).max())
+    return [Verdict("§4.3, Fig. 2(b)", "viscosity damps H_1, the faster the lower β",
+                    ", ".join(f"{k}: {v:.4f}" for k, v in sorted(amps.items())) + f"; potential {pot_late:.4f} (max over t ≥ 20)",
+                    PASS if all(v < pot_late for v in amps.values()) else DIFFERS,
+                    "tested: every viscous amplitude (max over t ≥ 20) below the potential one")]
+
+
+def fig5(data):
+    """Fig. 5(a) claims on the long-format data of :func:`fsilib.figures.fig5` (columns kernel, alpha, t, value)."""
+    kernel, alpha = np.asarray(data["kernel"]), np.asarray(data["alpha_dimensionless"], dtype=float)
+    t, value = np.asarray(data["t_dimensionless"], dtype=float), np.asarray(data["value_dimensionless"], dtype=float)
+    curves = {a: (t[(kernel == "c_i") & (alpha == a)], value[(kernel == "c_i") & (alpha == a)]) for a in (2.0, 1.5)}
+    if any(c[0].size == 0 for c in curves.values()):
+        return []
+    start = [float(v[np.argmin(tt)]) for tt, v in curves.values()]
+    (t2, v2), (t15, v15) = curves[2.0], curves[1.5]
+    early = t2 < 0.5  # before the outer wall's rarefaction reaches the beam for α = 1.5: t = (α − 1)Ω
+    dev = float(np.max(np.abs(v2[early] - np.interp(t2[early], t15, v15)))) if early.any() else float("nan")
+    return [Verdict("§4.4, Fig. 5(a)", "c_i(0⁺) = −1/Ω (Ω = 1): the kernel starts with the radiation jump",
+                    ", ".join(f"{v:.6f}" for v in start), PASS if all(abs(v + 1) < 1e-6 for v in start) else DIFFERS,
+                    "tested: the first sample of c_i (α = 2, 1.5) within 1e-6 of −1/Ω"),
+            Verdict("§4.4, Fig. 5(a)", "before the first reflection c_i does not depend on α", f"max |c_i(α=2) − c_i(α=1.5)| "
+                    f"for t < 0.5: {dev:.2e}", PASS if dev < 1e-6 else DIFFERS,
+                    "tested: below 1e-6 before the rarefaction from the outer wall reaches the beam for α = 1.5")]
+
+
+# -- §5: the design curves --------------------------------------------------------------------------
+
+def fig7a(data, refiner=None):
+    """§5.2, Fig. 7(a): the first-mode peaks in vacuo (> 5) and with potential flow ('barely 4'), located;
+    the limit 1 at W = 10 (data of :func:`fsilib.figures.fig7a`)."""
+    W = data["W_dimensionless"]
+    out = []
+    for col, claim, test, why in (
+            ("max_acc_ratio_vacuo_dimensionless", "first-mode peak in vacuo is above 5", lambda p: p > 5,
+             "tested: the mode-1 peak (largest value around W_1 = 1/λ_1², located when a refiner is given) > 5"),
+            ("max_acc_ratio_potential_dimensionless", "with potential flow it is 'barely 4'", lambda p: 3.5 <= p <= 4.1,
+             "read as: the mode-1 peak (as above) between 3.5 and 4.1")):
+        e = _mode_peaks(data, col, refiner, modes=1)[0]
+        if not e.resolved:
+            out.append(_unresolved("§5.2, Fig. 7(a)", claim, [("mode 1", e)], (W, "W")))
+        else:
+            out.append(Verdict("§5.2, Fig. 7(a)", claim, e.describe(), PASS if test(e.value) else DIFFERS, why,
+                               {"peak": e}))
+    vac, pot = data["max_acc_ratio_vacuo_dimensionless"], data["max_acc_ratio_potential_dimensionless"]
+    claim = "the curves tend to 1 for large W"
+    if W[-1] < 10 * (1 - 1e-12):
+        out.append(Verdict("§5.2, Fig. 7(a)", claim, f"grid W ∈ [{W[0]:.3g}, {W[-1]:.3g}]", NOT_RESOLVED,
+                           f"the grid stops at W = {W[-1]:.3g} < 10, the end of the paper's range"))
+    else:
+        out.append(Verdict("§5.2, Fig. 7(a)", claim, f"at W = {W[-1]:.1f}: {vac[-1]:.4f}, {pot[-1]:.4f}",
+                           PASS if abs(vac[-1] - 1) < 0.1 and abs(pot[-1] - 1) < 0.1 else DIFFERS,
+                           "within 0.1 of 1 at the last grid point, W ≥ 10"))
+    return out
+
+
+def fig7b(data, refiner=None):
+    """§5.2, Fig. 7(b): viscosity (β = 1000) lowers every mode peak slightly, the 4th more than the 5th
+    (data of :func:`fsilib.figures.fig7b`; peaks of :func:`mode_extremes`, located by ``refiner``)."""
+    W = data["W_dimensionless"]
+    vis_col = _column(data, "max_acc_ratio_viscous")
+    pp = _mode_peaks(data, "max_acc_ratio_potential_dimensionless", refiner)
+    vp = _mode_peaks(data, vis_col, refiner)
+    details = {"peaks_potential": pp, "peaks_viscous": vp}
+    pairs = [(n + 1, *_same_footing(p, v)) for n, (p, v) in enumerate(zip(pp, vp)) if p.resolved and v.resolved]
+    missing = [(f"mode {n + 1} {lab}", e) for n, (p, v) in enumerate(zip(pp, vp)) for lab, e in (("potential", p), ("viscous", v))
+               if not e.resolved]
+    red = {n: 1 - v.value / p.value for n, p, v in pairs}
+    details["reductions"] = red
+    out = []
+    claim = "viscosity (β = 1000) lowers every peak slightly"
+    if not pairs:
+        out.append(_unresolved("§5.2, Fig. 7(b)", claim, missing, (W, "W"), details))
+    else:
+        value = "; ".join(f"mode {n}: {p.value:.4f} → {v.value:.4f} ({100 * red[n]:.2f} %)" for n, p, v in pairs)
+        footing = "located" if all(p.evaluations and v.evaluations for _, p, v in pairs) else "grid"
+        reason = (f"tested on the {footing} peaks of modes {', '.join(str(n) for n, _, _ in pairs)} (largest value around "
+                  f"W_n = 1/λ_n²); 'slightly': < {100 * SLIGHTLY:g} %")
+        if missing:
+            reason += "; not resolved: " + ", ".join(label for label, _ in missing)
+        out.append(Verdict("§5.2, Fig. 7(b)", claim, value, PASS if all(0 < r < SLIGHTLY for r in red.values()) else DIFFERS,
+                           reason, details))
+    claim = "the 4th peak is reduced more than the 5th"
+    if 4 not in red or 5 not in red:
+        out.append(_unresolved("§5.2, Fig. 7(b)", claim, [(label, e) for label, e in missing
+                                                              if label.startswith(("mode 4 ", "mode 5 "))], (W, "W"), details))
+    else:
+        out.append(Verdict("§5.2, Fig. 7(b)", claim, f"{100 * red[4]:.2f} % vs {100 * red[5]:.2f} %",
+                           PASS if red[4] > red[5] else DIFFERS,
+                           "tested: relative reduction of the mode-4 peak > that of the mode-5 peak (peaks as above)", details))
+    return out
+
+
+def fig8(data, refiner=None):
+    """§5.2, Fig. 8: Ω = 1 peaks above in vacuo; Ω = 0.4: first peak below potential, the others slightly
+    above (data of :func:`fsilib.figures.fig8`; mode peaks, not local maxima: at large W the curves
+    carry small wiggles whose local maxima are ~1.05)."""
+    W = data["W_dimensionless"]
+    if refiner is not None and refiner.fluids is not None and "acoustic" not in refiner.fluids:
+        refiner = None  # every claim compares an acoustic peak: located or not, the pair is compared on one footing
+    pk = {"in vacuo": _mode_peaks(data, "max_acc_ratio_vacuo_dimensionless", refiner),
+          "potential": _mode_peaks(data, "max_acc_ratio_potential_dimensionless", refiner),
+          "Ω = 1": _mode_peaks(data, _column(data, "max_acc_ratio_acoustic", "Omega1_"), refiner),
+          "Ω = 0.4": _mode_peaks(data, _column(data, "max_acc_ratio_acoustic", "Omega0.4_"), refiner)}
+    details = {"peaks": pk}
+
+    def compare(claim, a, b, modes, test, why):
+        ok = [n for n in modes if pk[a][n - 1].resolved and pk[b][n - 1].resolved]
+        missing = [(f"mode {n} {lab}", pk[lab][n - 1]) for n in modes for lab in (a, b) if not pk[lab][n - 1].resolved]
+        if not ok:
+            return _unresolved("§5.2, Fig. 8" + ("(a)" if b == "in vacuo" else "(b)"), claim, missing, (W, "W"), details)
+        pair = {n: _same_footing(pk[a][n - 1], pk[b][n - 1]) for n in ok}
+        rel = {n: ea.value / eb.value - 1 for n, (ea, eb) in pair.items()}
+        value = "; ".join(f"mode {n}: {ea.value:.4f} vs {eb.value:.4f} ({100 * rel[n]:+.1f} %)" for n, (ea, eb) in pair.items())
+        located = all(ea.evaluations for ea, _ in pair.values())
+        reason = (f"tested: {why}, on the {'located' if located else 'grid'} peaks of modes {', '.join(map(str, ok))}"
+                  + ("" if located or refiner is None else " (one of the two curves' peaks was not located)"))
+        if missing:
+            reason += "; not resolved: " + ", ".join(label for label, _ in missing)
+        return Verdict("§5.2, Fig. 8" + ("(a)" if b == "in vacuo" else "(b)"), claim, value,
+                       PASS if all(test(r) for r in rel.values()) else DIFFERS, reason, dict(details, relative=rel))
+
+    return [compare("Ω = 1: peaks higher than in vacuo", "Ω = 1", "in vacuo", range(1, 6), lambda r: r > 0,
+                    "each mode peak (largest value around W_n = 1/λ_n²) above in vacuo"),
+            compare("Ω = 0.4: lower first peak than potential", "Ω = 0.4", "potential", [1], lambda r: r < 0,
+                    "the mode-1 peak below potential"),
+            compare("Ω = 0.4: the other peaks slightly higher than potential", "Ω = 0.4", "potential", range(2, 6),
+                    lambda r: 0 < r < SLIGHTLY, f"the peaks of modes 2-5 above potential by less than {100 * SLIGHTLY:g} % "
+                    "('slightly', as for Fig. 7(b))")]
+
+
+def fig9(data_a, data_b, refiner=None):
+    """§5.3, Fig. 9: (a) β ≥ 4·10⁴ within 0.5 % of potential; (b) the limits Ω ≤ 0.1 (potential) and
+    Ω ≥ 10 (in vacuo), a minimum below 1 (lower for α = 1.5), then a peak above in vacuo (higher for
+    α = 2), the extremes located (data of :func:`fsilib.figures.fig9`)."""
+    out = []
+    beta = data_a["beta_dimensionless"]
+    for k, v in _curves(data_a):
+        if not k.startswith("max_disp_ratio_viscous"):
+            continue
+        al = k.split("_")[-2]
+        claim = f"β ≥ 4·10⁴: viscous within 0.5 % of potential ({al})"
+        sel = beta >= 4e4
+        if not sel.any():
+            out.append(Verdict("§5.3, Fig. 9(a)", claim, f"grid β ∈ [{beta[0]:.3g}, {beta[-1]:.3g}]", NOT_RESOLVED,
+                               f"the grid stops at β = {beta[-1]:.3g} < 4·10⁴"))
+            continue
+        dev = float(np.max(np.abs(1 - v[sel])))
+        out.append(Verdict("§5.3, Fig. 9(a)", claim, f"max deviation {100 * dev:.3f} % over {_points(int(sel.sum()))}, "
+                           f"β ∈ [{beta[sel][0]:.3g}, {beta[sel][-1]:.3g}]", PASS if dev < 0.005 else DIFFERS,
+                           "tested: max over the swept β ≥ 4·10⁴ of |1 − viscous/potential| < 0.5 %"))
+    Om = data_b["Omega_dimensionless"]
+    ext = {}
+    for k, v in _curves(data_b):
+        if not k.startswith("max_disp_ratio_acoustic"):
+            continue
+        al = k.split("_")[-2]
+        vac = float(data_b[f"max_disp_ratio_vacuo_{al}_dimensionless"][0])
+        low, high = Om <= 0.1 * (1 + 1e-12), Om >= 10 * (1 - 1e-12)
+        claim = f"Ω ≤ 0.1 → potential ({al})"
+        if not low.any():
+            out.append(Verdict("§5.3, Fig. 9(b)", claim, f"grid Ω ∈ [{Om[0]:.3g}, {Om[-1]:.3g}]", NOT_RESOLVED,
+                               f"no grid point at Ω ≤ 0.1 (the grid starts at Ω = {Om[0]:.3g})"))
+        else:
+            dev = float(np.max(np.abs(v[low] - 1)))
+            out.append(Verdict("§5.3, Fig. 9(b)", claim, f"max |ratio − 1| {100 * dev:.3f} % over Ω ∈ [{Om[low][0]:.3g}, "
+                               f"{Om[low][-1]:.3g}] ({_points(int(low.sum()))})", PASS if dev < 0.02 else DIFFERS,
+                               "tested: within 2 % of 1 at every grid point Ω ≤ 0.1"))
+        claim = f"Ω ≥ 10 → in vacuo ({al})"
+        if not high.any():
+            out.append(Verdict("§5.3, Fig. 9(b)", claim, f"grid Ω ∈ [{Om[0]:.3g}, {Om[-1]:.3g}]", NOT_RESOLVED,
+                               f"no grid point at Ω ≥ 10 (the grid stops at Ω = {Om[-1]:.3g})"))
+        else:
+            dev = float(np.max(np.abs(v[high] - vac))) / vac
+            out.append(Verdict("§5.3, Fig. 9(b)", claim, f"max |ratio − in vacuo| / in vacuo {100 * dev:.3f} % over "
+                               f"Ω ∈ [{Om[high][0]:.3g}, {Om[high][-1]:.3g}] (in vacuo {vac:.4f})",
+                               PASS if dev < 0.05 else DIFFERS, "tested: within 5 % of the in vacuo level at every grid point Ω ≥ 10"))
+        ext[al] = (locate(data_b, k, "min", refiner=refiner), locate(data_b, k, "max", refiner=refiner), vac)
+    if {"alpha2", "alpha1.5"} <= set(ext):
+        (m2, M2, v2), (m15, M15, v15) = ext["alpha2"], ext["alpha1.5"]
+        details = {"extremes": ext}
+        if m2.resolved and m15.resolved:
+            m2, m15 = _same_footing(m2, m15)
+        if M2.resolved and M15.resolved:
+            M2, M15 = _same_footing(M2, M15)
+        claim = "a minimum below 1, lower for α = 1.5"
+        if not (m2.resolved and m15.resolved):
+            out.append(_unresolved("§5.3, Fig. 9(b)", claim, [(a, e) for a, e in (("α = 2", m2), ("α = 1.5", m15))
+                                                              if not e.resolved], (Om, "Ω"), details))
+        else:
+            out.append(Verdict("§5.3, Fig. 9(b)", claim, f"α = 2: {m2.describe()}; α = 1.5: {m15.describe()}",
+                               PASS if m2.value < 1 and m15.value < m2.value else DIFFERS,
+                               f"tested: the {'located' if m2.evaluations else 'grid'} minimum over Ω < 1 for α = 2, and lower "
+                               "for α = 1.5", details))
+        claim = "then a peak above the in vacuo value, higher for α = 2"
+        if not (M2.resolved and M15.resolved):
+            out.append(_unresolved("§5.3, Fig. 9(b)", claim, [(a, e) for a, e in (("α = 2", M2), ("α = 1.5", M15))
+                                                              if not e.resolved], (Om, "Ω"), details))
+        else:
+            out.append(Verdict("§5.3, Fig. 9(b)", claim, f"α = 2: {M2.describe()} (vacuo {v2:.4f}); α = 1.5: "
+                               f"{M15.describe()} (vacuo {v15:.4f})",
+                               PASS if M2.value > v2 and M15.value > v15 and M2.value > M15.value and M2.x > m2.x
+                               and M15.x > m15.x else DIFFERS,
+                               f"tested: the {'located' if M2.evaluations else 'grid'} maximum over Ω above the in vacuo ratio "
+                               "for both α, higher for α = 2, and at a larger Ω than the minimum", details))
+    return out
+
+
+def fig10(data):
+    """§5.4, Fig. 10: the 2 % bounds of the viscous (≈ 0.1 s⁻¹) and acoustic (≈ 10³ s⁻¹) effects, and the
+    hand-over at 50 s⁻¹ (data of :func:`fsilib.figures.fig10`). A bound is where the deviation crosses
+    2 %: resolved when it crosses between two grid points."""
+    w = data["omega_i_per_second"]
+    out = []
+    for al in ("alpha2", "alpha1.5"):
+        vis = data.get(f"max_disp_ratio_viscous_{al}_dimensionless")
+        aco = data.get(f"max_disp_ratio_acoustic_{al}_dimensionless")
+        if vis is None or aco is None:
+            continue
+        claim = f"2 % bounds: viscous below ω_i ≈ 0.1 s⁻¹, acoustic above ≈ 10³ s⁻¹ ({al})"
+        dev_v, dev_a = np.abs(1 - vis) > 0.02, (np.abs(1 - aco) > 0.02) & (w > 1)
+        why = []
+        if not dev_v.any():
+            why.append(f"the viscous deviation is below 2 % from the grid's first point ω_i = {w[0]:.3g} s⁻¹ on")
+        elif dev_v[-1]:
+            why.append(f"the viscous deviation exceeds 2 % up to the grid's last point ω_i = {w[-1]:.3g} s⁻¹")
+        if not dev_a.any():
+            why.append(f"the acoustic deviation stays below 2 % up to the grid's last point ω_i = {w[-1]:.3g} s⁻¹")
+        elif np.flatnonzero(dev_a)[0] == np.flatnonzero(w > 1)[0]:
+            why.append(f"the acoustic deviation exceeds 2 % from the first grid point above 1 s⁻¹, {w[dev_a][0]:.3g} s⁻¹")
+        if why:
+            out.append(Verdict("§5.4, Fig. 10", claim, f"grid ω_i ∈ [{w[0]:.3g}, {w[-1]:.3g}] s⁻¹, {len(w)} points",
+                               NOT_RESOLVED, "; ".join(why)))
+        else:
+            kv, ka = int(np.flatnonzero(dev_v)[-1]), int(np.flatnonzero(dev_a)[0])
+            vb, ab = (float(w[kv]), float(w[kv + 1])), (float(w[ka - 1]), float(w[ka]))
+            out.append(Verdict("§5.4, Fig. 10", claim, f"viscous deviation crosses 2 % between ω_i = {vb[0]:.3g} and "
+                               f"{vb[1]:.3g} s⁻¹; acoustic between {ab[0]:.3g} and {ab[1]:.3g} s⁻¹",
+                               PASS if vb[1] >= 0.01 and vb[0] <= 1 and ab[1] >= 1e2 and ab[0] <= 1e4 else DIFFERS,
+                               "'about': the crossing's grid interval meets [0.01, 1] and [10², 10⁴] s⁻¹ (within a decade)",
+                               {"viscous": vb, "acoustic": ab}))
+        claim = f"smooth hand-over of the viscous and acoustic curves at 50 s⁻¹ ({al})"
+        k = int(np.argmin(np.abs(np.log(w / 50.0))))
+        if not w[0] <= 50.0 <= w[-1]:
+            out.append(Verdict("§5.4, Fig. 10", claim, f"grid ω_i ∈ [{w[0]:.3g}, {w[-1]:.3g}] s⁻¹", NOT_RESOLVED,
+                               "50 s⁻¹ is not inside the grid"))
+            continue
+        out.append(Verdict("§5.4, Fig. 10", claim, f"at ω_i = {w[k]:.3g}: viscous {vis[k]:.5f}, acoustic {aco[k]:.5f}",
+                           PASS if abs(vis[k] - aco[k]) < 0.005 else DIFFERS,
+                           "within 0.5 % of each other at the grid point nearest 50 s⁻¹"))
+    return out
+
+
+def estimates(where, *datas):
+    """One verdict: every swept point's own error estimate is below :data:`TOLERANCE` of its value (the
+    worst point named by its abscissa, the first column of its data, and the count above)."""
+    worst, name, at, above, total = 0.0, None, None, 0, 0
+    for data in datas:
+        x_name = next(iter(data))
+        for k, e in data.items():
+            if not k.endswith(ERROR_SUFFIX):
+                continue
+            v = np.abs(np.asarray(data[k[: -len(ERROR_SUFFIX)] + "_dimensionless"], dtype=float))
+            rel = np.asarray(e, dtype=float) / v
+            rel = np.where(np.isfinite(rel), rel, np.inf)  # an estimate that is not a number bounds nothing
+            above += int(np.sum(rel >= TOLERANCE))
+            total += rel.size
+            i = int(np.argmax(rel))
+            if name is None or rel[i] > worst:
+                worst, name = float(rel[i]), k[: -len(ERROR_SUFFIX)]
+                at = f"{_short(x_name)} = {float(np.asarray(data[x_name])[i]):.3g}"
+    if name is None:
+        return []
+    return [Verdict(where, "every swept point is accurate enough for the claims", f"largest relative error estimate "
+                    f"{worst:.1e} ({name}, {at}); {above} of {total} points at or above {TOLERANCE:g}",
+                    PASS if above == 0 else DIFFERS,
+                    f"tested: each point's own error estimate (inversion, fluid-mode tail, rounding) < {TOLERANCE:g} "
+                    "of its value on every curve; the truncation in N is the convergence lines' business")]
+
+
+def viscous_coefficient(alpha=2.0):
+    """§4.3, Eqs. (55)–(56): the paper's strip-limit viscous coefficient against matched asymptotics with both walls."""
+    c0 = (alpha * alpha + 1) / (alpha * alpha - 1)
+    paper, both = 2 * (1 + c0), 4 * alpha * (alpha**3 + 1) / (alpha * alpha - 1) ** 2
+    return [Verdict("§4.3, Eqs. (55)-(56)", f"strip-limit viscous coefficient 2(1 + c_0) (α = {alpha:g})",
+                    f"{paper:.4f}; with both walls' boundary layers {both:.4f}", DIFFERS,
+                    "derivations.boundary_layer: the displacement pressure of the inner layer and the outer wall's layer "
+                    "act at the same order; the exact 2-D Stokes annulus solution gives 8.0000 (notebook 04). fsilib "
+                    "implements the paper's Eqs. (55)-(56).")]
