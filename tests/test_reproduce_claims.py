@@ -199,3 +199,19 @@ def test_refine_with_a_wider_span_finds_a_narrow_extreme_between_grid_points():
     assert abs(near.x / 0.445 - 1) < 0.01                      # the neighbours' interval holds the broad dip only
     wide = claims.refine(e, f, x, f(x), scan=24, maxiter=10, span=3)
     assert abs(wide.x / 0.5012 - 1) < 1e-3 and wide.value < 0.81 and wide.kind == "min"
+
+
+def test_refiner_evaluates_the_figures_own_curves():
+    """The refiner re-solves the curve a figure column holds (its fluid, fixed parameters, quantity and
+    normalisation read from the column name): at the figure's own abscissae it gives the figure's values."""
+    from fsilib import figures
+    from fsilib.figures.fig9 import normalised_maxima
+
+    _, d7a = figures.fig7a(points=3, W_range=(0.3, 0.4))
+    r = claims.Refiner(N=6)
+    for col in ("max_acc_ratio_vacuo_dimensionless", "max_acc_ratio_potential_dimensionless"):
+        assert np.allclose(r.curve("W_dimensionless", col)(d7a["W_dimensionless"]), d7a[col], rtol=1e-12, atol=0)
+    beta = np.array([1e4])
+    ratio, _, _ = normalised_maxima("viscous", "beta", beta, 1.5, N=3, executor="serial")
+    got = claims.Refiner(N=3).curve("beta_dimensionless", "max_disp_ratio_viscous_alpha1.5_dimensionless")(beta)
+    assert np.allclose(got, ratio, rtol=1e-12, atol=0)
