@@ -69,13 +69,14 @@ class Extreme:
     grid_x: float
     grid_value: float
     evaluations: int = 0
+    within: tuple | None = field(default=None, compare=False)
 
     resolved = True
 
     @property
     def on_grid(self):
         """The same extreme as found on the grid (the value compared when another extreme was not located)."""
-        return Extreme(self.kind, self.name, self.grid_x, self.grid_value, self.grid_x, self.grid_value)
+        return Extreme(self.kind, self.name, self.grid_x, self.grid_value, self.grid_x, self.grid_value, within=self.within)
 
     @property
     def moved(self):
@@ -107,26 +108,33 @@ def _short(name):
 
 
 def find_extreme(x, values, kind="max", within=None, name="W"):
-    """The largest (``kind="max"``) or smallest value of a curve over the grid points in ``within``
-    (lo, hi] (None: all), as an :class:`Extreme` at a grid point — or :class:`Unresolved` when there
-    is no point there, when it is the grid's first or last point (the curve may go on beyond), or
-    when it is not a local extreme of the curve (it sits at the edge of ``within``)."""
+    """The largest value (``kind="max"``) or the smallest of a curve, as an :class:`Extreme` at a grid
+    point: over the whole grid (``within=None``) its global extreme, which must not be the grid's first
+    or last point (the curve may go on beyond); over the grid points in ``within`` (lo, hi] the largest
+    of the local maxima there (the smallest local minimum), so that the flank of a neighbouring
+    extreme reaching into the interval is not taken for its extreme. :class:`Unresolved` otherwise,
+    with the reason."""
     x, v = np.asarray(x, dtype=float), np.asarray(values, dtype=float)
     sel = np.ones(x.size, bool) if within is None else (x > within[0]) & (x <= within[1])
     if not sel.any():
         return Unresolved(f"no grid point in {name} ∈ ({within[0]:.3g}, {within[1]:.3g}]; the grid spans "
                           f"[{x[0]:.3g}, {x[-1]:.3g}]")
-    idx = np.flatnonzero(sel)
-    k = int(idx[np.argmax(v[idx]) if kind == "max" else np.argmin(v[idx])])
-    if k in (0, x.size - 1):
-        return Unresolved(f"the {'largest' if kind == 'max' else 'smallest'} value is at the grid's "
-                          f"{'first' if k == 0 else 'last'} point {name} = {x[k]:.3g}")
     sign = 1 if kind == "max" else -1
-    if sign * (v[k] - v[k - 1]) < 0 or sign * (v[k] - v[k + 1]) < 0:
-        return Unresolved(f"no local {kind}imum in {name} ∈ ({within[0]:.3g}, {within[1]:.3g}] (its "
-                          f"{'largest' if kind == 'max' else 'smallest'} value, at {name} = {x[k]:.3g}, is on the flank of "
-                          "a neighbouring extreme)")
-    return Extreme(kind, name, float(x[k]), float(v[k]), float(x[k]), float(v[k]))
+    idx = np.flatnonzero(sel)
+    if within is None:
+        local = [int(idx[np.argmax(sign * v[idx])])]
+        local = [k for k in local if 0 < k < x.size - 1]
+    else:
+        local = [k for k in idx if 0 < k < x.size - 1 and sign * (v[k] - v[k - 1]) >= 0 and sign * (v[k] - v[k + 1]) >= 0]
+    if local:
+        k = max(local, key=lambda i: sign * v[i])
+        return Extreme(kind, name, float(x[k]), float(v[k]), float(x[k]), float(v[k]), within=within)
+    k = int(idx[np.argmax(sign * v[idx])])
+    largest = "largest" if kind == "max" else "smallest"
+    if k in (0, x.size - 1):
+        return Unresolved(f"the {largest} value is at the grid's {'first' if k == 0 else 'last'} point {name} = {x[k]:.3g}")
+    return Unresolved(f"no local {kind}imum in {name} ∈ ({within[0]:.3g}, {within[1]:.3g}] (its {largest} value, at "
+                      f"{name} = {x[k]:.3g}, is on the flank of a neighbouring extreme)")
 
 
 def _mode_windows(modes):
@@ -163,11 +171,13 @@ def refine(extreme, evaluate, x, values, scan=12, maxiter=10, xatol=2e-4, span=1
 
     ``evaluate(xs)`` returns the curve at the abscissae ``xs`` (an array; one call for the scan, one
     per step of the search). The curve is scanned at ``scan`` points log-spaced between the grid
-    points ``span`` steps either side of the extreme's (1: its neighbours; a jagged curve can hide a
-    narrow extreme between two grid points a few steps away), then searched by a bounded scalar
-    minimisation (Brent's, in log x, at most ``maxiter`` solves, to ``xatol`` in log x) between the
-    neighbours of the best point scanned. ``maxiter=0`` stops after the scan. Returns an
-    :class:`Extreme` with the number of solves.
+    points up to ``span`` steps either side of the extreme's (1: its neighbours; a jagged curve can
+    hide a narrow extreme between two grid points a few steps away) — beyond the neighbours only
+    while the grid values stay below the extreme's (above, for a minimum) and inside the extreme's
+    window, so the scan stays on this extreme and off a neighbouring one — then searched by a
+    bounded scalar minimisation (Brent's, in log x, at most ``maxiter`` solves, to ``xatol`` in
+    log x) between the neighbours of the best point scanned. ``maxiter=0`` stops after the scan.
+    Returns an :class:`Extreme` with the number of solves.
     """
     if not extreme.resolved:
         return extreme
@@ -175,8 +185,20 @@ def refine(extreme, evaluate, x, values, scan=12, maxiter=10, xatol=2e-4, span=1
 
     x, v = np.asarray(x, dtype=float), np.asarray(values, dtype=float)
     k = int(np.flatnonzero(x == extreme.grid_x)[0])
-    lo, hi = max(k - span, 0), min(k + span, x.size - 1)
     sign = 1.0 if extreme.kind == "max" else -1.0
+    window = extreme.within
+
+    def reach(step):
+        j = k
+        while abs(j + step - k) <= span and 0 <= j + step < x.size:
+            nxt = j + step
+            beyond = sign * (v[nxt] - v[k]) > 0 or (window is not None and not window[0] < x[nxt] <= window[1])
+            if abs(nxt - k) > 1 and beyond:
+                break
+            j = nxt
+        return j
+
+    lo, hi = reach(-1), reach(+1)
     xs, vs = list(x[lo:hi + 1]), list(v[lo:hi + 1])
     count = 0
     if scan:
@@ -202,7 +224,7 @@ def refine(extreme, evaluate, x, values, scan=12, maxiter=10, xatol=2e-4, span=1
         for cx, cv in calls:
             if sign * cv > sign * best_v:
                 best_x, best_v = cx, cv
-    return Extreme(extreme.kind, extreme.name, best_x, best_v, extreme.grid_x, extreme.grid_value, count)
+    return Extreme(extreme.kind, extreme.name, best_x, best_v, extreme.grid_x, extreme.grid_value, count, window)
 
 
 _COLUMN = re.compile(r"max_(acc|disp)_ratio_(vacuo|potential|viscous|acoustic)(?:_(beta|Omega|alpha)([0-9.e+-]+))?_dimensionless$")

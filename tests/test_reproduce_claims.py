@@ -215,3 +215,20 @@ def test_refiner_evaluates_the_figures_own_curves():
     ratio, _, _ = normalised_maxima("viscous", "beta", beta, 1.5, N=3, executor="serial")
     got = claims.Refiner(N=3).curve("beta_dimensionless", "max_disp_ratio_viscous_alpha1.5_dimensionless")(beta)
     assert np.allclose(got, ratio, rtol=1e-12, atol=0)
+
+
+def test_a_neighbouring_peaks_flank_is_not_a_mode_peak():
+    """Mode 4's bump (height 1.3) under the flank of a tall, wide mode-3 bump reaching into mode 4's
+    window: the window's largest value is that flank at its edge; mode 4's peak is its own local maximum."""
+    W = np.geomspace(0.003, 10, 200)
+    centres = 1 / beam.eigenvalues(4) ** 2
+    v = 1 + 3.0 * np.exp(-(np.log(W / centres[2]) / 0.5) ** 2) + 0.3 * np.exp(-(np.log(W / centres[3]) / 0.05) ** 2)
+    lo, hi = claims._mode_windows(4)[3]
+    inside = (W > lo) & (W <= hi)
+    assert np.argmax(v[inside]) == inside.sum() - 1              # the flank is the window's largest value
+    e = mode_extremes(W, v, modes=4)[3]
+    assert e.resolved and abs(np.log(e.x / centres[3])) < 0.03
+    # located, the scan stays on this bump: it does not climb the flank beyond the grid points above it
+    r = claims.refine(e, lambda xs: 1 + 3.0 * np.exp(-(np.log(np.asarray(xs) / centres[2]) / 0.5) ** 2)
+                      + 0.3 * np.exp(-(np.log(np.asarray(xs) / centres[3]) / 0.05) ** 2), W, v, scan=24, span=3)
+    assert abs(np.log(r.x / e.x)) < 0.05 and r.value >= e.value
