@@ -227,7 +227,20 @@ def refine(extreme, evaluate, x, values, scan=12, maxiter=10, xatol=2e-4, span=1
     return Extreme(extreme.kind, extreme.name, best_x, best_v, extreme.grid_x, extreme.grid_value, count, window)
 
 
-_COLUMN = re.compile(r"max_(acc|disp)_ratio_(vacuo|potential|viscous|acoustic)(?:_(beta|Omega|alpha)([0-9.e+-]+))?_dimensionless$")
+_COLUMN = re.compile(r"max_(acc|disp)_ratio_(vacuo|potential|viscous|acoustic)(?:_(beta|Omega|alpha)([0-9.e+-]+))?"
+                     r"(?:_(two-wall))?_dimensionless$")
+
+
+def closure_of(column):
+    """The viscous closure of a design-curve column: ``"paper"`` unless the column ends in ``_<closure>_dimensionless``."""
+    m = _COLUMN.match(column)
+    return m.group(5) if m is not None and m.group(5) else "paper"
+
+
+def _closure_label(column):
+    """'' for the paper's closure, ', two-wall closure' for another (the text added to a claim's place)."""
+    closure = closure_of(column)
+    return "" if closure == "paper" else f", {closure} closure"
 
 
 class Refiner:
@@ -264,7 +277,7 @@ class Refiner:
         m = _COLUMN.match(column)
         if m is None:
             raise ValueError(f"column {column!r} is not a design curve of Figs. 7-9")
-        quantity, fluid, key, number = m.groups()
+        quantity, fluid, key, number, closure = m.groups()
         param = _short(x_name)
         if quantity == "acc":  # Figs. 7-8: over W at alpha = 2, gamma = 0.2, M = 1/8
             fixed = dict(M=cases.FIG7["M"], alpha=cases.FIG7["alpha"], gamma=cases.FIG7["gamma"])
@@ -277,6 +290,9 @@ class Refiner:
             fixed = dict(W=cases.FIG9["W"], M=cases.FIG9["M"], alpha=alpha, gamma=cases.FIG9["gamma"])
             scale = 1.0 / self._reference(alpha)
             name = "max_tip_displacement"
+
+        if closure is not None:
+            fixed["closure"] = closure
 
         def evaluate(xs):
             ex = self.executor if len(xs) > 1 else "serial"
@@ -441,10 +457,15 @@ def fig7a(data, refiner=None):
 
 def fig7b(data, refiner=None):
     """§5.2, Fig. 7(b): viscosity (β = 1000) lowers every mode peak slightly, the 4th more than the 5th
-    (data of :func:`fsilib.figures.fig7b`; peaks of :func:`mode_extremes`, located by ``refiner``)."""
-    W = data["W_dimensionless"]
-    vis_col = _column(data, "max_acc_ratio_viscous")
+    (data of :func:`fsilib.figures.fig7b`; peaks of :func:`mode_extremes`, located by ``refiner``), for
+    each viscous closure in the data (the place of a claim names a closure other than the paper's)."""
     pp = _mode_peaks(data, "max_acc_ratio_potential_dimensionless", refiner)
+    return [v for k, _ in _curves(data) if k.startswith("max_acc_ratio_viscous") for v in _fig7b_closure(data, k, pp, refiner)]
+
+
+def _fig7b_closure(data, vis_col, pp, refiner):
+    W = data["W_dimensionless"]
+    where = "§5.2, Fig. 7(b)" + _closure_label(vis_col)
     vp = _mode_peaks(data, vis_col, refiner)
     details = {"peaks_potential": pp, "peaks_viscous": vp}
     pairs = [(n + 1, *_same_footing(p, v)) for n, (p, v) in enumerate(zip(pp, vp)) if p.resolved and v.resolved]
@@ -455,7 +476,7 @@ def fig7b(data, refiner=None):
     out = []
     claim = "viscosity (β = 1000) lowers every peak slightly"
     if not pairs:
-        out.append(_unresolved("§5.2, Fig. 7(b)", claim, missing, (W, "W"), details))
+        out.append(_unresolved(where, claim, missing, (W, "W"), details))
     else:
         value = "; ".join(f"mode {n}: {p.value:.4f} → {v.value:.4f} ({100 * red[n]:.2f} %)" for n, p, v in pairs)
         footing = "located" if all(p.evaluations and v.evaluations for _, p, v in pairs) else "grid"
@@ -463,14 +484,14 @@ def fig7b(data, refiner=None):
                   f"W_n = 1/λ_n²); 'slightly': < {100 * SLIGHTLY:g} %")
         if missing:
             reason += "; not resolved: " + ", ".join(label for label, _ in missing)
-        out.append(Verdict("§5.2, Fig. 7(b)", claim, value, PASS if all(0 < r < SLIGHTLY for r in red.values()) else DIFFERS,
+        out.append(Verdict(where, claim, value, PASS if all(0 < r < SLIGHTLY for r in red.values()) else DIFFERS,
                            reason, details))
     claim = "the 4th peak is reduced more than the 5th"
     if 4 not in red or 5 not in red:
-        out.append(_unresolved("§5.2, Fig. 7(b)", claim, [(label, e) for label, e in missing
-                                                              if label.startswith(("mode 4 ", "mode 5 "))], (W, "W"), details))
+        out.append(_unresolved(where, claim, [(label, e) for label, e in missing if label.startswith(("mode 4 ", "mode 5 "))],
+                               (W, "W"), details))
     else:
-        out.append(Verdict("§5.2, Fig. 7(b)", claim, f"{100 * red[4]:.2f} % vs {100 * red[5]:.2f} %",
+        out.append(Verdict(where, claim, f"{100 * red[4]:.2f} % vs {100 * red[5]:.2f} %",
                            PASS if red[4] > red[5] else DIFFERS,
                            "tested: relative reduction of the mode-4 peak > that of the mode-5 peak (peaks as above)", details))
     return out
@@ -521,19 +542,21 @@ def fig9(data_a, data_b, refiner=None):
     out = []
     beta = data_a["beta_dimensionless"]
     for k, v in _curves(data_a):
-        if not k.startswith("max_disp_ratio_viscous"):
+        m = _COLUMN.match(k)
+        if m is None or m.group(2) != "viscous":
             continue
-        al = k.split("_")[-2]
+        al, where = f"alpha{m.group(4)}", "§5.3, Fig. 9(a)" + _closure_label(k)
         claim = f"β ≥ 4·10⁴: viscous within 0.5 % of potential ({al})"
         sel = beta >= 4e4
         if not sel.any():
-            out.append(Verdict("§5.3, Fig. 9(a)", claim, f"grid β ∈ [{beta[0]:.3g}, {beta[-1]:.3g}]", NOT_RESOLVED,
+            out.append(Verdict(where, claim, f"grid β ∈ [{beta[0]:.3g}, {beta[-1]:.3g}]", NOT_RESOLVED,
                                f"the grid stops at β = {beta[-1]:.3g} < 4·10⁴"))
             continue
         dev = float(np.max(np.abs(1 - v[sel])))
-        out.append(Verdict("§5.3, Fig. 9(a)", claim, f"max deviation {100 * dev:.3f} % over {_points(int(sel.sum()))}, "
+        out.append(Verdict(where, claim, f"max deviation {100 * dev:.3f} % over {_points(int(sel.sum()))}, "
                            f"β ∈ [{beta[sel][0]:.3g}, {beta[sel][-1]:.3g}]", PASS if dev < 0.005 else DIFFERS,
                            "tested: max over the swept β ≥ 4·10⁴ of |1 − viscous/potential| < 0.5 %"))
+        out.append(_half_percent_bound(where, al, beta, v))
     Om = data_b["Omega_dimensionless"]
     ext = {}
     for k, v in _curves(data_b):
@@ -589,6 +612,37 @@ def fig9(data_a, data_b, refiner=None):
                                f"tested: the {'located' if M2.evaluations else 'grid'} maximum over Ω above the in vacuo ratio "
                                "for both α, higher for α = 2, and at a larger Ω than the minimum", details))
     return out
+
+
+def half_percent_bound(beta, ratio, level=0.005):
+    """The Stokes number above which a Fig. 9(a) curve stays within ``level`` of potential flow:
+    ``(β_lo, β_hi, β_cross)``, the grid points either side of the last crossing of |1 − ratio| = level
+    and the crossing interpolated linearly in (log β, log |1 − ratio|) between them; None when the
+    curve is within ``level`` at the grid's first point already or outside it at its last (the bound
+    is beyond the grid)."""
+    dev = np.abs(1 - np.asarray(ratio, dtype=float))
+    outside = np.flatnonzero(dev >= level)
+    if outside.size == 0 or outside[-1] == dev.size - 1:
+        return None
+    k = int(outside[-1])
+    b0, b1, d0, d1 = float(beta[k]), float(beta[k + 1]), float(dev[k]), float(dev[k + 1])
+    if d1 <= 0:
+        return b0, b1, b1
+    f = (np.log(d0) - np.log(level)) / (np.log(d0) - np.log(d1))
+    return b0, b1, float(np.exp(np.log(b0) + f * (np.log(b1) - np.log(b0))))
+
+
+def _half_percent_bound(where, al, beta, ratio):
+    claim = f"where the 0.5 % bound lies ({al})"
+    bound = half_percent_bound(beta, ratio)
+    if bound is None:
+        return Verdict(where, claim, f"grid β ∈ [{beta[0]:.3g}, {beta[-1]:.3g}]", NOT_RESOLVED,
+                       "|1 − viscous/potential| does not cross 0.5 % inside the grid (the bound is beyond it)")
+    lo, hi, cross = bound
+    return Verdict(where, claim, f"β ≈ {cross:.3g} (between the grid points {lo:.3g} and {hi:.3g}; the paper: 4·10⁴)",
+                   PASS if cross <= 4e4 else DIFFERS,
+                   "the last crossing of |1 − viscous/potential| = 0.5 % on the grid, interpolated in log-log; PASS when "
+                   "it is at or below the paper's 4·10⁴")
 
 
 def fig10(data):

@@ -31,6 +31,10 @@ QUICK_FIG8_W_RANGE = (0.1, 1.0)
 #: quick mode: points of Fig. 7(b) (viscous solves over W in [0.003, 10]; 11 per decade keep the five
 #: mode peaks of the claim apart)
 QUICK_FIG7B_POINTS = 40
+#: the viscous closures of Figs. 7(b) and 9(a): the paper's coefficient of Eqs. (55)-(56), and both
+#: walls' boundary layers (:class:`fsilib.fluids.Viscous`); quick mode draws Fig. 7(b) with the paper's only
+#: (its 40 viscous solves are the costliest curve of the quick run)
+CLOSURES = ("paper", "two-wall")
 
 
 def _atomic_write(path: Path, writer):
@@ -172,11 +176,13 @@ def reproduce(out="out", quick=False, executor=None):
               "(Eqs. 63-64); alpha = 2, gamma = 0.2, M = 1/8; N = 6; log-spaced W in [0.02, 10]; exact modal solution.")
         report.add(lambda: claims.fig7a(data, refiner))
         report.add(claims.estimates("estimates, Fig. 7(a)", data))
-    r = _timed(report, "Fig. 7(b)", lambda: figures.fig7b(points=QUICK_FIG7B_POINTS if quick else 200, executor=ex))
+    r = _timed(report, "Fig. 7(b)", lambda: figures.fig7b(points=QUICK_FIG7B_POINTS if quick else 200, executor=ex,
+                                                                closures=("paper",) if quick else CLOSURES))
     if r:
         fig, data = r
         _save(out, "fig7b", fig, data, "Fig. 7(b): as Fig. 7(a), potential flow vs viscous beta = 1000 (de Hoog inversion), "
-              "W in [0.003, 10] log-spaced.")
+              "W in [0.003, 10] log-spaced; the viscous model with the paper's closure and with the two-wall closure "
+              "(columns *_two-wall_*).")
         report.add(lambda: claims.fig7b(data, refiner))
         report.add(claims.estimates("estimates, Fig. 7(b)", data))
     # quick: the acoustic W sweep covers the first pseudo-resonance only, W in [0.1, 1] (below, the
@@ -189,12 +195,13 @@ def reproduce(out="out", quick=False, executor=None):
         _save(out, "fig8", fig, data, "Fig. 8: as Fig. 7, acoustic model Omega = 1 (vs in vacuo) and 0.4 (vs potential).")
         report.add(lambda: claims.fig8(data, refiner))
         report.add(claims.estimates("estimates, Fig. 8", data))
-    r = _timed(report, "Fig. 9", lambda: figures.fig9(points=npts, executor=ex))
+    r = _timed(report, "Fig. 9", lambda: figures.fig9(points=npts, executor=ex, closures=CLOSURES))
     if r:
         _, data_a, data_b = r
         fig_a, fig_b = figures.fig9_panels(data_a, data_b)
         _save(out, "fig9", fig_a, data_a, "Fig. 9(a): max_t |x(1,t)| of the viscous model / potential, over beta; W = 0.3, "
-              "gamma = 0.2, M = 1/8, alpha = 2 and 1.5; N = 6.")
+              "gamma = 0.2, M = 1/8, alpha = 2 and 1.5; N = 6; the paper's closure and the two-wall closure "
+              "(columns *_two-wall_*).")
         _save(out, "fig9b", fig_b, data_b, "Fig. 9(b): max_t |x(1,t)| of the acoustic model / potential, over Omega; the in vacuo "
               "level for reference.")
         report.add(lambda: claims.fig9(data_a, data_b, refiner))
@@ -221,7 +228,10 @@ def reproduce(out="out", quick=False, executor=None):
         "mode, then refined around the largest sampled maxima). N = 6 beam modes; vertical fluid modes chosen by each "
         "model to double precision (closed-form tail of the q-series). The `convergence` lines re-solve one point "
         "per family of claims with N = 9, twice the fluid modes, 48 samples per period and a 20 % longer window. "
-        f"{f'Quick mode: coarse grids ({npts} points per swept curve of Figs. 9-10, 40 for Fig. 7(a), {QUICK_FIG7B_POINTS} for Fig. 7(b), {QUICK_FIG8_POINTS} for Fig. 8 over W in [{QUICK_FIG8_W_RANGE[0]:g}, {QUICK_FIG8_W_RANGE[1]:g}]); claims on coarse grids are indicative, not converged; acoustic extremes are grid points.' if quick else 'Full run: 200 points per swept curve.'} "
+        f"{f'Quick mode: coarse grids ({npts} points per swept curve of Figs. 9-10, 40 for Fig. 7(a), {QUICK_FIG7B_POINTS} for Fig. 7(b), {QUICK_FIG8_POINTS} for Fig. 8 over W in [{QUICK_FIG8_W_RANGE[0]:g}, {QUICK_FIG8_W_RANGE[1]:g}]; Fig. 7(b) with the paper closure only); claims on coarse grids are indicative, not converged; acoustic extremes are grid points.' if quick else 'Full run: 200 points per swept curve.'} "
+        "The viscous model is shown with the paper's closure (the coefficient 2(1 + c₀) of Eqs. (55)-(56)) and with the "
+        "two-wall closure (both walls' boundary layers; lines marked 'two-wall closure'), which matches an exact 2-D "
+        "Stokes solution of the annulus (docs/errata.md). "
         "Peaks and minima of the design curves are located in the swept parameter around the grid's extreme (a scan "
         "over the grid steps around it, then a bounded search), each given with the grid point it moved from; a claim whose "
         "feature is outside the grid or at its edge is NOT RESOLVED.\n\n"

@@ -1,5 +1,6 @@
 """The claim checkers of fsilib.claims on curves whose answer is known by construction."""
 import numpy as np
+import pytest
 
 from fsilib import beam, claims
 from fsilib.claims import DIFFERS, NOT_RESOLVED, PASS, by_claim, mode_extremes, mode_peaks
@@ -122,11 +123,32 @@ def _fig9_data(Om, curves):
 def test_fig9_limits_and_extremes_follow_the_data():
     Om = np.geomspace(1e-2, 1e2, 200)
     vs = claims.fig9(*_fig9_data(Om, {"alpha2": _fig9b(Om, 0.13, 0.25), "alpha1.5": _fig9b(Om, 0.25, 0.15)}))
-    assert _verdicts(vs) == [PASS] * 8          # 2 lines of (a), 4 limits, the minimum, the peak
+    assert _verdicts(vs) == [PASS] * 10         # 2 lines of (a) and their 0.5 % bounds, 4 limits, the minimum, the peak
     vs = claims.fig9(*_fig9_data(Om, {"alpha2": _fig9b(Om, 0.25, 0.25), "alpha1.5": _fig9b(Om, 0.13, 0.15)}))
     assert by_claim(vs)["a minimum below 1, lower for α = 1.5"] == DIFFERS
     vs = claims.fig9(*_fig9_data(Om, {"alpha2": _fig9b(Om, 0.13, 0.15), "alpha1.5": _fig9b(Om, 0.25, 0.25)}))
     assert by_claim(vs)["then a peak above the in vacuo value, higher for α = 2"] == DIFFERS
+
+
+def test_fig9a_half_percent_bound_per_closure():
+    """A power law 1 − c β^(-1/2) is a straight line in (log β, log |1 − ratio|), so the interpolated
+    crossing of 0.5 % is exact: β = (c / 0.005)²; a closure's own column gets its own lines."""
+    beta = np.geomspace(1e2, 1e7, 20)
+    for c in (0.3, 0.45, 1.2):
+        lo, hi, cross = claims.half_percent_bound(beta, 1 - c / np.sqrt(beta))
+        assert lo < cross <= hi and abs(cross / (c / 0.005) ** 2 - 1) < 1e-12
+    data_a = {"beta_dimensionless": beta,
+              "max_disp_ratio_viscous_alpha2_dimensionless": 1 - 0.3 / np.sqrt(beta),
+              "max_disp_ratio_viscous_alpha2_two-wall_dimensionless": 1 - 1.2 / np.sqrt(beta)}
+    vs = [v for v in claims.fig9(data_a, {"Omega_dimensionless": np.geomspace(1e-2, 1e2, 5)}) if "Fig. 9(a)" in v.where]
+    # the paper's curve is within 0.5 % from β = 3600; the other's only from β = 240² = 57600 > 4·10⁴
+    assert [(v.where, v.verdict) for v in vs] == [("§5.3, Fig. 9(a)", PASS)] * 2 + [("§5.3, Fig. 9(a), two-wall closure", DIFFERS)] * 2
+    assert vs[1].value.startswith("β ≈ 3.6e+03") and vs[3].value.startswith("β ≈ 5.76e+04")
+    # a bound beyond the grid, on either side
+    assert claims.half_percent_bound(beta, 1 - 1e-4 / np.sqrt(beta)) is None
+    assert claims.half_percent_bound(beta, 1 - 100 / np.sqrt(beta)) is None
+    v = claims._half_percent_bound("here", "alpha2", beta, 1 - 100 / np.sqrt(beta))
+    assert v.verdict == NOT_RESOLVED
 
 
 def test_fig9_on_a_short_grid_is_not_resolved():
@@ -215,6 +237,30 @@ def test_refiner_evaluates_the_figures_own_curves():
     ratio, _, _ = normalised_maxima("viscous", "beta", beta, 1.5, N=3, executor="serial")
     got = claims.Refiner(N=3).curve("beta_dimensionless", "max_disp_ratio_viscous_alpha1.5_dimensionless")(beta)
     assert np.allclose(got, ratio, rtol=1e-12, atol=0)
+    # a two-wall column is re-solved with that closure, and the closure lowers the ratio (more damping)
+    two_wall, _, _ = normalised_maxima("viscous", "beta", beta, 1.5, N=3, executor="serial", closure="two-wall")
+    got = claims.Refiner(N=3).curve("beta_dimensionless", "max_disp_ratio_viscous_alpha1.5_two-wall_dimensionless")(beta)
+    assert np.allclose(got, two_wall, rtol=1e-12, atol=0) and two_wall[0] < ratio[0] < 1
+    assert claims.closure_of("max_disp_ratio_viscous_alpha1.5_two-wall_dimensionless") == "two-wall"
+    assert claims.closure_of("max_disp_ratio_viscous_alpha1.5_dimensionless") == "paper"
+
+
+def test_fig7b_and_fig9_columns_per_closure():
+    """The figures' paper columns are the default viscous model's values bit for bit, with or without the
+    other closure beside them; the two-wall columns are those of Viscous(closure='two-wall')."""
+    from fsilib import figures
+    from fsilib.sweeps import sweep
+
+    kw = dict(points=2, W_range=(0.3, 0.35), executor="serial", N=3)
+    _, one = figures.fig7b(**kw)
+    _, both = figures.fig7b(closures=("paper", "two-wall"), **kw)
+    col = "max_acc_ratio_viscous_beta1000_dimensionless"
+    assert np.array_equal(one[col], both[col])
+    direct = sweep("viscous", "W", both["W_dimensionless"], M=0.125, alpha=2.0, gamma=0.2, beta=1000.0, N=3,
+                   executor="serial", closure="two-wall").values
+    assert np.array_equal(both["max_acc_ratio_viscous_beta1000_two-wall_dimensionless"], np.asarray(direct, dtype=float))
+    with pytest.raises(ValueError, match="closures"):
+        figures.fig7b(closures=("two-wall",), **kw)
 
 
 def test_a_neighbouring_peaks_flank_is_not_a_mode_peak():

@@ -31,10 +31,13 @@ def fig7a(points=200, N=6, W_range=(0.02, 10.0), executor=None, progress=None):
     return fig, data
 
 
-def fig7b(points=200, N=6, W_range=(0.003, 10.0), beta=1000.0, executor=None, progress=None):
+def fig7b(points=200, N=6, W_range=(0.003, 10.0), beta=1000.0, executor=None, progress=None, closures=("paper",)):
     """Fig. 7(b): potential flow vs the viscous model with β = 1000 (de Hoog inversion).
 
     W reaches down to 0.003 so that the first five pseudo-resonance peaks (W_n ≈ 1/λ_n²) show.
+    ``closures``: the viscous closures drawn (:class:`fsilib.fluids.Viscous`): the paper's coefficient
+    of Eqs. (55)-(56), and/or ``"two-wall"`` (both walls' boundary layers); the paper's column keeps its
+    name, another closure's column ends in ``_<closure>_dimensionless``.
     """
     from ..sweeps import sweep
 
@@ -42,19 +45,25 @@ def fig7b(points=200, N=6, W_range=(0.003, 10.0), beta=1000.0, executor=None, pr
     W = np.geomspace(*W_range, points)
     common = dict(M=p["M"], alpha=p["alpha"], gamma=p["gamma"], N=N, executor=executor, progress=progress)
     pot, pot_err = values_and_errors(sweep("potential", "W", W, **common))
-    vis, vis_err = values_and_errors(sweep("viscous", "W", W, beta=beta, **common))
     fig, ax = new_figure()
     ax.semilogx(W, pot, "--", label="potential")
-    ax.semilogx(W, vis, "-", label=rf"viscous, $\beta={beta:g}$")
+    data = {"W_dimensionless": W, "max_acc_ratio_potential_dimensionless": pot}
+    errors = {"max_acc_ratio_potential_error_dimensionless": pot_err}
+    if "paper" not in closures:
+        raise ValueError(f"closures = {closures!r} must include 'paper' (the paper's Fig. 7(b))")
+    for closure, style in zip(closures, ("-", ":")):
+        vis, vis_err = values_and_errors(sweep("viscous", "W", W, beta=beta, closure=None if closure == "paper" else closure,
+                                               **common))
+        tag = "" if closure == "paper" else f"_{closure}"
+        label = rf"viscous, $\beta={beta:g}$" + ("" if closure == "paper" and len(closures) == 1 else f" ({closure} closure)")
+        ax.semilogx(W, vis, style, label=label)
+        data[f"max_acc_ratio_viscous_beta{beta:g}{tag}_dimensionless"] = vis
+        errors[f"max_acc_ratio_viscous_beta{beta:g}{tag}_error_dimensionless"] = vis_err
     ax.set_xlabel(r"$\mathcal{W}$")
     ax.set_ylabel(r"$\max_t|\ddot x_a(1,t)|\,/\,(1/2)$")
     ax.set_title(r"Fig. 7(b): $\alpha=2$, $\gamma=0.2$, $\mathcal{M}=1/8$")
     ax.legend()
-    data = {"W_dimensionless": W, "max_acc_ratio_potential_dimensionless": pot,
-            f"max_acc_ratio_viscous_beta{beta:g}_dimensionless": vis,
-            "max_acc_ratio_potential_error_dimensionless": pot_err,
-            f"max_acc_ratio_viscous_beta{beta:g}_error_dimensionless": vis_err}
-    return fig, data
+    return fig, {**data, **errors}
 
 
 def peaks(W, values, count=6):
