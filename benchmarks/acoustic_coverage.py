@@ -1,4 +1,4 @@
-"""Accuracy and cost of the acoustic inversion against its frequency coverage (issue 6).
+"""Accuracy and cost of the acoustic inversion against its frequency coverage.
 
     python benchmarks/acoustic_coverage.py [--quick]
 

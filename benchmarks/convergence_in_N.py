@@ -1,4 +1,4 @@
-"""How the sine-shock design quantities converge with the number of beam modes N (issue 6).
+"""How the sine-shock design quantities converge with the number of beam modes N.
 
 Prints, for the paper's cases (alpha = 2, gamma = 0.2, M = 1/8; W = 0.3 and 1; in vacuo,
 potential, viscous beta = 1000), max_t |x(1, t)| and max_t |ẍ_a(1, t)|/½ for each N, their relative

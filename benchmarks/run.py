@@ -1,4 +1,4 @@
-"""Timings of the fast paths, printed as one table (issue 4).
+"""Timings of the fast paths, printed as one table.
 
     python benchmarks/run.py [--full] [--skip-reproduce] [--acoustic-sweep]
 
@@ -95,7 +95,7 @@ def naive_tip(fluid, N, W, M, t_points, dps=15):
 
 
 def naive_acoustic_seconds(fluid, N, W, M, t, every=16):
-    """Cost of the naive route *as issue 4 defines it* for the acoustic model — mpmath.invertlaplace
+    """Cost of the naive route (the baseline every speed-up is measured against) for the acoustic model — mpmath.invertlaplace
     per time point on a transform that calls mpmath's Bessel functions for every vertical fluid mode
     (the generated kernel with ``_special.MP_BACKEND = "mpmath"`` and ``acoustic.FAST_QSUM`` off;
     :func:`naive_tip` uses fsilib's Arb/Hankel kernels instead, 60-700x cheaper per sample). One
@@ -159,7 +159,7 @@ def part_a(N=9, W=0.3, M=0.125, naive_points=2):
             f"ratio {per * 1000 / w_ours:.0f}x", f"agreement {agree:.1e} of peak", f"load {load()}")
         if name == "acoustic":
             total, per_node, n_nodes, n_timed, pieces = naive_acoustic_seconds(fluid, N, W, M, t)
-            row("a", name, "naive as issue 4 defines it (mpmath Bessel per vertical mode)",
+            row("a", name, "naive (mpmath Bessel per vertical mode)",
                 f"{total:.3g} s cpu ({total / 86400:.1f} days; extrap.: {per_node:.1f} s per transform sample, "
                 f"timed at {n_timed} of the {n_nodes} de Hoog nodes of t = {t[400]:.2f}, x {n_nodes} nodes x {pieces} pieces)",
                 f"ratio {total / c_ours:.2g}x ours with estimate (cpu)", f"load {load()}")

@@ -16,7 +16,7 @@ needed (the acoustic model at small W: ``solve_shock(max_frequency=)``). When ei
 fails within ``N_max`` modes a :class:`fsilib.errors.ConvergenceError` says what was reached (N, the
 last changes, the error estimate) — the function never returns an unconverged result.
 
-Rates measured (``tests/test_convergence.py``, the report of issue 6): the tip displacement
+Rates measured (``tests/test_convergence.py``, ``benchmarks/convergence_in_N.py``): the tip displacement
 converges fast (relative changes ~1e-9 by N ≈ 10 for W = 0.3 and 1), the tip acceleration slowly:
 its changes stay at 1e-5–1e-4 up to N = 20, because every mode answers the slope jumps of ẍ_i at
 t = 0 and 2π with a free vibration whose acceleration at the tip decays only algebraically in n.

@@ -1,4 +1,4 @@
-r"""``python -m fsilib reference``: validation data with full provenance (issue 5).
+r"""``python -m fsilib reference``: validation data with full provenance.
 
 A *reference dataset* is a set of data files plus one JSON sidecar that says how they were made:
 

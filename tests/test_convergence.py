@@ -163,7 +163,7 @@ def test_window_is_the_same_for_every_N():
 
 
 # ----------------------------------------------------------------------------------------------
-# the command line: solve chooses N to --tol unless --modes fixes it (issue 6)
+# the command line: solve chooses N to --tol unless --modes fixes it
 # ----------------------------------------------------------------------------------------------
 def _cli(argv):
     """(exit code, stdout, stderr lines) of ``python -m fsilib`` run in this process."""

@@ -1,4 +1,4 @@
-"""Issue 7's yardstick: Laplace inversion of the coupled system against the exact modal solution."""
+"""The yardstick of the inversion: Laplace inversion of the coupled system against the exact modal solution."""
 import numpy as np
 import pytest
 

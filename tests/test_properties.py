@@ -16,7 +16,7 @@ Each property is a consequence of the physics or the mathematics, not of fsilib'
 * truncation errors shrink as Q (vertical fluid modes) and N (beam modes) grow.
 
 Examples per property are set with ``settings(max_examples=...)`` (the budget of the whole file is
-~40 s on two cores); the numbers are in the report of issue 6.
+~40 s on two cores).
 """
 import math
 import warnings

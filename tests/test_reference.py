@@ -1,4 +1,4 @@
-"""Reference data (issue 5): fsilib.reference, fsilib.records and ``python -m fsilib reference``.
+"""Reference data: fsilib.reference, fsilib.records and ``python -m fsilib reference``.
 
 Expected values come from closed forms (H_n in vacuo, the sine-shock modal solution, hand
 conversions of Eqs. 3, 16, 17), from a second method (modal closed form vs Laplace inversion,

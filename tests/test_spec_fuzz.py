@@ -1,4 +1,4 @@
-"""Bad-input fuzzing of ``python -m fsilib reference`` (issue 6): spec files, records, sidecars.
+"""Bad-input fuzzing of ``python -m fsilib reference``: spec files, records, sidecars.
 
 Every malformed input must end with exit code 2, exactly one line on stderr that names the field,
 no traceback, and no output file left behind (the output folder absent or empty). The specs are
@@ -8,7 +8,7 @@ this process (the code path of ``python -m fsilib``, minus the interpreter start
 
 Where the expected field comes from: the spec schema of fsilib.reference (module docstring) and the
 paper's ranges (alpha > 1, gamma > 0, W > 0, M >= 0, beta > 0, Omega > 0, N >= 1, digits >= 15,
-t >= 0, z in [0, 1]). The r in [1, alpha] of issue 6 has no field in a spec (the reference
+t >= 0, z in [0, 1]). The range r in [1, alpha] has no field in a spec (the reference
 outputs are beam quantities and kernels, not the fluid field), so it is not fuzzed here.
 
 Positive controls keep the properties honest: valid records in varied formatting are read back

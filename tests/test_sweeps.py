@@ -85,9 +85,8 @@ def _assert_estimate_covers(got, ref):
 def test_acoustic_error_estimate_covers_the_error_on_a_chunk_grid():
     """The shared s-grid of a chunk (window 27.73, coverage ω_3 = 18.5) for W = 0.3, N = 3, against
     a converged reference (window 60, coverage 100, which agrees with window 40, coverage 60 to
-    7e-11). Errors 4.2e-8 (max|x(1,t)|) and 4.1e-5 (acceleration ratio). Before the second series of
-    the estimate covered twice the frequencies (laplace.CHECK_COVERAGE_INFINITE) the displacement's
-    estimate was 1.0e-8 — this test was a strict xfail; now 8.7e-8 and 8.6e-5."""
+    7e-11). The estimate's second series covers twice the frequencies (laplace.CHECK_COVERAGE_INFINITE),
+    so that it bounds the error of the displacement as well as of the acceleration."""
     from fsilib.fluids import Acoustic
     from fsilib.responses import SharedKernels
 
@@ -100,10 +99,8 @@ def test_acoustic_error_estimate_covers_the_error_on_a_chunk_grid():
 @pytest.mark.parametrize("N", [3, 6])
 def test_acoustic_error_estimate_covers_the_error_at_default_settings(N):
     """solve_shock's defaults, W = 0.1, Ω = 1, against a converged reference (window 60, coverage 100;
-    a second reference, window 80, coverage 150, agrees to 4.3e-11 in max|x|). N = 3: errors 1.4e-6
-    (max|x|) and 7.9e-4 (acceleration ratio; the estimate 1.9e-2 carries the tail-resonance bound);
-    N = 6: 2.4e-8 and 8.7e-5. With both series at one coverage the estimates were 1.6e-7 (N = 3, max|x|)
-    and 9.7e-6 (N = 6, ratio): this test was a strict xfail; now 1.9e-6 and 2.0e-4."""
+    a second reference, window 80, coverage 150, agrees to 4.3e-11 in max|x|). The acceleration
+    ratio's estimate at N = 3 carries the tail-resonance bound, so it is far above the error there."""
     from fsilib.fluids import Acoustic
     from fsilib.responses import SharedKernels
 

@@ -1,4 +1,4 @@
-"""Acoustic fluid kernels in the time domain (paper §4.4, Eqs. 58–62; issue 7) and the acoustic
+"""Acoustic fluid kernels in the time domain (paper §4.4, Eqs. 58–62) and the acoustic
 response function H_1 (Fig. 6) in its two limits.
 
 Independent reasons for the expected numbers:
@@ -274,7 +274,7 @@ def _away(t, step, h):
 
 
 def test_C_two_dehoog_settings_agree_to_1e_8():
-    """Issue 7: two de Hoog settings agree away from the jumps to 1e-8. Settings: max_frequency 60 and
+    """Two de Hoog settings agree away from the jumps to 1e-8. Settings: max_frequency 60 and
     100 (different sample sets, heads of 200 vs 330 directly summed terms, different QD tails) on
     0 ≤ t ≤ 5: fronts of C at 0, 2, 4 (jumps 1, 2, 2 for C_n^n, slope jumps only for C_1^2), of c_i at
     every integer. The remainder after the subtraction is continuous, so no neighbourhood of the jumps
