@@ -233,11 +233,11 @@ def history_estimate(W=0.3, M=0.125, N=9, D=30, n_points=1000, blocks=3, block=6
     prep = laplace.prepare(lambda s: np.array([1 / (v * v + 1) for v in s], dtype=object)[:, None], t_max,
                            method="dehoog", digits=D, grid=np.concatenate([t[t > d] - d for d in (0.0, 2 * math.pi)]), **kw)
     rng = np.random.default_rng(seed)
-    work = prep._c["work"]
+    work = prep._c.work
     total_cpu, warm_cpu = 0.0, 0.0
     for j in sorted(prep._bands):
         b = prep._bands[j]
-        s_band = np.concatenate(b["_s"])
+        s_band = np.concatenate(b.s)
         with mpmath.workdps(work):
             c0 = time.process_time()
             sol._tip_H(s_band[-2:])                 # warm-up: tables up to the band's largest Q0
@@ -250,7 +250,7 @@ def history_estimate(W=0.3, M=0.125, N=9, D=30, n_points=1000, blocks=3, block=6
                 per.append((time.process_time() - c0) / block)
         cost = float(np.mean(per)) * len(s_band)
         total_cpu += cost
-        print(f"   band {j:2d}: T = {b['T']:.4g}, {len(s_band)} samples, {np.mean(per) * 1e3:7.1f} ms/sample "
+        print(f"   band {j:2d}: T = {b.T:.4g}, {len(s_band)} samples, {np.mean(per) * 1e3:7.1f} ms/sample "
               f"(blocks {', '.join(f'{x * 1e3:.0f}' for x in per)}) -> {cost:6.0f} s   [{load()}]")
     print(f"   estimated CPU for the history's samples: {total_cpu:.0f} s + warm-up {warm_cpu:.0f} s "
           f"(+ the inversion itself, row 4's trivial-F time)")

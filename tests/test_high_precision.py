@@ -255,7 +255,7 @@ def test_high_precision_history_draws_only_the_bands_of_its_grid():
     x = hinted.tip_displacement(t).values
     prep = hinted.prepared("displacement")
     assert sorted(prep._bands) == [0]
-    assert hinted.samples_drawn == 2 * prep._bands[0]["n_terms"]
+    assert hinted.samples_drawn == 2 * prep._bands[0].n_terms
     full = InvertedSolution(InVacuo(), 2, 0.3, 0.125, 24.2, digits=20)
     full.prepared("displacement")               # no grid: every band t_max/2^j, j <= 16
     assert len(full.prepared("displacement")._bands) == 17

@@ -374,3 +374,83 @@ def test_identically_zero_transform_inverts_to_zero(digits):
     r = invert(F, [0.5, 1.0], digits=digits)
     assert all(v == 0 for v in r.values[:, 0]) and np.all(r.error_estimate[:, 0] == 0)
     assert np.max(np.abs(r.values[:, 1].astype(float) - np.exp(-np.array([0.5, 1.0])))) < 1e-12
+
+
+# --------------------------------------------------------------------------------------------
+# the package: its import graph, its public names, one method registry, the sample count
+# --------------------------------------------------------------------------------------------
+def test_laplace_imports_none_of_the_models():
+    """Importing fsilib.laplace in a fresh interpreter loads no fluid, beam, response or validation module."""
+    import subprocess
+    import sys
+
+    code = ("import sys, fsilib.laplace; "
+            "print(' '.join(m for m in sys.modules if m.startswith('fsilib')))")
+    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert "fsilib.laplace" in loaded
+    forbidden = ("fsilib.fluids", "fsilib.beam", "fsilib.responses", "fsilib.validation")
+    assert not [m for m in loaded if m.startswith(forbidden)], loaded
+
+
+def test_laplace_modules_import_only_the_package_and_the_neutral_checks():
+    """Statically: every module of fsilib/laplace imports from fsilib only itself and fsilib._checks."""
+    import ast
+    import pathlib
+
+    import fsilib.laplace
+
+    root = pathlib.Path(fsilib.laplace.__file__).parent
+    for path in sorted(root.glob("*.py")):
+        assert len(path.read_text().splitlines()) <= 600, path.name
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level:
+                assert node.level == 1 or node.module == "_checks", (path.name, node.module)
+            elif isinstance(node, (ast.Import, ast.ImportFrom)):
+                names = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module]
+                assert not any(n.startswith("fsilib") for n in names), (path.name, names)
+
+
+def test_public_names_stay_importable():
+    import fsilib.laplace as L
+
+    used = ["Inversion", "invert", "invert_delayed", "prepare", "prepare_delayed", "PreparedInversion",
+            "PreparedDelayed", "METHODS", "SINGULARITIES", "fft_step", "sample_count", "DEFAULT_BANDS", "SCALE",
+            "BAND_RATIO", "HEAD_MARGIN", "M_DOUBLE", "CHECK_COVERAGE_INFINITE", "QD_DOUBLE_MAX_COVERAGE",
+            "_qd", "_cf", "_wynn", "_EPS_DOUBLE"]
+    assert [n for n in used if not hasattr(L, n)] == []
+    assert all(hasattr(L, n) for n in L.__all__)
+    assert L.METHODS == ("dehoog", "fourier", "talbot")
+
+
+@pytest.mark.parametrize("call", [
+    lambda m: invert(lambda s: 1 / (s + 1), [1.0], method=m),
+    lambda m: invert_delayed([(0, lambda s: 1 / (s + 1))], [1.0], method=m),
+    lambda m: __import__("fsilib.laplace", fromlist=["prepare"]).prepare(lambda s: 1 / (s + 1), 1.0, method=m),
+    lambda m: __import__("fsilib.laplace", fromlist=["prepare_delayed"]).prepare_delayed(
+        [(0, lambda s: 1 / (s + 1))], 1.0, method=m),
+    lambda m: __import__("fsilib.laplace", fromlist=["sample_count"]).sample_count(1.0, method=m),
+])
+def test_every_entry_point_refuses_an_unknown_method_alike(call):
+    with pytest.raises(ValueError, match=r"^method = 'qd' is not known: method must be one of \('dehoog', 'fourier', 'talbot'\)$"):
+        call("qd")
+
+
+@pytest.mark.parametrize("kw", [
+    {"max_frequency": 2.0}, {"max_frequency": 2.0, "lazy_estimate": True}, {}, {"estimate": "order", "M": 12},
+    {"method": "fourier", "max_frequency": 3.0, "t_min": 0.1}, {"digits": 20, "max_frequency": 2.0, "t_min": 1.0},
+    {"max_frequency": 40.0, "singularities": "imaginary-axis-infinite"}, {"scale": 3, "band_ratio": 3.0},
+])
+def test_sample_count_is_what_prepare_draws(kw):
+    from fsilib.laplace import prepare, sample_count
+
+    digits = kw.get("digits")
+    F = (lambda s: 1 / (s * s + 4)) if digits is None else vec(lambda s: 1 / (s * s + 4))
+    prep = prepare(F, 7.3, **kw)
+    assert prep.n_calls == 1 and sample_count(7.3, **kw) == prep.n_samples
+
+
+def test_sample_count_refuses_talbot():
+    from fsilib.laplace import sample_count
+
+    with pytest.raises(ValueError, match="method = 'talbot' has no window sample count"):
+        sample_count(1.0, method="talbot", digits=20)

@@ -214,7 +214,7 @@ def _flatten(obj):
     if dataclasses.is_dataclass(obj):
         # an inversion's error estimate (a float, ~1e-32 here) is the difference of two approximations
         # whose contour parameter a = -ln(tol)/2T moves with the rounding of the default tol = 10^-(D+2)
-        # (computed at the caller's precision in laplace._fourier_config: harmless, not compared)
+        # (computed at the caller's precision in laplace._settings.fourier_settings: harmless, not compared)
         skip = ("settings", "error_estimate") if isinstance(obj, laplace.Inversion) else ("settings",)
         return [s for f in dataclasses.fields(obj) if f.name not in skip for s in _flatten(getattr(obj, f.name))]
     if isinstance(obj, dict):
