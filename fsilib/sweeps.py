@@ -27,7 +27,6 @@ Fig. 10's dimensional sweep over ω_i keeps W fixed and converts through Eqs. (1
 """
 from __future__ import annotations
 
-import math
 import sys
 
 import numpy as np
@@ -116,16 +115,12 @@ def _point(fluid_name, params, W, M, N, quantity, kernels):
 def inversion_samples(omega_max, t_max):
     """Number of transform samples a prepared de Hoog inversion of the window draws (double precision).
 
-    Σ_j 2·(⌈ω_max T_j/π⌉ + head_margin + 2M + 1) over the bands j = 0 .. DEFAULT_BANDS,
-    T_j = scale·t_max/2^j (fsilib.laplace): both series of the midpoint error estimate.
+    :func:`fsilib.laplace.sample_count` with ``max_frequency=omega_max``: both series of the midpoint
+    error estimate over the bands j = 0 .. DEFAULT_BANDS.
     """
-    from . import laplace as L
+    from . import laplace
 
-    n = 0
-    for j in range(L.DEFAULT_BANDS + 1):
-        T = L.SCALE * float(t_max) / L.BAND_RATIO ** j
-        n += 2 * (math.ceil(float(omega_max) * T / math.pi) + L.HEAD_MARGIN + 2 * L.M_DOUBLE + 1)
-    return n
+    return laplace.sample_count(t_max, max_frequency=omega_max)
 
 
 def _window_and_coverage(W, N):
