@@ -18,15 +18,14 @@ _TALBOT_KEYS = _COMMON_KEYS | {"degree"}
 
 @dataclass(frozen=True)
 class Method:
-    """One inversion method: its name, the settings it accepts and its precisions.
+    """One inversion method: its name, the settings it accepts and whether it works at mpmath precision.
 
     ``accelerator`` is the accelerator of a Fourier-series method (None for Talbot, whose
-    contour is per t).
+    contour is per t; Talbot refuses double precision itself, after its checks of the singularities).
     """
 
     name: str
     keys: frozenset
-    double: bool
     mpmath: bool
     accelerator: object = None
 
@@ -36,9 +35,9 @@ class Method:
 
 
 REGISTRY = {
-    "dehoog": Method("dehoog", _FOURIER_KEYS, double=True, mpmath=True, accelerator=ACCELERATORS["dehoog"]),
-    "fourier": Method("fourier", _FOURIER_KEYS, double=True, mpmath=False, accelerator=ACCELERATORS["fourier"]),
-    "talbot": Method("talbot", _TALBOT_KEYS, double=False, mpmath=True),
+    "dehoog": Method("dehoog", _FOURIER_KEYS, mpmath=True, accelerator=ACCELERATORS["dehoog"]),
+    "fourier": Method("fourier", _FOURIER_KEYS, mpmath=False, accelerator=ACCELERATORS["fourier"]),
+    "talbot": Method("talbot", _TALBOT_KEYS, mpmath=True),
 }
 
 
