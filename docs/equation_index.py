@@ -9,6 +9,7 @@ module, class or function docstring; a range cites every equation in it.
 from __future__ import annotations
 
 import ast
+import importlib
 import re
 from pathlib import Path
 
@@ -48,6 +49,23 @@ def _public(node, prefix):
                 yield from _public(child, name)
 
 
+def _public_path(name):
+    """``pkg._private.obj`` as ``pkg.obj`` when the package re-exports it (readers import it from there)."""
+    parts = name.split(".")
+    private = next((i for i, part in enumerate(parts) if part.startswith("_") and i > 0), None)
+    if private is None or private + 1 >= len(parts):
+        return name
+    package, obj = ".".join(parts[:private]), parts[private + 1]
+    try:
+        exported = getattr(importlib.import_module(package), obj, None)
+        home = importlib.import_module(".".join(parts[:private + 1]))
+    except ImportError:
+        return name
+    if exported is not None and exported is getattr(home, obj, None):
+        return ".".join(parts[:private] + parts[private + 1:])
+    return name
+
+
 def citations(root=ROOT):
     """{equation: [(dotted object name, first docstring line)]} over the packages' hand-written code."""
     index = {}
@@ -60,7 +78,7 @@ def citations(root=ROOT):
             for name, node in [(module, tree)] + list(_public(tree, module)):
                 doc = ast.get_docstring(node) or ""
                 for eq in cited(doc):
-                    index.setdefault(eq, []).append((name, doc.strip().splitlines()[0] if doc.strip() else ""))
+                    index.setdefault(eq, []).append((_public_path(name), doc.strip().splitlines()[0] if doc.strip() else ""))
     return index
 
 

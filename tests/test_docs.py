@@ -27,3 +27,6 @@ def test_every_equation_of_the_paper_is_implemented_somewhere():
     assert not missing, f"equations cited by no docstring: {missing}"
     assert any(name == "fsilib.parameters" for name, _ in index[3])
     assert "| (63) |" in equation_index.markdown(ROOT)
+    # an object a package re-exports is named where readers import it from, not by its private module
+    names = {name for name, _ in index[40]}
+    assert "fsilib.laplace.invert" in names and not any("._" in n for n in names)
