@@ -30,7 +30,7 @@ import warnings
 import mpmath
 import numpy as np
 
-from .validation import MAX_DIGITS
+from ._checks import MAX_DIGITS
 from .warnings import PrecisionWarning
 
 __all__ = ["INPUT_DIGITS", "exact", "for_precision", "as_text", "is_exact_decimal", "solve_inputs", "warned"]

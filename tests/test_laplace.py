@@ -385,6 +385,7 @@ def test_laplace_imports_none_of_the_models():
     import sys
 
     code = ("import sys, fsilib.laplace; "
+            "fsilib.laplace.invert(lambda s: 1 / (s * s + 1), [1.0], t_max='2'); "   # a decimal-string setting too
             "print(' '.join(m for m in sys.modules if m.startswith('fsilib')))")
     loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     assert "fsilib.laplace" in loaded
