@@ -50,11 +50,12 @@ import sys
 
 __all__ = ["main", "build_parser"]
 
-from .fluids import NAMES as FLUIDS  # noqa: E402  (the registry of fluid models)
+from . import fluids as _fluids  # noqa: E402  (the registry of fluid models)
+from .fluids import NAMES as FLUIDS  # noqa: E402
 #: the fluid parameters of each model (Eqs. 16-17; the registry fsilib.fluids.PARAMETERS); the others are refused
 from .fluids import PARAMETERS as FLUID_PARAMETERS  # noqa: E402
 #: accepted with --fluid vacuo although the beam in vacuo does not depend on them (reported as not_used)
-VACUO_IGNORED = ("alpha", "gamma", "M")
+VACUO_IGNORED = _fluids.InVacuo.ignored_parameters
 #: what each physics option is and its valid range (help texts and error messages)
 PARAMETER_TEXT = {
     "W": "dimensionless frequency (Eq. 3), > 0",
@@ -197,27 +198,26 @@ def _prepare(args, swept=None):
     own = FLUID_PARAMETERS[name]
     for p in ("beta", "Omega"):
         if getattr(args, p) is not None and p not in own:
-            model = "viscous" if p == "beta" else "acoustic"
+            model = " or ".join(n for n in FLUIDS if p in FLUID_PARAMETERS[n])
             raise UsageError(f"--{p} = {getattr(args, p)} is not a parameter of --fluid {name}: --{p} is the "
                              f"{PARAMETER_TEXT[p]}, for --fluid {model} only; omit it")
         if p == swept and getattr(args, p) is not None:
             raise UsageError(f"--{p} is the swept parameter: give --from/--to instead of --{p}")
-    if getattr(args, "closure", None) is not None and name != "viscous":
-        raise UsageError(f"--closure = {args.closure} is an option of --fluid viscous only (the closure of its history "
+    if getattr(args, "closure", None) is not None and "closure" not in _fluids.OPTIONS[name]:
+        model = " or ".join(n for n in FLUIDS if "closure" in _fluids.OPTIONS[n])
+        raise UsageError(f"--closure = {args.closure} is an option of --fluid {model} only (the closure of its history "
                          f"term), not of --fluid {name}; omit it")
     missing = [p for p in own if getattr(args, p) is None and p != swept]
     if missing:
         opts = (", ".join(f"--{p}" for p in missing[:-1]) + " and " if len(missing) > 1 else "") + f"--{missing[-1]}"
         what = "; ".join(f"--{p}: {PARAMETER_TEXT[p]}" for p in missing)
         raise UsageError(f"{opts} {'is' if len(missing) == 1 else 'are'} required for --fluid {name} ({what})")
-    if name == "vacuo":
-        return [p for p in VACUO_IGNORED if getattr(args, p, None) is not None]
-    return []
+    return [p for p in _fluids.REGISTRY[name].ignored_parameters if getattr(args, p, None) is not None]
 
 
 def _refuse_slow_acoustic(args, command):
     """response: refused unless --allow-slow; solve: always (its maxima search draws many inversions)."""
-    if args.fluid == "acoustic" and args.digits is not None and not getattr(args, "allow_slow", False):
+    if _fluids.REGISTRY[args.fluid].slow_at_digits and args.digits is not None and not getattr(args, "allow_slow", False):
         tail = ", or give --allow-slow to run it anyway" if command == "response" else \
             "; --allow-slow is for response (a few times), not for solve's maxima search"
         cost = ACOUSTIC_DIGITS_COST[command].format(digits=args.digits)
@@ -234,22 +234,15 @@ def _fluid(args, N=None):
     """
     from .validation import MAX_MODES, check_fluid
 
-    if args.digits is not None and N is not None and 1 <= N <= MAX_MODES and args.fluid != "vacuo":
+    if args.digits is not None and N is not None and 1 <= N <= MAX_MODES and FLUID_PARAMETERS[args.fluid]:
         check_fluid(_fluid_model(args, None), N, args.digits)
     return _fluid_model(args, args.digits)
 
 
 def _fluid_model(args, digits):
-    from . import fluids
-
-    if args.fluid == "vacuo":
-        return fluids.InVacuo()
-    a, g = _value(args.alpha, digits), _value(args.gamma, digits)
-    if args.fluid == "potential":
-        return fluids.Potential(a, g)
-    if args.fluid == "viscous":
-        return fluids.Viscous(a, g, _value(args.beta, digits), closure=args.closure or "paper")
-    return fluids.Acoustic(a, g, _value(args.Omega, digits))
+    name = args.fluid
+    return _fluids.from_name(name, **{k: _value(getattr(args, k), digits) for k in FLUID_PARAMETERS[name]},
+                             **{k: getattr(args, k) for k in _fluids.OPTIONS[name] if getattr(args, k, None) is not None})
 
 
 def _parameters(args, names=("W", "M", "alpha", "gamma", "beta", "Omega")):
@@ -259,15 +252,22 @@ def _parameters(args, names=("W", "M", "alpha", "gamma", "beta", "Omega")):
 
 def _common_output(args, not_used):
     out = {"not_used": not_used, "parameters": _parameters(args)}
-    if args.fluid == "viscous":  # the closure of the history term is part of the model
-        out["closure"] = args.closure or "paper"
+    for k, default in _fluids.REGISTRY[args.fluid].option_defaults().items():  # e.g. the viscous closure
+        out[k] = getattr(args, k, None) or default
     return out
 
 
+def _fluid_help():
+    """The --fluid help from the registry: each model with the parameters it needs."""
+    def one(name):
+        need = FLUID_PARAMETERS[name]
+        return name + (f" (needs {', '.join('--' + k for k in need)})" if need else "")
+    names = [one(n) for n in FLUIDS]
+    return "fluid model: " + ", ".join(names[:-1]) + " or " + names[-1]
+
+
 def _model_arguments(p, with_W=True, auto_modes=False):
-    p.add_argument("--fluid", required=True, choices=FLUIDS,
-                   help="fluid model: vacuo, potential (needs --alpha, --gamma), viscous (also --beta) or acoustic "
-                        "(also --Omega)")
+    p.add_argument("--fluid", required=True, choices=FLUIDS, help=_fluid_help())
     if with_W:
         p.add_argument("--W", type=_decimal("--W", "> 0"), required=True, help=PARAMETER_TEXT["W"])
         p.add_argument("--M", type=_decimal("--M", ">= 0"), required=True,
@@ -290,7 +290,8 @@ def _model_arguments(p, with_W=True, auto_modes=False):
 def _fluid_arguments(p):
     for name in ("alpha", "gamma"):
         p.add_argument(f"--{name}", type=_decimal(f"--{name}", PARAMETER_TEXT[name].rsplit(", ", 1)[1]), default=None,
-                       help=PARAMETER_TEXT[name] + "; required for potential, viscous, acoustic (no effect in vacuo)")
+                       help=PARAMETER_TEXT[name] + "; required for " + ", ".join(n for n in FLUIDS if name in FLUID_PARAMETERS[n])
+                       + " (no effect in vacuo)")
     for name in ("beta", "Omega"):
         p.add_argument(f"--{name}", type=_decimal(f"--{name}", "> 0"), default=None, help=PARAMETER_TEXT[name])
     p.add_argument("--closure", choices=("paper", "two-wall"), default=None,

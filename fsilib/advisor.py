@@ -62,7 +62,6 @@ OMEGA_2PERCENT = 0.1664
 PAPER_BETA_2PERCENT = 0.2**2 * 1e-1 / 1e-6
 #: the paper's reading of Fig. 10 (§5.4): ω_i = 1e3 s⁻¹ with R₁ = 0.2 m, c_f = 1500 m/s
 PAPER_OMEGA_2PERCENT = 0.2 * 1e3 / 1500.0
-MODELS = ("potential", "viscous", "acoustic")
 
 
 @dataclass(frozen=True)
@@ -90,7 +89,7 @@ class Advice:
     model : str or None
         "potential", "viscous" or "acoustic"; None when no model's domain contains the case.
     domains : dict
-        For each of the three fluid models: (inside its domain?, the reason).
+        For each fluid model with a domain (potential, viscous, acoustic): (inside its domain?, the reason).
     reasons : tuple of str
         The reasoning, one sentence each.
     concerns : tuple of str
@@ -223,31 +222,37 @@ def advise(R1, R2, L, nu, c_f, omega_i, U_i=None, displacement=None, margin=10.0
     return _advice(case, R1, R2, L, nu, c_f, omega_i, U, W, M, margin, warn)
 
 
+def conditions(K, epsilon, beta, Omega, V, margin):
+    """The assumptions the paper's models rest on, by name: (does it hold?, why not) (§3, §5.4, §6).
+
+    ``small``: K ≪ 1 (§3.2.1); ``incompressible``: ε ≪ 1 (Eq. 18); ``inviscid``: viscous effects below
+    2 % (β > :data:`BETA_2PERCENT`); ``compressibility_small``: compressible effects below 2 %
+    (Ω < :data:`OMEGA_2PERCENT`); ``thin_layer``: β^{1/2}(α − 1) ≫ 1 (§3.2.3). A fluid model names
+    those it needs in its ``assumptions`` (:class:`fsilib.fluids.base.FluidModel`).
+    """
+    return {
+        "small": (K * margin <= 1, f"K = {K:.3g} is not << 1"),
+        "incompressible": (epsilon * margin <= 1, f"epsilon = {epsilon:.3g} is not << 1"),
+        "inviscid": (beta > BETA_2PERCENT, f"beta = {beta:.3g} <= {BETA_2PERCENT:g}: viscous effects > 2 %"),
+        "compressibility_small": (Omega < OMEGA_2PERCENT,
+                                  f"Omega = {Omega:.3g} >= {OMEGA_2PERCENT:g}: compressible effects > 2 %"),
+        "thin_layer": (V >= margin, f"beta^(1/2)(alpha-1) = {V:.3g} is not >> 1: the layer fills the gap"),
+    }
+
+
 def domains(K, epsilon, beta, Omega, V, margin):
-    """For each fluid model: (is the case inside its domain?, why), with fsilib's 2 % bounds (§3, §5.4, §6)."""
-    small = K * margin <= 1
-    incompressible = epsilon * margin <= 1
-    viscous_small = beta > BETA_2PERCENT
-    compressible_small = Omega < OMEGA_2PERCENT
-    thin = V >= margin
+    """For each fluid model with a domain (its ``assumptions``, in registry order): (is the case inside
+    its domain?, why), with fsilib's 2 % bounds (§3, §5.4, §6)."""
+    from . import fluids
+
+    held = conditions(K, epsilon, beta, Omega, V, margin)
     out = {}
-    why = []
-    if not small:
-        why.append(f"K = {K:.3g} is not << 1")
-    out["potential"] = (small and incompressible and viscous_small and compressible_small, "; ".join(
-        why + ([] if incompressible else [f"epsilon = {epsilon:.3g} is not << 1"])
-        + ([] if viscous_small else [f"beta = {beta:.3g} <= {BETA_2PERCENT:g}: viscous effects > 2 %"])
-        + ([] if compressible_small else [f"Omega = {Omega:.3g} >= {OMEGA_2PERCENT:g}: compressible effects > 2 %"]))
-        or "beta -> oo, Omega << 1, K << 1 (§3.2.2)")
-    out["viscous"] = (small and incompressible and thin and compressible_small, "; ".join(
-        why + ([] if incompressible else [f"epsilon = {epsilon:.3g} is not << 1"])
-        + ([] if thin else [f"beta^(1/2)(alpha-1) = {V:.3g} is not >> 1: the layer fills the gap"])
-        + ([] if compressible_small else [f"Omega = {Omega:.3g} >= {OMEGA_2PERCENT:g}: compressible effects > 2 %"]))
-        or "beta^(1/2)(alpha-1) >> 1, Omega << 1, K << 1 (§3.2.3)")
-    out["acoustic"] = (small and viscous_small, "; ".join(
-        why + ([] if viscous_small else [f"beta = {beta:.3g} <= {BETA_2PERCENT:g}: viscous effects > 2 %, "
-                                          "the acoustic model assumes beta -> oo"]))
-        or "beta -> oo, K = O(M_a), K << 1 (§3.3)")
+    for name, model in fluids.REGISTRY.items():
+        if model.assumptions is None:
+            continue
+        why = [held[a][1] + (f", {model.assumption_notes[a]}" if a in model.assumption_notes else "")
+               for a in model.assumptions if not held[a][0]]
+        out[name] = (not why, "; ".join(why) or model.domain)
     return out
 
 
@@ -301,8 +306,8 @@ def _advice(case, R1, R2, L, nu, c_f, omega_i, U_i, W, M, margin, warn):
         else:
             concerns.append(f"epsilon = M_a^2/K = {epsilon:.3g} is not << 1: the incompressible expansion "
                             "(Eq. 19) does not hold")
-    # the simplest model whose domain contains the case
-    model = next((m for m in MODELS if inside[m][0]), None)
+    # the simplest model whose domain contains the case (registry order)
+    model = next((m for m in inside if inside[m][0]), None)
     if warn:
         for c in concerns:
             warnings.warn(f"advisor: {c}", ValidityWarning, stacklevel=3)

@@ -148,8 +148,10 @@ def _si_text(dim):
 
 
 def _validation_case(name, fluid, extra, fluid_text, difficulty, t_max=20.0, points=2001, N=6):
+    from .parameters import NEEDS
+
     dim = dict(_ROD, **extra)
-    if fluid == "vacuo":
+    if "R2" not in NEEDS[fluid]:  # no fluid, no tube
         dim.pop("R2")
     return name, {"name": name, "fluid": fluid, "dimensional": dim, "excitation": dict(_SHOCK),
                   "description": f"Solver validation, {fluid}. SI: {_si_text(dim)}. A steel rod clamped at the base, "

@@ -162,26 +162,17 @@ def fluid_kernel(fluid, name, t, m=None, n=None, N=None, Q=None, digits=None, me
     m, n, N = _indices(name, m, n, N)
     check_fluid(fluid, N, digits)
     solve_inputs(digits, fluid)  # a float fluid parameter that is not an exact decimal warns at digits
-    kind = getattr(fluid, "name", "")
-    if name == "c_i" and kind != "acoustic":
+    if name == "c_i" and name not in fluid.kernel_names:
         raise ValueError(f"name = 'c_i' is the acoustic kernel of Eq. (61): fluid must be Acoustic, not {fluid!r}")
-    zeros = np.zeros(t.shape)
-    if kind in ("potential", "viscous"):
-        from .fluids import Potential
-
-        phi0 = beam.phi0(N)
-        if name == "C_i":
-            return KernelValues(t, zeros, float(phi0[n - 1]), zeros, "closed form (Eqs. 47, 54)")
-        A = Potential(fluid.alpha, fluid.gamma).added_mass(N, Q=Q)
-        a = float(np.real(A[n - 1, m - 1]))
-        if kind == "potential":
-            return KernelValues(t, zeros, a, zeros, "closed form (Eq. 47)")
-        if np.any(t == 0):
-            raise ValueError("t contains 0: the viscous history term 2/sqrt(pi beta t) is singular at t = 0; every t must be > 0")
-        regular = 2 / np.sqrt(np.pi * fluid.history_beta() * t) * ((1.0 if m == n else 0.0) + a)
-        return KernelValues(t, regular, a, np.abs(regular) * 1e-15, "closed form (Eqs. 55-56)")
-    if kind != "acoustic":
+    if name not in fluid.kernel_names:
         raise ValueError(f"fluid = {fluid!r} has no fluid kernels: fluid must be Potential, Viscous or Acoustic")
+    return fluid.time_kernel(name, t, m, n, N, Q=Q, digits=digits, method=method, max_frequency=max_frequency,
+                             order=order)
+
+
+def _acoustic_time_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, order):
+    """The acoustic kernel ``name`` by inversion (:meth:`fsilib.fluids.Acoustic.time_kernel`): checks the
+    inversion's settings, then :func:`_acoustic_kernel`."""
     if method not in ("dehoog", "fourier"):
         raise ValueError(f"method = {method!r} is not valid for the acoustic kernels: method must be 'dehoog' "
                          "or 'fourier' (infinitely many poles on the imaginary axis: Talbot does not apply)")

@@ -38,6 +38,7 @@ from __future__ import annotations
 import decimal
 import math
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -72,12 +73,38 @@ FIELDS = {
     "displacement": ("m", "[length]", "displacement amplitude U_i/omega_i of the imposed motion"),
     "peak_acceleration": ("m/s^2", "[length] / [time] ** 2", "peak acceleration of the sine shock"),
 }
+BEAM_NEEDS = ("R1", "L", "E", "rho_s", "rho_f", "omega_i")
+
+
+class _Needs(Mapping):
+    """name -> the SI fields beyond BEAM_NEEDS that the dimensionless parameters of the fluid model
+    ``name`` (:data:`fsilib.fluids.PARAMETERS`) come from, by the formulas of Eqs. (16)-(17)."""
+
+    def __getitem__(self, fluid):
+        from .fluids import PARAMETERS
+
+        fields = Dimensional._formulas({}, None, None, None)  # formulas not evaluated: their fields only
+        out = []
+        for k in PARAMETERS[fluid]:
+            out += [f for f in fields[k][1] if f not in BEAM_NEEDS and f not in out]
+        return tuple(out)
+
+    def __iter__(self):
+        from .fluids import NAMES
+
+        return iter(NAMES)
+
+    def __len__(self):
+        from .fluids import NAMES
+
+        return len(NAMES)
+
+
 #: the SI fields each fluid model needs to be made dimensionless (W and M need R1, L, E, rho_s,
-#: rho_f, omega_i for every model)
+#: rho_f, omega_i for every model): vacuo (), potential (R2,), viscous (R2, nu), acoustic (R2, c_f)
 #:
 #: :meta hide-value:
-NEEDS = {"vacuo": (), "potential": ("R2",), "viscous": ("R2", "nu"), "acoustic": ("R2", "c_f")}
-BEAM_NEEDS = ("R1", "L", "E", "rho_s", "rho_f", "omega_i")
+NEEDS = _Needs()
 #: the dimensionless ranges the conversions are checked against: lower bound, open, meaning
 #:
 #: :meta hide-value:
@@ -265,7 +292,7 @@ class Dimensional:
     def dimensionless(self, fluid=None, digits=None):
         """W, M, α, γ and β, Ω (Eqs. 3, 16, 17): those ``fluid`` needs, or every one the fields allow.
 
-        ``fluid`` is a model name ("vacuo", "potential", "viscous", "acoustic") or None. Doubles in
+        ``fluid`` is a model name (:data:`fsilib.fluids.NAMES`) or None. Doubles in
         double precision; with ``digits``, mpf values computed at ``digits`` + GUARD_DIGITS from the
         exact inputs. Raises ParameterError naming a missing field, or a result out of its range with
         the fields it comes from.
@@ -278,8 +305,9 @@ class Dimensional:
         else:
             need = list(BEAM_NEEDS) + list(NEEDS[fluid])
             self.require(need, f"fluid {fluid!r}")
-            names = ["W", "M"] + (["alpha", "gamma"] if fluid != "vacuo" else []) + \
-                {"viscous": ["beta"], "acoustic": ["Omega"]}.get(fluid, [])
+            from .fluids import PARAMETERS
+
+            names = ["W", "M"] + list(PARAMETERS[fluid])
         if digits is None:
             return self._double(names)
         with mpmath.workdps(digits + GUARD_DIGITS):

@@ -316,12 +316,11 @@ def _static_gain(inv):
     Ĉ_i = φ⁰ for potential and viscous flow (Eqs. 47, 54), 0 in vacuo; for the acoustic model
     Ĉ_i(0) is not written in closed form here and Ĥ(0) is taken as 0 (no subtraction).
     """
-    name = getattr(inv.fluid, "name", "")
-    if name not in ("vacuo", "potential", "viscous"):
+    Ci0 = inv.fluid.static_C_i(inv.N)
+    if Ci0 is None:
         return np.zeros(inv.N)
     phi0 = beam.phi0(inv.N)
     omega2 = beam.frequencies(inv.N, inv.system.W) ** 2
-    Ci0 = np.zeros(inv.N) if name == "vacuo" else phi0
     return (inv.system.M * Ci0 - phi0) / omega2
 
 

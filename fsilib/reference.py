@@ -97,6 +97,7 @@ from .validation import MAX_ALPHA, MAX_DIGITS, MAX_DIRECT_FLUID_MODES, MAX_MODES
 
 __all__ = ["CASES", "FLUIDS", "load_spec", "resolve", "generate", "regenerate", "dimensionless_parameters"]
 
+from . import fluids  # noqa: E402  (the registry of fluid models)
 from .fluids import NAMES as FLUIDS  # noqa: E402
 #: dimensionless parameters each fluid model needs (W and M only when a beam output is asked for)
 from .fluids import PARAMETERS as FLUID_PARAMETERS  # noqa: E402
@@ -383,7 +384,7 @@ def resolve(spec):
     if closure is not None:
         from .fluids.viscous import CLOSURES
 
-        if fluid != "viscous":
+        if "closure" not in fluids.OPTIONS[fluid]:
             raise SpecError(f"closure = {closure!r} is an option of fluid 'viscous' only (its history term), not of {fluid!r}")
         if not isinstance(closure, str) or closure not in CLOSURES:
             raise SpecError(f"closure = {_short(closure)} is unknown: it must be one of {', '.join(map(repr, CLOSURES))}")
@@ -451,7 +452,7 @@ def resolve(spec):
     method = num.get("method", "auto")
     if not isinstance(method, str) or method not in METHODS:
         raise SpecError(f"numerics.method = {method!r} is unknown: it must be one of {', '.join(METHODS)}")
-    instantaneous = fluid in ("vacuo", "potential")
+    instantaneous = fluids.REGISTRY[fluid].instantaneous
     if method == "auto":
         method = "modal" if instantaneous else "dehoog"
     if method == "modal" and not instantaneous:
@@ -463,7 +464,8 @@ def resolve(spec):
     Q = _int("numerics.Q", num["Q"], 1, Q_limit) if "Q" in num else None
     res = Resolved(spec=spec, name=name, fluid=fluid, params=params, derived=derived, t=None, outputs=outputs,
                    N=N, Q=Q, digits=digits, method=method, excitation={}, dimensional=case,
-                   closure=(closure or "paper") if fluid == "viscous" else None)
+                   closure=(closure or fluids.REGISTRY[fluid].option_defaults()["closure"])
+                   if "closure" in fluids.OPTIONS[fluid] else None)
     if digits is not None:  # the exact values the D-digit computation uses
         res.exact = dimensionless_parameters(case, fluid, digits)[0] if case is not None and not swept_si else \
             {k: exact_mpf(v) for k, v in params.items()}
@@ -503,9 +505,9 @@ def resolve(spec):
         ks = outputs["kernels"]
         if not isinstance(ks, list) or not ks or any(not isinstance(k, str) or k not in KERNELS for k in ks):
             raise SpecError(f"outputs.kernels = {_short(ks)} is invalid: it must be a non-empty list of {', '.join(KERNELS)}")
-        if fluid == "vacuo":
-            raise SpecError("outputs.kernels: fluid 'vacuo' has no fluid kernels")
-        if "c_i" in ks and fluid != "acoustic":
+        if not fluids.REGISTRY[fluid].kernel_names:
+            raise SpecError(f"outputs.kernels: fluid {fluid!r} has no fluid kernels")
+        if "c_i" in ks and "c_i" not in fluids.REGISTRY[fluid].kernel_names:
             raise SpecError(f"outputs.kernels: 'c_i' is the acoustic kernel of Eq. (61), not one of fluid {fluid!r}")
     if "maxima" in wanted:
         _sweep(res, maxima)
@@ -655,7 +657,7 @@ def _maxima_param(mx, fluid, dimensional=False):
         names = ", ".join(repr(a) for a in allowed)
         raise SpecError(f"outputs.maxima.param = {_short(p)} is invalid: it must be one of {names}"
                         + ("" if dimensional else " ('omega_i' with a [dimensional] table)"))
-    if p == "beta" and fluid != "viscous" or p == "Omega" and fluid != "acoustic":
+    if p in ("beta", "Omega") and p not in fluids.REGISTRY[fluid].swept_parameters:
         raise SpecError(f"outputs.maxima.param = {p!r} is not a parameter of fluid {fluid!r}")
     return p
 
@@ -715,8 +717,6 @@ def _values(res):
 
 
 def _fluid(res, overrides=None):
-    from . import fluids
-
     p = dict(_values(res), **(overrides or {}))
     options = {"closure": res.closure} if res.closure is not None else {}
     return fluids.from_name(res.fluid, **{k: p[k] for k in fluids.PARAMETERS[res.fluid]}, **options)
@@ -885,7 +885,7 @@ def _kernel_columns(res, fluid, t, cols, info):
         pairs = [(None, None)] if name == "c_i" else [(None, n) for n in range(1, res.N + 1)] if name == "C_i" else \
             [(m, n) for n in range(1, res.N + 1) for m in range(1, n + 1)]
         for m, n in pairs:
-            tt = t if res.fluid != "viscous" or name != "C" else t[tpos]
+            tt = t[tpos] if name in fluids.REGISTRY[res.fluid].kernels_singular_at_zero else t
             k = fluid_kernel(fluid, name, tt, m=m, n=n, N=res.N, Q=res.Q, digits=res.digits, method=method)
             vals, err = np.asarray(k.regular), np.asarray(k.error_estimate, dtype=float)
             if tt is not t:  # the viscous history term 2/sqrt(pi beta t) is infinite at t = 0

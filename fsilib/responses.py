@@ -23,7 +23,6 @@ from .modal import ModalSolution, instantaneous_kernels
 from .precision import for_precision, solve_inputs
 from .validation import MAX_DIRECT_FLUID_MODES, check_modes, check_digits, check_fluid, check_int, check_real, check_times
 from .warnings import ValidityWarning  # noqa: F401 (re-exported for callers)
-from .warnings import warn_viscous_layer_growth as _warn_layer_growth
 
 #: largest number of time samples of the first maximum pass (24 per period of the highest mode over
 #: the window): W·λ_N²·t_max beyond ~1e6 periods is refused rather than exhausting the memory
@@ -199,7 +198,7 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
                          f"(omega_N = W lambda_N^2 = {float(W) * float(beam.eigenvalue(N)) ** 2:.4g}) over the window "
                          f"needs {n_est:.3g} samples (limit {MAX_SAMPLES:.0e}): W * lambda_N^2 * t_max must be "
                          f"<= {MAX_SAMPLES * 2 * math.pi / 24:.3g}")
-    _warn_layer_growth(fluid, t_max)
+    fluid.warn_validity(t_max)
     excitation = SineShock(digits)
     if method is None:
         method = "modal" if fluid.instantaneous else "dehoog"
@@ -331,16 +330,7 @@ def _times(t, digits):
 
 def _kernels_at_infinity(fluid, N, Q, digits):
     """(Ĉ(∞), Ĉ_i(∞)): the instantaneous part of the fluid kernels (Eqs. 47, 54–56, 62)."""
-    if hasattr(fluid, "kernels_at_infinity"):
-        return fluid.kernels_at_infinity(N, Q=Q, digits=digits)
-    zero = 0.0 if digits is None else mpmath.mpf(0)
-    if fluid.name == "viscous":  # Ĉ → A, Ĉ_i = φ⁰: the potential part (its cached added mass)
-        A = fluid.potential.added_mass(N, Q=Q, digits=digits)
-        return np.asarray(A), beam.phi0(N, digits=digits)
-    if fluid.name == "acoustic":  # Ĉ ~ 1/(Ω s) → 0, ĉ_i ~ −1/(Ω s) → 0
-        return np.full((N, N), zero, dtype=object if digits else float), np.full(N, zero, dtype=object if digits else float)
-    kern = fluid.kernels(np.array([1.0 + 0j]), N, Q=Q, digits=digits)
-    return kern.C[0], kern.C_i[0]
+    return fluid.kernels_at_infinity(N, Q=Q, digits=digits)
 
 
 class SharedKernels:
@@ -481,11 +471,9 @@ class InvertedSolution:
         return self._memo[key]
 
     def _settings(self):
-        # acoustic kernels have infinitely many poles on the imaginary axis (Talbot refuses them);
-        # the other models' poles lie within |Im s| <= max(ω_N, 1) (the fluid lowers frequencies)
-        infinite = getattr(self.fluid, "name", "") == "acoustic"
-        return {"max_frequency": self.omega_max,
-                "singularities": "imaginary-axis-infinite" if infinite else "imaginary-axis"}
+        # the fluid's singularity class (FluidModel.singularities): poles within |Im s| <= max(ω_N, 1), or
+        # infinitely many on the imaginary axis (acoustic: Talbot refuses them)
+        return {"max_frequency": self.omega_max, "singularities": self.fluid.singularities}
 
     def _relative(self, s):
         """φ(1)ᵀ (s² Ĥ(s) − G∞), the decaying part of the tip acceleration's transform."""

@@ -37,28 +37,22 @@ from .parameters import compressibility_number, stokes_number  # noqa: F401  (Eq
 
 from .validation import check_modes, check_array, check_choice, check_int, check_real
 
-#: the fluid models by their CLI names, and which swept parameter each one has (besides W)
+#: the fluid models by their CLI names (the registry :data:`fsilib.fluids.NAMES`); the parameters
+#: each one may sweep besides W are its ``swept_parameters``
 FLUIDS = fluids.NAMES
-_FLUID_PARAMETERS = {"vacuo": (), "potential": (), "viscous": ("beta",), "acoustic": ("Omega",)}
 
 __all__ = ["sweep", "design_curve_W", "chunk_W", "inversion_samples", "stokes_number",
            "compressibility_number", "QUANTITIES"]
 
 QUANTITIES = ("max_tip_acceleration_ratio", "max_tip_displacement")
-#: chunk ratio of :func:`chunk_W` per fluid with memory: sharing one s-grid pays only where the fluid
-#: kernels cost more than the coupled solves. Measured (benchmarks/run.py part c, 200 W in
-#: [0.02, 10], N = 6, CPU): acoustic (Ω = 1) chunked sweep = 0.19 × the independent solves
-#: (160.6 s vs 841.3 s); viscous (β = 1000) chunked at ratio 2 = 1.40 × the independent solves
-#: (58.8 s vs 42.0 s: its kernels are cheap, the 1.57× larger shared grids cost more in solves),
-#: hence ratio 1 (every W on its own grid) for the viscous model
-CHUNK_RATIO = {"viscous": 1.0, "acoustic": 2.0}
+#: chunk ratio of :func:`chunk_W` per fluid with memory (each model's ``chunk_ratio``, measured there):
+#: sharing one s-grid pays only where the fluid kernels cost more than the coupled solves
+CHUNK_RATIO = fluids.Attribute("chunk_ratio", memory=True)
 #: largest number of points of one sweep
 MAX_POINTS = 10**5
 
 
 def _make_fluid(name, params):
-    from . import fluids
-
     return fluids.from_name(name, **{k: params[k] for k in fluids.PARAMETERS[name] + fluids.OPTIONS[name]
                                      if k in params})
 
@@ -200,7 +194,7 @@ def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio
         groups = [(range(W_values.size), kernels)]
     else:
         if ratio is None:
-            ratio = CHUNK_RATIO.get(getattr(fluid, "name", ""), 2.0)
+            ratio = fluid.chunk_ratio
         groups = [(idx, SharedKernels(fluid, N, t_max, wmax)) for idx, t_max, wmax in chunk_W(W_values, N, ratio)]
     for idx, kernels in groups:
         for i in idx:
@@ -230,8 +224,8 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
 
     Parameters
     ----------
-    fluid : "vacuo", "potential", "viscous" or "acoustic"
-    param : "W", "beta" or "Omega"
+    fluid : a name of :data:`fsilib.fluids.NAMES`: "vacuo", "potential", "viscous" or "acoustic"
+    param : "W" or one of the model's ``swept_parameters`` ("beta" viscous, "Omega" acoustic)
     values : the swept values
     W, M, alpha, gamma, beta, Omega : the fixed parameters (the swept one is ignored)
     N : beam modes
@@ -252,9 +246,10 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     check_choice("fluid", fluid, FLUIDS)
     if param not in ("W", "beta", "Omega"):
         raise ValueError(f"param = {param!r} is not sweepable: param must be 'W', 'beta' or 'Omega'")
-    if param != "W" and param not in _FLUID_PARAMETERS[fluid]:
+    own = fluids.REGISTRY[fluid].swept_parameters
+    if param != "W" and param not in own:
         raise ValueError(f"param = {param!r} is not a parameter of the {fluid} model: param must be one of "
-                         f"{', '.join(map(repr, ('W',) + _FLUID_PARAMETERS[fluid]))} for fluid = {fluid!r}")
+                         f"{', '.join(map(repr, ('W',) + own))} for fluid = {fluid!r}")
     if quantity not in QUANTITIES:
         raise ValueError(f"quantity = {quantity!r} is unknown: quantity must be one of {', '.join(QUANTITIES)}")
     values = check_array(param, values, lo=0, lo_open=True)
@@ -267,13 +262,13 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
         W = check_real("W", W, lo=0, lo_open=True, what="dimensionless frequency")
     fixed = dict(alpha=alpha, gamma=gamma, beta=beta, Omega=Omega)
     if closure is not None:
-        if fluid != "viscous":
+        if "closure" not in fluids.OPTIONS[fluid]:
             raise ValueError(f"closure = {closure!r} is an option of the viscous model, not of fluid = {fluid!r}")
         fixed["closure"] = closure
     tasks = []  # (function, arguments, indices of the values it computes)
     if param == "W" and not _cached_fluid(fluid, fixed).instantaneous:
         # fluids with memory: one task per chunk of W sharing an s-grid (kernels once per chunk)
-        chunks = chunk_W(values, N, CHUNK_RATIO.get(fluid, 2.0))
+        chunks = chunk_W(values, N, _cached_fluid(fluid, fixed).chunk_ratio)
         # the costliest chunks first (samples × points): the pool's last tasks are then short ones,
         # instead of one worker finishing a large chunk alone (Fig. 8: the chunks at W > 2 hold 2-4x
         # the samples per point of the others)

@@ -147,14 +147,6 @@ def check_choice(name, value, choices):
     return value
 
 
-def _potential_of(fluid):
-    """The Potential model underneath a fluid model (itself, Viscous.potential, Acoustic._potential)."""
-    for obj in (fluid, getattr(fluid, "potential", None), getattr(fluid, "_potential", None)):
-        if obj is not None and getattr(obj, "name", "") == "potential" and hasattr(obj, "tail_start"):
-            return obj
-    return None
-
-
 def check_fluid(fluid, N=None, digits=None):
     """A fluid model usable by the solvers: a FluidModel whose geometry the q-series can handle.
 
@@ -171,7 +163,7 @@ def check_fluid(fluid, N=None, digits=None):
     if alpha is not None and alpha > MAX_ALPHA:
         raise ValueError(f"alpha = {alpha!r} is out of range: alpha must be > 1 and <= {MAX_ALPHA:g} "
                          "(confinement ratio R2/R1; beyond, use the unconfined limit alpha = 1e6)")
-    pot = _potential_of(fluid)
+    pot = fluid.potential_part()
     if pot is not None and N is not None:
         try:
             Q0 = pot.tail_start(N, digits)

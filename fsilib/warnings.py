@@ -8,7 +8,7 @@ Where they are issued:
 
 * ``fluids.Viscous`` — β^{1/2}(α − 1) < 10: the boundary layer is not thin compared with the gap
   (§3.2.3; the conclusions' "β²(α−1)" is a typo for β^{1/2}(α−1), docs/errata.md);
-* :func:`warn_viscous_layer_growth` (called by ``responses.solve_shock``) — the unsteady layer
+* :func:`warn_viscous_layer_growth` (``Viscous.warn_validity``, called by ``responses.solve_shock``) — the unsteady layer
   of Eq. (51), of thickness 2√(t/β), has grown across the gap before the end of the window;
 * ``advisor.advise`` — K not ≪ 1, ε = M_a²/K not ≪ 1, viscous and compressible effects both
   significant, a viscous case outside β^{1/2}(α − 1) ≫ 1.
@@ -48,7 +48,9 @@ def warn_viscous_layer_growth(fluid, t_max, stacklevel=3):
     β^{1/2}(α − 1) ≫ 2√t_max, not only β^{1/2}(α − 1) ≫ 1 (the time scale 1/ω_i). Warns when
     2√(t_max/β) > α − 1. Returns the ratio β^{1/2}(α − 1)/(2√t_max) (None for other fluids).
     """
-    if getattr(fluid, "name", "") != "viscous":
+    from .fluids import Viscous
+
+    if not isinstance(fluid, Viscous):
         return None
     beta, gap, t_max = float(fluid.beta), float(fluid.alpha) - 1, float(t_max)
     ratio = math.sqrt(beta) * gap / (2 * math.sqrt(t_max))

@@ -75,12 +75,12 @@ def fig6(t_end=30.0, points=601, N=4, Omegas=(0.05, 1.0)):
     fig, axes = new_figure(2, 1, size=(7.5, 6.0))
     cols = {k: [] for k in ("panel", "Omega_dimensionless", "reference", "t_dimensionless", "H1_acoustic_dimensionless",
                             "H1_reference_dimensionless", "error_estimate_dimensionless")}
-    refs = (("potential", Potential(p["alpha"], p["gamma"])), ("vacuo", InVacuo()))
-    for k, (ax, Om, (rname, rfluid)) in enumerate(zip(axes, Omegas, refs)):
+    refs = (("potential", "potential", Potential(p["alpha"], p["gamma"])), ("vacuo", "in vacuo", InVacuo()))
+    for k, (ax, Om, (rname, rlabel, rfluid)) in enumerate(zip(axes, Omegas, refs)):
         H, err = acoustic_response_function(Acoustic(p["alpha"], p["gamma"], Om), p["W"], p["M"], t, N=N)
         Href = ModalSolution(rfluid, N, p["W"], p["M"]).response_function(t)[:, 0]
         ax.plot(t, H[:, 0], "k-", lw=1.0, label=rf"acoustic, $\Omega={Om:g}$")
-        ax.plot(t, Href, "k:", lw=1.2, label="potential" if rname == "potential" else "in vacuo")
+        ax.plot(t, Href, "k:", lw=1.2, label=rlabel)
         ax.set_ylabel("$H_1(t)$")
         ax.set_title(f"({'ab'[k]})")
         ax.legend(loc="upper right", fontsize=8)

@@ -96,6 +96,20 @@ class Acoustic(FluidModel):
 
     name = "acoustic"
     instantaneous = False
+    #: the advisor's conditions of its domain (fsilib.advisor.conditions), and the domain in words
+    assumptions = ("small", "inviscid")
+    assumption_notes = {"inviscid": "the acoustic model assumes beta -> oo"}
+    domain = "beta -> oo, K = O(M_a), K << 1 (§3.3)"
+    parameter_names = ("alpha", "gamma", "Omega")
+    swept_parameters = ("Omega",)
+    kernel_names = ("c_i", "C_i", "C")
+    #: the kernels have infinitely many poles on the imaginary axis (Talbot refuses them)
+    singularities = "imaginary-axis-infinite"
+    #: measured (benchmarks/run.py part c, 200 W in [0.02, 10], N = 6, CPU, Ω = 1): a sweep chunked at
+    #: ratio 2 took 0.19 × the independent solves (160.6 s vs 841.3 s)
+    chunk_ratio = 2.0
+    #: the inversion's accuracy is limited by its frequency coverage, not by the digits (__main__)
+    slow_at_digits = True
 
     def __init__(self, alpha, gamma, Omega):
         self.alpha = check_real("alpha", alpha, lo=1, lo_open=True, what="confinement ratio R2/R1")
@@ -106,6 +120,23 @@ class Acoustic(FluidModel):
 
     def parameters(self):
         return {"alpha": self.alpha, "gamma": self.gamma, "Omega": self.Omega}
+
+    def kernels_at_infinity(self, N, Q=None, digits=None):
+        """(0, 0): Ĉ ~ 1/(Ωs) → 0 and ĉ_i ~ −1/(Ωs) → 0 (module docstring)."""
+        zero = 0.0 if digits is None else mpmath.mpf(0)
+        dtype = object if digits else float
+        return np.full((N, N), zero, dtype=dtype), np.full(N, zero, dtype=dtype)
+
+    def potential_part(self):
+        """The potential flow of the same annulus (its q-series tail start sets Q0)."""
+        return self._potential
+
+    def time_kernel(self, name, t, m, n, N, Q=None, digits=None, method="dehoog", max_frequency=None,
+                    order=None):
+        """c_i(t) (Eq. 61), C_i^n(t) and C_m^n(t) (Eq. 62) by inversion (:mod:`fsilib.kernels`)."""
+        from ..kernels import _acoustic_time_kernel
+
+        return _acoustic_time_kernel(self, name, t, m, n, N, Q, digits, method, max_frequency, order)
 
     # ------------------------------------------------------------------ pole detection
     def _check_poles(self, s, q, digits):

@@ -42,18 +42,48 @@ class FluidKernels:
 
 
 class FluidModel:
-    """Base class: subclasses set ``name`` and ``instantaneous`` and implement ``kernels``.
+    """Base class: subclasses set ``name`` and the class attributes below and implement ``kernels``.
 
     The parameters accept decimal strings (:func:`fsilib.validation.check_real`): the model stores
     the exact decimal as an mpf, which its double paths round to the nearest double (bit-identical
     to the float input) and its high-precision paths to the working precision. ``given`` keeps each
     parameter as it was given (a string stripped, a number as is), for echoing and ``repr``.
+
+    Everything a caller needs to know about a model is asked of it here (the command line, spec
+    files, sweeps, the solvers and the advisor never compare a model's name): its parameters, its
+    singularities, its kernels at s → ∞ and at s = 0, the potential flow it contains, its chunking
+    of W sweeps, its validity warnings and its time-domain kernels.
     """
 
     #: the CLI name of the model: "vacuo", "potential", "viscous", "acoustic"
     name = "base"
+    #: the dimensionless parameters of the constructor, in order, by their paper names (Eqs. 3, 16-17)
+    parameter_names: tuple = ()
+    #: the non-numeric options of the constructor (keyword arguments with a default)
+    option_names: tuple = ()
+    #: the parameters a design curve may sweep besides W (:func:`fsilib.sweeps.sweep`)
+    swept_parameters: tuple = ()
+    #: command-line physics options accepted although the model does not depend on them (reported as not used)
+    ignored_parameters: tuple = ()
     #: True when Ĉ does not depend on s (no memory): in vacuo and potential flow
     instantaneous = False
+    #: the singularities of Ĥ(s) for the inversion (fsilib.laplace): "imaginary-axis" (poles within
+    #: |Im s| <= max(ω_N, 1)) or "imaginary-axis-infinite" (infinitely many poles on it: Talbot refused)
+    singularities = "imaginary-axis"
+    #: the chunk ratio of :func:`fsilib.sweeps.chunk_W` for a W sweep of a model with memory
+    chunk_ratio = 2.0
+    #: the time-domain fluid kernels of the model (:func:`fsilib.kernels.fluid_kernel`)
+    kernel_names: tuple = ()
+    #: the time-domain kernels singular at t = 0 (tabulated for t > 0 only)
+    kernels_singular_at_zero: tuple = ()
+    #: the conditions of :func:`fsilib.advisor.conditions` the model needs, in the order its reasons are
+    #: given (None: no domain of its own, never recommended), a note appended to a condition's reason,
+    #: and the domain in words
+    assumptions = None
+    assumption_notes: dict = {}
+    domain = ""
+    #: True when a solve at ``digits`` is accurate only to its frequency coverage, at great cost (the CLI refuses it)
+    slow_at_digits = False
 
     def kernels(self, s, N, Q=None, digits=None) -> FluidKernels:  # pragma: no cover - interface
         """Ĉ_i(s) and Ĉ(s) of Eq. (36) for N beam modes on the array of Laplace variables s."""
@@ -69,6 +99,42 @@ class FluidModel:
     def options(self) -> dict:
         """The model's non-numeric choices (e.g. the viscous closure), part of any cache key; {} if none."""
         return {}
+
+    def kernels_at_infinity(self, N, Q=None, digits=None):
+        """(Ĉ(∞), Ĉ_i(∞)): the instantaneous part of the kernels of Eq. (36); here Ĉ(1), Ĉ_i(1), exact
+        for a model without memory (a model with memory overrides it)."""
+        kern = self.kernels(np.array([1.0 + 0j]), N, Q=Q, digits=digits)
+        return kern.C[0], kern.C_i[0]
+
+    def static_C_i(self, N):
+        """Ĉ_i(0) (a double array over the N modes) for the static response Ĥ(0), or None when the model
+        does not give it in closed form (the static gain is then not subtracted)."""
+        return None
+
+    def potential_part(self):
+        """The :class:`~fsilib.fluids.potential.Potential` flow contained in the model (its q-series
+        sets the number of vertical fluid modes), or None."""
+        return None
+
+    def warn_validity(self, t_max, stacklevel=3):
+        """Issue the model's :class:`~fsilib.warnings.ValidityWarning` for a solution over 0 <= t <= t_max;
+        returns the margin checked (None when the model has no such check)."""
+        return None
+
+    def time_kernel(self, name, t, m, n, N, Q=None, digits=None, method="dehoog", max_frequency=None,
+                    order=None):
+        """The time-domain kernel ``name`` (one of ``kernel_names``) on t: a
+        :class:`fsilib.kernels.KernelValues` (called by :func:`fsilib.kernels.fluid_kernel`, which
+        checked the arguments)."""
+        raise ValueError(f"fluid = {self!r} has no fluid kernels: fluid must be Potential, Viscous or Acoustic")
+
+    @classmethod
+    def option_defaults(cls) -> dict:
+        """The default of each option of ``option_names`` (the constructor's keyword defaults)."""
+        import inspect
+
+        sig = inspect.signature(cls.__init__).parameters
+        return {k: sig[k].default for k in cls.option_names}
 
     def _remember(self, **given):
         """Keep the parameters as given (strings stripped) in ``given``."""

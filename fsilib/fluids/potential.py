@@ -165,6 +165,11 @@ class Potential(FluidModel):
 
     name = "potential"
     instantaneous = True
+    #: the advisor's conditions of its domain (fsilib.advisor.conditions), and the domain in words
+    assumptions = ("small", "incompressible", "inviscid", "compressibility_small")
+    domain = "beta -> oo, Omega << 1, K << 1 (§3.2.2)"
+    parameter_names = ("alpha", "gamma")
+    kernel_names = ("C_i", "C")
 
     def __init__(self, alpha, gamma):
         self.alpha = check_real("alpha", alpha, lo=1, lo_open=True, what="confinement ratio R2/R1")
@@ -174,6 +179,25 @@ class Potential(FluidModel):
 
     def parameters(self):
         return {"alpha": self.alpha, "gamma": self.gamma}
+
+    def static_C_i(self, N):
+        """Ĉ_i = φ⁰ at every s (Eq. 47)."""
+        return beam.phi0(N)
+
+    def potential_part(self):
+        """The model itself."""
+        return self
+
+    def time_kernel(self, name, t, m, n, N, Q=None, digits=None, method="dehoog", max_frequency=None,
+                    order=None):
+        """C_i^n(t) = φ_n⁰ δ(t) and C_m^n(t) = A_mn δ(t) (Eq. 47): no regular part."""
+        from ..kernels import KernelValues
+
+        zeros = np.zeros(t.shape)
+        if name == "C_i":
+            return KernelValues(t, zeros, float(beam.phi0(N)[n - 1]), zeros, "closed form (Eqs. 47, 54)")
+        a = float(np.real(self.added_mass(N, Q=Q)[n - 1, m - 1]))
+        return KernelValues(t, zeros, a, zeros, "closed form (Eq. 47)")
 
     # ------------------------------------------------------------------ scalar kernels
     def c_q(self, r, q, digits=None):

@@ -14,6 +14,8 @@ class InVacuo(FluidModel):
 
     name = "vacuo"
     instantaneous = True
+    #: the geometry and the density ratio do not enter the beam in vacuo
+    ignored_parameters = ("alpha", "gamma", "M")
 
     def kernels(self, s, N, Q=None, digits=None) -> FluidKernels:
         N = check_int("N", N, lo=1, what="number of beam modes")
@@ -35,3 +37,7 @@ class InVacuo(FluidModel):
             import mpmath
             A[...] = mpmath.mpf(0)
         return A
+
+    def static_C_i(self, N):
+        """Ĉ_i(0) = 0: no fluid."""
+        return np.zeros(N)

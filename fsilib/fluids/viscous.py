@@ -106,6 +106,19 @@ class Viscous(FluidModel):
 
     name = "viscous"
     instantaneous = False
+    #: the advisor's conditions of its domain (fsilib.advisor.conditions), and the domain in words
+    assumptions = ("small", "incompressible", "thin_layer", "compressibility_small")
+    domain = "beta^(1/2)(alpha-1) >> 1, Omega << 1, K << 1 (§3.2.3)"
+    parameter_names = ("alpha", "gamma", "beta")
+    option_names = ("closure",)
+    swept_parameters = ("beta",)
+    kernel_names = ("C_i", "C")
+    #: the history term 2/√(πβt) of C_m^n (Eqs. 55-56) is infinite at t = 0
+    kernels_singular_at_zero = ("C",)
+    #: sharing one s-grid does not pay: measured (benchmarks/run.py part c, 200 W in [0.02, 10], N = 6,
+    #: CPU, β = 1000) a sweep chunked at ratio 2 took 1.40 × the independent solves (58.8 s vs 42.0 s:
+    #: the kernels are cheap, the 1.57× larger shared grids cost more in solves), hence every W on its own grid
+    chunk_ratio = 1.0
 
     def __init__(self, alpha, gamma, beta, closure="paper"):
         self.alpha = check_real("alpha", alpha, lo=1, lo_open=True, what="confinement ratio R2/R1")
@@ -127,6 +140,39 @@ class Viscous(FluidModel):
 
     def options(self) -> dict:
         return {"closure": self.closure}
+
+    def kernels_at_infinity(self, N, Q=None, digits=None):
+        """(A, φ⁰): Ĉ → A as s → ∞ (the history term 2/√(βs) vanishes, Eqs. 55-56) and Ĉ_i = φ⁰ (Eq. 54),
+        from the potential part's cached added mass."""
+        return np.asarray(self.potential.added_mass(N, Q=Q, digits=digits)), beam.phi0(N, digits=digits)
+
+    def static_C_i(self, N):
+        """Ĉ_i = φ⁰ at every s (Eq. 54)."""
+        return beam.phi0(N)
+
+    def potential_part(self):
+        """The potential flow outside the layer (:attr:`potential`)."""
+        return self.potential
+
+    def warn_validity(self, t_max, stacklevel=3):
+        """The layer grown across the gap by t_max (:func:`fsilib.warnings.warn_viscous_layer_growth`)."""
+        from ..warnings import warn_viscous_layer_growth
+
+        return warn_viscous_layer_growth(self, t_max, stacklevel=stacklevel + 1)
+
+    def time_kernel(self, name, t, m, n, N, Q=None, digits=None, method="dehoog", max_frequency=None,
+                    order=None):
+        """C_i^n(t) = φ_n⁰ δ(t) (Eq. 54) and C_m^n(t) = A_mn δ(t) + 2/√(πβt) (δ_mn + A_mn) (Eqs. 55-56), t > 0."""
+        from ..kernels import KernelValues
+
+        zeros = np.zeros(t.shape)
+        if name == "C_i":
+            return KernelValues(t, zeros, float(beam.phi0(N)[n - 1]), zeros, "closed form (Eqs. 47, 54)")
+        a = float(np.real(self.potential.added_mass(N, Q=Q)[n - 1, m - 1]))
+        if np.any(t == 0):
+            raise ValueError("t contains 0: the viscous history term 2/sqrt(pi beta t) is singular at t = 0; every t must be > 0")
+        regular = 2 / np.sqrt(np.pi * self.history_beta() * t) * ((1.0 if m == n else 0.0) + a)
+        return KernelValues(t, regular, a, np.abs(regular) * 1e-15, "closed form (Eqs. 55-56)")
 
     def history_beta(self, digits=None):
         """The Stokes number of the history term 2/√(βs): β with the paper's closure (Eqs. 55–56),
