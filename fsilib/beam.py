@@ -121,7 +121,20 @@ def eigenvalue(n, digits=None):
 
 
 def eigenvalues(N, digits=None):
-    """λ_1 … λ_N (Eqs. 5–6) as an array of shape (N,) (float, or object array of mpf)."""
+    """λ_1 … λ_N (Eqs. 5–6) as an array of shape (N,) (float, or object array of mpf).
+
+    The roots of 1 + cos λ cosh λ = 0, the classical clamped-free values 1.87510, 4.69409, 7.85476,
+    tending to (n − ½)π:
+
+    >>> [round(float(x), 5) for x in eigenvalues(3)]
+    [1.8751, 4.69409, 7.85476]
+    >>> lam = eigenvalues(4, digits=30)
+    >>> with mpmath.workdps(30):
+    ...     bool(abs(lam[0] - mpmath.findroot(lambda x: 1 + mpmath.cos(x) * mpmath.cosh(x), 1.9)) < 1e-28)
+    True
+    >>> bool(abs(float(lam[3]) - 3.5 * math.pi) < 1e-4)
+    True
+    """
     N = _check_N(N)
     digits = _check_digits(digits)
     if digits is None:

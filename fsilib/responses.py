@@ -174,6 +174,23 @@ def solve_shock(fluid, W, M, N=6, t_max=None, digits=None, Q=None, method=None, 
     Returns
     -------
     ShockResult
+
+    Examples
+    --------
+    A stiff beam (ω_1 = W λ_1² ≫ 1) follows the base quasi-statically: its tip accelerates like the
+    base (ratio → 1) and bends like a clamped-free beam under the uniform inertial load of the peak
+    base acceleration ½, whose tip deflection is ½/(8 W²) (q L⁴/(8 E I) in the units of Table 1a):
+
+    >>> from fsilib.fluids import InVacuo, Potential
+    >>> res = solve_shock(InVacuo(), 100, 0, N=4)
+    >>> round(float(res.max_tip_acceleration_ratio), 2), round(float(res.max_tip_displacement * 16 * 100**2), 2)
+    (1.0, 1.0)
+
+    With M = 0 the fluid has no mass and potential flow gives the in vacuo response:
+
+    >>> a, b = solve_shock(InVacuo(), 0.3, 0.125, N=4), solve_shock(Potential(2, 0.2), 0.3, 0, N=4)
+    >>> bool(abs(b.max_tip_displacement / a.max_tip_displacement - 1) < 1e-12)
+    True
     """
     if digits is not None:
         digits = check_digits(digits)

@@ -355,6 +355,18 @@ class Potential(FluidModel):
         Returns
         -------
         array (N, N) of float, or object array of mpf.
+
+        Examples
+        --------
+        A slender beam (γ → 0) carries on every cross-section the two-dimensional added mass of
+        concentric cylinders, c_0(1) = (α² + 1)/(α² − 1) (Eq. 44; 5/3 at α = 2), with no coupling
+        between modes (the φ_n are orthonormal); A is symmetric (Eq. 46):
+
+        >>> A = Potential(2, 0.001).added_mass(2)
+        >>> bool(abs(A[0, 0] - 5 / 3) < 1e-4 and abs(A[1, 1] - 5 / 3) < 2e-4 and abs(A[0, 1]) < 1e-4)
+        True
+        >>> bool(np.all(A == A.T))
+        True
         """
         N = check_int("N", N, lo=1, what="number of beam modes")
         digits = None if digits is None else check_digits(digits)
