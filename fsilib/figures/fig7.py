@@ -10,13 +10,13 @@ from ._common import new_figure, values_and_errors
 def fig7a(points=200, N=6, W_range=(0.02, 10.0), executor=None, progress=None):
     """Fig. 7(a): in vacuo and with potential flow (exact modal solutions).
 
-    ``executor=None`` computes the curves in this process; otherwise the points run on it
-    (:func:`fsilib.sweeps.sweep`; ``progress`` as there)."""
+    ``executor`` and ``progress`` as for :func:`fsilib.sweeps.sweep` (None: a process pool; "serial":
+    this process)."""
     from ..sweeps import sweep
 
     p = cases.FIG7
     W = np.geomspace(*W_range, points)
-    common = dict(M=p["M"], alpha=p["alpha"], gamma=p["gamma"], N=N, executor=executor or "serial", progress=progress)
+    common = dict(M=p["M"], alpha=p["alpha"], gamma=p["gamma"], N=N, executor=executor, progress=progress)
     vac, vac_err = values_and_errors(sweep("vacuo", "W", W, **common))
     pot, pot_err = values_and_errors(sweep("potential", "W", W, **common))
     fig, ax = new_figure()
@@ -55,17 +55,3 @@ def fig7b(points=200, N=6, W_range=(0.003, 10.0), beta=1000.0, executor=None, pr
             "max_acc_ratio_potential_error_dimensionless": pot_err,
             f"max_acc_ratio_viscous_beta{beta:g}_error_dimensionless": vis_err}
     return fig, data
-
-
-def peaks(W, values, count=6):
-    """The local maxima of a design curve, ordered from the largest W down: [(W, value), ...].
-
-    On a coarse grid the k-th of them from the large-W end is the pseudo-resonance of mode k
-    (near W_k ≈ 1/λ_k²); on a fine grid (200 points over [0.003, 10]) the curves' small wiggles at
-    large W are local maxima too (values ~1.05) and come first. To find mode peaks use
-    :func:`fsilib.claims.mode_extremes` (the maximum around each W_n), as the claim checkers do.
-    """
-    W, v = np.asarray(W), np.asarray(values)
-    idx = [i for i in range(1, len(v) - 1) if v[i] >= v[i - 1] and v[i] > v[i + 1]]
-    idx = sorted(idx, key=lambda i: -W[i])[:count]
-    return [(float(W[i]), float(v[i])) for i in idx]
