@@ -241,8 +241,8 @@ def _fluid(args, N=None):
 
 def _fluid_model(args, digits):
     name = args.fluid
-    return _fluids.from_name(name, **{k: _value(getattr(args, k), digits) for k in FLUID_PARAMETERS[name]},
-                             **{k: getattr(args, k) for k in _fluids.OPTIONS[name] if getattr(args, k, None) is not None})
+    return _fluids.from_values(name, {k: _value(getattr(args, k), digits) for k in FLUID_PARAMETERS[name]}
+                               | {k: getattr(args, k, None) for k in _fluids.OPTIONS[name]})
 
 
 def _parameters(args, names=("W", "M", "alpha", "gamma", "beta", "Omega")):

@@ -128,7 +128,7 @@ class Advice:
         if name is None:
             raise ValueError("model = None: no fluid model of the paper applies to this case "
                              f"({'; '.join(self.concerns)})")
-        return fluids.from_name(name, **{k: getattr(self, k) for k in fluids.PARAMETERS[name]})
+        return fluids.from_values(name, vars(self))
 
     def __str__(self):
         g = lambda x: f"{x:.4g}"

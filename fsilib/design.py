@@ -176,7 +176,7 @@ def design(spec, progress=None):
     for name in fluids.NAMES:
         if progress is not None:
             progress(name)
-        fluid = fluids.from_name(name, **{k: numbers[k] for k in fluids.PARAMETERS[name]})
+        fluid = fluids.from_values(name, numbers)
         status = "converged"
         try:
             if "N" in numerics:

@@ -718,8 +718,7 @@ def _values(res):
 
 def _fluid(res, overrides=None):
     p = dict(_values(res), **(overrides or {}))
-    options = {"closure": res.closure} if res.closure is not None else {}
-    return fluids.from_name(res.fluid, **{k: p[k] for k in fluids.PARAMETERS[res.fluid]}, **options)
+    return fluids.from_values(res.fluid, dict(p, closure=res.closure))
 
 
 def _eps(digits):

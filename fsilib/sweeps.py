@@ -53,8 +53,7 @@ MAX_POINTS = 10**5
 
 
 def _make_fluid(name, params):
-    return fluids.from_name(name, **{k: params[k] for k in fluids.PARAMETERS[name] + fluids.OPTIONS[name]
-                                     if k in params})
+    return fluids.from_values(name, params)
 
 
 #: fluid instances of this process, by (name, parameters): reused by every task a worker runs

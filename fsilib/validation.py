@@ -159,7 +159,7 @@ def check_fluid(fluid, N=None, digits=None):
     if not isinstance(fluid, FluidModel):
         raise ValueError(f"fluid = {fluid!r} is not a fluid model: fluid must be InVacuo(), Potential(alpha, gamma), "
                          "Viscous(alpha, gamma, beta) or Acoustic(alpha, gamma, Omega) from fsilib.fluids")
-    alpha = getattr(fluid, "alpha", None)
+    alpha = fluid.parameters().get("alpha")
     if alpha is not None and alpha > MAX_ALPHA:
         raise ValueError(f"alpha = {alpha!r} is out of range: alpha must be > 1 and <= {MAX_ALPHA:g} "
                          "(confinement ratio R2/R1; beyond, use the unconfined limit alpha = 1e6)")

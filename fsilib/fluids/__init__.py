@@ -1,7 +1,8 @@
 """The fluid models of the paper, one module each, behind the interface of :mod:`.base`.
 
 ``InVacuo()``, ``Potential(alpha, gamma)``, ``Viscous(alpha, gamma, beta)``,
-``Acoustic(alpha, gamma, Omega)``; :func:`from_name` builds one from its name, and :data:`NAMES`
+``Acoustic(alpha, gamma, Omega)``; :func:`from_name` builds one from its name (:func:`from_values`:
+with its parameters picked from a mapping), and :data:`NAMES`
 and :data:`PARAMETERS` list the models and the dimensionless parameters each takes — the one
 registry that the command line, spec files, sweeps and the advisor read. :data:`NAMES`,
 :data:`PARAMETERS` and :data:`OPTIONS` are views of :data:`REGISTRY`: a model added by
@@ -23,7 +24,7 @@ from .vacuo import InVacuo
 from .viscous import Viscous
 
 __all__ = ["FluidKernels", "FluidModel", "InVacuo", "Potential", "Viscous", "Acoustic", "REGISTRY", "NAMES",
-           "PARAMETERS", "OPTIONS", "from_name", "register", "unregister"]
+           "PARAMETERS", "OPTIONS", "from_name", "from_values", "register", "unregister"]
 
 #: name -> model class, in the paper's order (simplest first)
 REGISTRY = {"vacuo": InVacuo, "potential": Potential, "viscous": Viscous, "acoustic": Acoustic}
@@ -101,6 +102,19 @@ def unregister(name):
 
 
 _BUILT_IN = tuple(REGISTRY)
+
+
+def from_values(name, values):
+    """:func:`from_name` with the model's parameters and options taken from the mapping ``values``
+    (other keys ignored; an option that is None takes its default).
+
+    >>> from_values("potential", {"W": 0.3, "alpha": 2, "gamma": 0.2, "beta": None})
+    Potential(alpha=2, gamma=0.2)
+    """
+    if name not in REGISTRY:
+        from_name(name)  # the unknown-model message
+    options = {k: values[k] for k in OPTIONS[name] if values.get(k) is not None}
+    return from_name(name, **{k: values[k] for k in PARAMETERS[name] if k in values}, **options)
 
 
 def from_name(name, **params):
