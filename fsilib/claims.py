@@ -297,9 +297,13 @@ class Refiner:
             self._references[alpha] = float(solve_shock(fluid, p["W"], p["M"], N=self.N).max_tip_displacement)
         return self._references[alpha]
 
-    def __call__(self, extreme, x_name, column, x, values):
+    def locates(self, column):
+        """True when the extremes of the design curve ``column`` are located (its fluid is one of ``fluids``)."""
         m = _COLUMN.match(column)
-        if self.fluids is not None and m is not None and m.group(2) not in self.fluids:
+        return self.fluids is None or m is None or m.group(2) in self.fluids
+
+    def __call__(self, extreme, x_name, column, x, values):
+        if not self.locates(column):
             return extreme
         return refine(extreme, self.curve(x_name, column), x, values, self.scan, self.maxiter, self.xatol, self.span)
 
@@ -481,12 +485,13 @@ def fig8(data, refiner=None):
     above (data of :func:`fsilib.figures.fig8`; mode peaks, not local maxima: at large W the curves
     carry small wiggles whose local maxima are ~1.05)."""
     W = data["W_dimensionless"]
-    if refiner is not None and refiner.fluids is not None and "acoustic" not in refiner.fluids:
+    acoustic = {"Ω = 1": _column(data, "max_acc_ratio_acoustic", "Omega1_"),
+                "Ω = 0.4": _column(data, "max_acc_ratio_acoustic", "Omega0.4_")}
+    if refiner is not None and not all(refiner.locates(c) for c in acoustic.values()):
         refiner = None  # every claim compares an acoustic peak: located or not, the pair is compared on one footing
     pk = {"in vacuo": _mode_peaks(data, "max_acc_ratio_vacuo_dimensionless", refiner),
           "potential": _mode_peaks(data, "max_acc_ratio_potential_dimensionless", refiner),
-          "Ω = 1": _mode_peaks(data, _column(data, "max_acc_ratio_acoustic", "Omega1_"), refiner),
-          "Ω = 0.4": _mode_peaks(data, _column(data, "max_acc_ratio_acoustic", "Omega0.4_"), refiner)}
+          **{k: _mode_peaks(data, c, refiner) for k, c in acoustic.items()}}
     details = {"peaks": pk}
 
     def compare(claim, a, b, modes, test, why):

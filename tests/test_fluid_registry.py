@@ -167,3 +167,19 @@ def test_advisor_builds_the_model(strip):
     model = a.fluid_model(strip.name)
     assert isinstance(model, StripTheory) and float(model.alpha) == pytest.approx(2.0, rel=1e-15)
     assert strip.name not in a.domains  # no domain of its own: never recommended
+
+
+def test_no_fluid_name_dispatch_outside_fluids():
+    """Outside fsilib/fluids/ no line compares a fluid name with a string literal, guesses with
+    hasattr/getattr on a fluid, or reads the private _potential: the model is asked instead."""
+    import re
+    from pathlib import Path
+
+    root = Path(fluids.__file__).resolve().parents[1]
+    name = r'"(?:vacuo|potential|viscous|acoustic)"'
+    pattern = re.compile(rf'(?:==|!=)\s*{name}|{name}\s*(?:==|!=|\bin\b|\bnot in\b)|\bin \(\s*{name}'
+                         r'|hasattr\((?:self\.|inv\.)?fluid\b|getattr\((?:self\.|inv\.)?fluid, "name"|\._potential\b')
+    found = [f"{path.relative_to(root)}:{i}: {line.strip()}"
+             for path in sorted(root.rglob("*.py")) if not {"fluids", "_generated"} & set(path.relative_to(root).parts)
+             for i, line in enumerate(path.read_text().splitlines(), 1) if pattern.search(line.split("#")[0])]
+    assert found == []
