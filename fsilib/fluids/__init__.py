@@ -40,7 +40,7 @@ class _Names(Sequence):
         return len(REGISTRY)
 
     def __eq__(self, other):
-        return tuple(self) == (tuple(other) if isinstance(other, (Sequence, _Names)) else other)
+        return tuple(self) == (tuple(other) if isinstance(other, Sequence) else other)
 
     def __hash__(self):
         return hash(tuple(self))
