@@ -548,7 +548,7 @@ def fig9(data_a, data_b, refiner=None):
     beta = data_a["beta_dimensionless"]
     for k, v in _curves(data_a):
         m = _COLUMN.match(k)
-        if m is None or m.group(2) != "viscous":
+        if m is None or not k.startswith("max_disp_ratio_viscous"):  # panel (a)'s curves, by their column names
             continue
         al, where = f"alpha{m.group(4)}", "§5.3, Fig. 9(a)" + _closure_label(k)
         claim = f"β ≥ 4·10⁴: viscous within 0.5 % of potential ({al})"
