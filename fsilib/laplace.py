@@ -864,6 +864,8 @@ class PreparedInversion:
                     L = 2 * T / uni[1]
                     if abs(L - round(L)) > 1e-9 * L:
                         uni = None  # the band's step does not divide 2T: direct sums
+                    elif L > 32 * (tb.size + K0s[0]):
+                        uni = None  # a short grid of a fine step: an FFT of length L would cost more than the sums
                 for i, sh in enumerate(shifts):
                     ak, K0 = ser["ak"][i], K0s[i]
                     head = _head_double(ak[:K0], tb, T, uni)
