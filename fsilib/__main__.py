@@ -101,6 +101,10 @@ PARAMETER_UNITS = {"W": "dimensionless (Eq. 3)", "M": "dimensionless (Eq. 3)", "
                    "Omega": "dimensionless (Eq. 17)", "t_max": T_UNIT}
 SHOCK_UNITS = {"max_tip_displacement": X_UNIT, "time_of_max_tip_displacement": T_UNIT,
                "max_tip_acceleration_ratio": RATIO_UNIT, "time_of_max_tip_acceleration": T_UNIT}
+#: units of a record's design quantities (sweep --excitation)
+RECORD_UNITS = {"max_tip_displacement": X_UNIT,
+                "max_tip_acceleration_ratio": "dimensionless (ratio to the record's peak max|x_i''|, over "
+                                              "0 <= t <= t_K + 3 (2 pi/omega_1))"}
 #: columns of solve --history (the reference data's naming: <quantity>_dimensionless)
 HISTORY_COLUMNS = {"t_dimensionless": T_UNIT, "tip_displacement_dimensionless": X_UNIT,
                    "tip_absolute_acceleration_dimensionless": A_UNIT,
@@ -464,9 +468,14 @@ def _cmd_sweep(args):
         values = np.geomspace(start, stop, args.points)
     else:
         values = np.linspace(start, stop, args.points)
+    record = None
+    if args.excitation is not None:  # a bad file: ValueError naming the file and line (exit 2)
+        from .records import read_record
+
+        record = read_record(args.excitation, name=f"--excitation {args.excitation}")
     curve = sweep(args.fluid, args.param, values, W=_value(args.W, None), M=float(args.M), alpha=_value(args.alpha, None),
                   gamma=_value(args.gamma, None), beta=_value(args.beta, None), Omega=_value(args.Omega, None),
-                  N=args.modes, quantity=args.quantity, closure=args.closure)
+                  N=args.modes, quantity=args.quantity, closure=args.closure, excitation=record)
     if args.out:
         import os
         import tempfile
@@ -481,14 +490,21 @@ def _cmd_sweep(args):
                 os.remove(tmp)
     params = _parameters(args)
     params.update({"from": args.start, "to": args.stop})
-    _emit({"fluid": args.fluid, "param": args.param, "values": [float(v) for v in values], "quantity": args.quantity,
+    out = {"fluid": args.fluid, "param": args.param, "values": [float(v) for v in values], "quantity": args.quantity,
            "results": [float(v) for v in curve.values],
            "error_estimates": [float(e) for e in curve.coords["error_estimate"].values],
            "modes": args.modes, "attrs": {k: str(v) for k, v in curve.attrs.items()}, "not_used": not_used,
            "parameters": params,
            "units": dict({"values": PARAMETER_UNITS[args.param], "results": SHOCK_UNITS[args.quantity],
                           "error_estimates": ERROR_UNIT, "from": PARAMETER_UNITS[args.param],
-                          "to": PARAMETER_UNITS[args.param]}, **PARAMETER_UNITS)}, args.json)
+                          "to": PARAMETER_UNITS[args.param]}, **PARAMETER_UNITS)}
+    if record is not None:
+        out["excitation"] = args.excitation
+        out["interpolation_estimates"] = [float(e) for e in curve.coords["interpolation_estimate"].values]
+        out["units"].update(results=RECORD_UNITS[args.quantity], excitation="CSV of t, x_i''(t), dimensionless "
+                            "(Table 1a), piecewise linear between samples, zero after the last",
+                            interpolation_estimates=ERROR_UNIT)
+    _emit(out, args.json)
 
 
 def _cmd_reproduce(args):
@@ -605,6 +621,10 @@ def _add_sweep(sub):
                    choices=("max_tip_acceleration_ratio", "max_tip_displacement"),
                    help="the design quantity (default max_tip_acceleration_ratio)")
     p.add_argument("--out", default=None, help="NetCDF output file (with the error_estimate coordinate)")
+    p.add_argument("--excitation", default=None, metavar="FILE.csv",
+                   help="a sampled base acceleration instead of the sine shock: CSV of dimensionless t, x_i''(t) "
+                        "(as examples/measured_shock.csv), piecewise linear between samples, zero after the last; "
+                        "the curve is its fluid-coupled shock response spectrum")
     p.set_defaults(run=_cmd_sweep)
 
 

@@ -141,7 +141,8 @@ def make_record(t, a, name="record", *, lines=None):
     if t.size != a.size:
         raise ValueError(f"{name}: t has {t.size} samples and the acceleration {a.size}: they must match")
     if t.size < 2:
-        raise ValueError(f"{name}: {t.size} sample(s): a record needs at least 2 samples (t, acceleration)")
+        where = "" if lines is None else (" (no data line)" if not lines else f" (only line {lines[0]})")
+        raise ValueError(f"{name}: {t.size} sample(s){where}: a record needs at least 2 samples (t, acceleration)")
     for label, v in (("t", t), ("acceleration", a)):
         bad = ~np.isfinite(v)
         if bad.any():

@@ -116,6 +116,7 @@ class TipEvaluator:
 
             self.inv = InvertedSolution(fluid, N, W, M, self.t_window, Q=Q, method=self.method,
                                         kernels=kernels if isinstance(kernels, SharedKernels) else None)
+            self.t_window = max(self.t_window, self.inv.t_max)  # a sweep chunk's shared window
             self.H0 = float(_static_gain(self.inv) @ self.tip)
             self.G_inf = float(np.asarray(self.inv.G_inf, dtype=float) @ self.tip)
             self.g_tip = self.G_inf
@@ -237,7 +238,7 @@ class TipEvaluator:
         ≥ t_window; the knots must be lattice points). None if the record is not on such a lattice."""
         from .laplace import SCALE, fft_step
 
-        L_min = 2 * SCALE * t_window / dt
+        L_min = 2 * SCALE * self.t_window / dt  # the inversion window: the evaluator's (a chunk's) own
         k2 = 2 ** max(0, min(12, int(math.floor(math.log2(max(L_min, 1.0)))) - 3))
         t_prep = math.ceil(L_min / k2 - 1e-9) * k2 * dt / (2 * SCALE)
         step = fft_step(t_prep, dt)

@@ -128,20 +128,24 @@ def inversion_samples(omega_max, t_max):
     return n
 
 
-def _window_and_coverage(W, N):
+def _window_and_coverage(W, N, t_end=None):
     from . import beam
     from .responses import default_window
+    from .spectra import record_window
 
-    return float(default_window(float(W))), max(float(W) * float(beam.eigenvalue(N)) ** 2, 1.0)
+    window = float(default_window(float(W))) if t_end is None else record_window(float(W), t_end)
+    return window, max(float(W) * float(beam.eigenvalue(N)) ** 2, 1.0)
 
 
-def chunk_W(W_values, N, ratio=2.0):
+def chunk_W(W_values, N, ratio=2.0, t_end=None):
     """Group W values into chunks that share one inversion s-grid.
 
     A chunk uses the largest window t_max(W) and the highest coverage max(ω_N(W), 1) of its members;
     W values are taken in ascending order and a chunk grows while its sample count
     (:func:`inversion_samples`) stays ≤ ``ratio`` × the smallest own count of its members, i.e.
     within ``ratio`` of the per-W optimum for every member.
+
+    ``t_end``: the windows of a record ending at t_end (:func:`fsilib.spectra.record_window`; None: the sine shock).
 
     Returns
     -------
@@ -151,7 +155,7 @@ def chunk_W(W_values, N, ratio=2.0):
     ratio = check_real("ratio", ratio, lo=1, what="largest chunk/own sample-count ratio")
     N = check_modes(N)
     order = np.argsort(W_values, kind="stable")
-    props = [_window_and_coverage(W_values[i], N) for i in order]
+    props = [_window_and_coverage(W_values[i], N, t_end) for i in order]
     own = [inversion_samples(w, t) for t, w in props]
     chunks = []
     start = 0
@@ -176,6 +180,29 @@ def _chunk(fluid_name, params, W_list, M, N, quantity, t_max, max_frequency):
     fluid = _cached_fluid(fluid_name, params)
     shared = SharedKernels(fluid, N, t_max, max_frequency)
     return [_solve_point(fluid, float(W), M, N, quantity, shared) for W in W_list]
+
+
+def _record_point(fluid, W, M, N, quantity, record, kernels):
+    """(value, error estimate, interpolation estimate) of one point of a record's spectrum."""
+    from .spectra import record_shock
+
+    res = record_shock(fluid, W, M, record, N=N, kernels=kernels)
+    return float(getattr(res, quantity)), float(res.error_estimate[quantity]), float(res.interpolation_estimate[quantity])
+
+
+def _record_points(fluid_name, params, W_list, M, N, quantity, kernels, record):
+    """Several points of a record's spectrum in one task (fluids without memory, or β / Ω sweeps)."""
+    return [_record_point(_cached_fluid(fluid_name, p), W, M, N, quantity, record, kernels)
+            for p, W in zip(params, W_list)]
+
+
+def _record_chunk(fluid_name, params, W_list, M, N, quantity, t_max, max_frequency, record):
+    """The points of one chunk of a record's W sweep, on one shared s-grid."""
+    from .responses import SharedKernels
+
+    fluid = _cached_fluid(fluid_name, params)
+    shared = SharedKernels(fluid, N, t_max, max_frequency)
+    return [_record_point(fluid, float(W), M, N, quantity, record, shared) for W in W_list]
 
 
 def _points(fluid_name, params, W_list, M, N, quantity, kernels):
@@ -225,8 +252,8 @@ class _Serial:
 
 
 def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, Omega=None, N=6,
-          quantity="max_tip_acceleration_ratio", executor=None, progress=None, closure=None):
-    """A design curve: ``quantity`` of the sine-shock response for each value of ``param``.
+          quantity="max_tip_acceleration_ratio", executor=None, progress=None, closure=None, excitation=None):
+    """A design curve: ``quantity`` of the sine-shock response (or of a record's) for each value of ``param``.
 
     Parameters
     ----------
@@ -239,12 +266,17 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     executor : None (process pool, one worker per core), "serial", or an Executor / dask Client
     progress : None (a bar on a terminal only), True or False
     closure : viscous model only: "paper" (None: the default) or "two-wall" (:class:`fsilib.fluids.Viscous`)
+    excitation : None (the sine shock of Eq. 63) or a :class:`fsilib.records.Record`: the record's
+        shock response spectrum (:func:`fsilib.spectra.record_shock`: the ratio is to the record's
+        peak max|a_k|, the window 0 <= t <= t_K + 3 (2 pi/omega_1)), with the further coordinate
+        ``interpolation_estimate`` (what a smooth signal behind the samples would change)
 
     Returns
     -------
     xarray.DataArray over ``param``, with the coordinate ``error_estimate`` (each point's own error
     estimate of ``quantity``, :class:`fsilib.responses.ShockResult`)
     """
+    from .records import Record
     import xarray as xr
 
     from .modal import instantaneous_kernels
@@ -270,8 +302,13 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
         if fluid != "viscous":
             raise ValueError(f"closure = {closure!r} is an option of the viscous model, not of fluid = {fluid!r}")
         fixed["closure"] = closure
+    if excitation is not None and not isinstance(excitation, Record):
+        raise ValueError(f"excitation = {excitation!r} is not a record: excitation must be None (the sine shock) "
+                         "or a fsilib.records.Record (fsilib.records.read_record, make_record)")
     tasks = []  # (function, arguments, indices of the values it computes)
-    if param == "W" and not _cached_fluid(fluid, fixed).instantaneous:
+    if excitation is not None:
+        tasks = _record_tasks(fluid, fixed, param, values, W, M, N, quantity, excitation)
+    elif param == "W" and not _cached_fluid(fluid, fixed).instantaneous:
         # fluids with memory: one task per chunk of W sharing an s-grid (kernels once per chunk)
         chunks = chunk_W(values, N, CHUNK_RATIO.get(fluid, 2.0))
         # the costliest chunks first (samples × points): the pool's last tasks are then short ones,
@@ -303,18 +340,49 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     from tqdm import tqdm
 
     show = sys.stderr.isatty() if progress is None else bool(progress)
-    results, errors = np.empty(len(values)), np.empty(len(values))
+    width = 2 if excitation is None else 3  # (value, error) or (value, error, interpolation estimate)
+    out = np.empty((len(values), width))
     try:
         futures = [(executor.submit(fn, *args), idx) for fn, args, idx in tasks]
         with tqdm(total=len(values), desc=f"{fluid} sweep over {param}", disable=not show, leave=False) as bar:
             for f, idx in futures:
-                pairs = np.asarray(f.result(), dtype=float).reshape(-1, 2)
-                results[idx], errors[idx] = pairs[:, 0], pairs[:, 1]
+                out[idx] = np.asarray(f.result(), dtype=float).reshape(-1, width)
                 bar.update(len(idx))
     finally:
         if own_pool:
             executor.shutdown()
     attrs = {k: v for k, v in dict(fixed, W=W, M=M, N=N, fluid=fluid).items() if v is not None and k != param}
-    attrs["window"] = "0 <= t <= 2 pi + 3 (2 pi / omega_1), omega_1 = W lambda_1^2"
-    return xr.DataArray(results, coords={param: values, "error_estimate": (param, errors)}, dims=(param,),
-                        name=quantity, attrs=attrs)
+    coords = {param: values, "error_estimate": (param, out[:, 1])}
+    if excitation is None:
+        attrs["window"] = "0 <= t <= 2 pi + 3 (2 pi / omega_1), omega_1 = W lambda_1^2"
+    else:
+        coords["interpolation_estimate"] = (param, out[:, 2])
+        attrs.update(window=f"0 <= t <= t_K + 3 (2 pi / omega_1), t_K = {excitation.end!r}, omega_1 = W lambda_1^2",
+                     excitation=excitation.name, knots=int(excitation.t.size), peak_acceleration=excitation.peak,
+                     interpolation="piecewise linear between the samples, zero after the last: the input, exact; "
+                                   "interpolation_estimate: the change if the samples are of a smooth signal")
+    return xr.DataArray(out[:, 0], coords=coords, dims=(param,), name=quantity, attrs=attrs)
+
+
+def _record_tasks(fluid, fixed, param, values, W, M, N, quantity, record):
+    """The tasks of a record's sweep: chunks sharing an s-grid for a W sweep of a fluid with memory,
+    blocks of points otherwise (the added mass computed once for a W sweep without memory)."""
+    from .modal import instantaneous_kernels
+
+    tasks = []
+    if param == "W" and not _cached_fluid(fluid, fixed).instantaneous:
+        chunks = chunk_W(values, N, CHUNK_RATIO.get(fluid, 2.0), t_end=record.end)
+        chunks.sort(key=lambda c: -inversion_samples(c[2], c[1]) * len(c[0]))
+        for idx, t_max, wmax in chunks:
+            tasks.append((_record_chunk, (fluid, fixed, [float(values[i]) for i in idx], M, N, quantity, t_max, wmax,
+                                          record), idx))
+        return tasks
+    kernels = instantaneous_kernels(_cached_fluid(fluid, fixed), N) if param == "W" else None
+    params = [dict(fixed, **({param: float(v)} if param != "W" else {})) for v in values]
+    Ws = [float(v) if param == "W" else W for v in values]
+    block = 16 if param == "W" and kernels is not None else 1
+    for b in range(0, len(values), block):
+        idx = np.arange(b, min(len(values), b + block))
+        tasks.append((_record_points, (fluid, [params[i] for i in idx], [Ws[i] for i in idx], M, N, quantity,
+                                       kernels, record), idx))
+    return tasks
