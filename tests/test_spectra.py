@@ -1,0 +1,187 @@
+"""The shock response spectrum of a sampled record (fsilib.spectra, sweep(excitation=...), sweep --excitation).
+
+Each expectation has its own reason:
+
+* the sine shock of Eq. (63) sampled with step h ≤ 0.01 must give the sine-shock curves of today's
+  sweep, and the difference must be the interpolation error the record predicts (the leading h² term
+  of linear interpolation of a smooth signal: a second theory, not the record's own output);
+* in vacuo, the spectrum of a measured-like record must agree with an independent time integration
+  of the base-excited modal equations q_n'' + ω_n² q_n = −φ_n⁰ ẍ_i(t) (scipy solve_ivp, DOP853,
+  rtol 1e-11), with λ_n from the characteristic equation and φ_n⁰ = ∫φ_n by quadrature;
+* bad records end the command line with exit code 2 and one line naming the file and line.
+"""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.integrate
+import scipy.optimize
+
+from fsilib import beam, cases, fluids
+from fsilib.__main__ import main
+from fsilib.records import make_record, read_record
+from fsilib.spectra import record_shock, record_window
+from fsilib.sweeps import sweep
+
+ROOT = Path(__file__).resolve().parents[1]
+P = cases.FIG2
+QUANTITIES = ("max_tip_acceleration_ratio", "max_tip_displacement")
+
+
+def sampled_sine(h):
+    """½ sin t on [0, 2π] sampled with a step ≤ h, the last sample at 2π (Eq. 63)."""
+    K = int(np.ceil(2 * np.pi / h))
+    t = np.linspace(0.0, 2 * np.pi, K + 1)
+    return make_record(t, 0.5 * np.sin(t), name="sampled sine shock")
+
+
+def _agrees_to_prediction(record_value, sine_value, predicted, errors):
+    """|Δ| is the predicted interpolation error to its O(h⁴) rest (5 %), beyond the numerical estimates."""
+    diff = abs(record_value - sine_value)
+    assert abs(diff - predicted) <= 0.05 * predicted + errors, (record_value, sine_value, predicted, errors)
+
+
+@pytest.mark.parametrize("fluid", ["vacuo", "potential"])
+@pytest.mark.parametrize("quantity", QUANTITIES)
+def test_sampled_sine_reproduces_the_sine_curve_to_its_predicted_interpolation_error(fluid, quantity):
+    W = np.array([0.1, 0.3, 1.0, 3.0])
+    kw = dict(M=P["M"], alpha=P["alpha"], gamma=P["gamma"], quantity=quantity, executor="serial", progress=False)
+    sine = sweep(fluid, "W", W, **kw)
+    rec = sweep(fluid, "W", W, excitation=sampled_sine(0.01), **kw)
+    for i in range(W.size):
+        errors = float(rec.error_estimate[i] + sine.error_estimate[i])
+        _agrees_to_prediction(float(rec[i]), float(sine[i]), float(rec.interpolation_estimate[i]), errors)
+        # the prediction is the h² effect, far above the numerical estimates
+        assert rec.interpolation_estimate[i] > 1e3 * errors
+
+
+def test_interpolation_error_falls_like_h_squared():
+    fluid = fluids.Potential(P["alpha"], P["gamma"])
+    a, b = (record_shock(fluid, 0.3, P["M"], sampled_sine(h)) for h in (0.02, 0.01))
+    for q in QUANTITIES:
+        ratio = a.interpolation_estimate[q] / b.interpolation_estimate[q]
+        h_ratio = (2 * np.pi / np.ceil(2 * np.pi / 0.02)) / (2 * np.pi / np.ceil(2 * np.pi / 0.01))
+        assert abs(ratio / h_ratio**2 - 1) < 0.05
+
+
+@pytest.mark.parametrize("fluid,kw,N", [("viscous", {"beta": 1000.0}, 6), ("acoustic", {"Omega": 1.0}, 4)])
+def test_sampled_sine_with_memory(fluid, kw, N):
+    from fsilib.responses import solve_shock
+
+    model = fluids.from_name(fluid, alpha=P["alpha"], gamma=P["gamma"], **kw)
+    res = record_shock(model, 1.0, P["M"], sampled_sine(0.01), N=N)
+    ref = solve_shock(model, 1.0, P["M"], N=N)
+    for q in QUANTITIES:
+        _agrees_to_prediction(getattr(res, q), getattr(ref, q), res.interpolation_estimate[q],
+                              res.error_estimate[q] + ref.error_estimate[q])
+
+
+# ---------------------------------------------------------------------------------------------
+# in vacuo: an independent time integration of the modal equations
+# ---------------------------------------------------------------------------------------------
+def _lambda(n):
+    """n-th root of 1 + cos λ cosh λ = 0 (Eq. 5), bracketed around (n − ½)π."""
+    g = lambda x: np.cos(x) + 1 / np.cosh(x)
+    return scipy.optimize.brentq(g, (n - 0.5) * np.pi - 0.5, (n - 0.5) * np.pi + 0.5, xtol=1e-15, rtol=1e-15)
+
+
+def _integrated_maxima(record, W, N):
+    """(max|x(1,t)|, max|ẍ_a(1,t)|) over the record's window by solve_ivp of the in vacuo modal ODEs."""
+    lam = np.array([_lambda(n) for n in range(1, N + 1)])
+    omega = W * lam**2
+    phi1 = np.array([beam.mode_shape(n, 1.0) for n in range(1, N + 1)])
+    phi0 = np.array([scipy.integrate.quad(lambda z, n=n: beam.mode_shape(n, z), 0, 1, epsabs=1e-14, epsrel=1e-13)[0]
+                     for n in range(1, N + 1)])
+    t_end = record_window(W, record.end)
+
+    def rhs(t, y):
+        q, v = y[:N], y[N:]
+        return np.concatenate([v, -omega**2 * q - phi0 * record.acceleration(np.array([t]))[0]])
+
+    breaks = np.concatenate([record.t[record.t < t_end], [t_end]])
+    y = np.zeros(2 * N)
+    pieces = []  # (dense solution, sampled times) of each interval between knots
+    for a, b in zip(breaks[:-1], breaks[1:]):
+        # one integration per interval: the forcing is linear inside, its kinks fall on the ends
+        sol = scipy.integrate.solve_ivp(rhs, (a, b), y, method="DOP853", rtol=1e-11, atol=1e-14,
+                                        dense_output=True, max_step=np.pi / omega[-1])
+        y = sol.y[:, -1]
+        pieces.append((sol.sol, np.linspace(a, b, max(3, int(60 * omega[-1] * (b - a) / (2 * np.pi)) + 2))))
+
+    x = lambda f, s: phi1 @ f(s)[:N]
+    acc = lambda f, s: phi1 @ (-omega[:, None] ** 2 * f(s)[:N].reshape(N, -1) - np.outer(phi0, record.acceleration(np.atleast_1d(s)))) \
+        + record.acceleration(np.atleast_1d(s))
+
+    def maximum(value):  # the largest sample of each interval, refined by Brent's method on the dense output
+        best = 0.0
+        for f, tt in pieces:
+            vals = np.abs(np.ravel(value(f, tt)))
+            i = int(np.argmax(vals))
+            lo, hi = tt[max(i - 1, 0)], tt[min(i + 1, tt.size - 1)]
+            r = scipy.optimize.minimize_scalar(lambda s: -abs(float(np.ravel(value(f, s))[0])), bounds=(lo, hi),
+                                               method="bounded", options={"xatol": 1e-13})
+            best = max(best, vals[i], -r.fun)
+        return best
+
+    return maximum(x), maximum(acc)
+
+
+@pytest.mark.parametrize("W", [0.3, 2.0])
+def test_in_vacuo_spectrum_agrees_with_time_integration(W):
+    record = read_record(ROOT / "examples" / "measured_shock.csv")
+    N = 4
+    res = record_shock(fluids.InVacuo(), W, 0.125, record, N=N)
+    x_ref, a_ref = _integrated_maxima(record, W, N)
+    assert abs(res.max_tip_displacement - x_ref) <= 1e-8 * x_ref
+    assert abs(res.max_tip_acceleration_ratio - a_ref / record.peak) <= 1e-8 * a_ref / record.peak
+
+
+# ---------------------------------------------------------------------------------------------
+# the sweep's other parameters and the command line
+# ---------------------------------------------------------------------------------------------
+def test_a_beta_sweep_of_a_record_is_the_points_solved_one_by_one():
+    record = read_record(ROOT / "examples" / "measured_shock.csv")
+    betas = [300.0, 3000.0]
+    curve = sweep("viscous", "beta", betas, W=1.0, M=P["M"], alpha=P["alpha"], gamma=P["gamma"], N=3,
+                  quantity="max_tip_displacement", excitation=record, executor="serial", progress=False)
+    for beta, value in zip(betas, curve.values):
+        one = record_shock(fluids.Viscous(P["alpha"], P["gamma"], beta), 1.0, P["M"], record, N=3)
+        assert value == one.max_tip_displacement
+    assert "interpolation_estimate" in curve.coords and curve.attrs["knots"] == record.t.size
+
+
+def test_excitation_must_be_a_record():
+    with pytest.raises(ValueError, match="excitation"):
+        sweep("vacuo", "W", [1.0], M=0.1, excitation="examples/measured_shock.csv", executor="serial")
+
+
+SWEEP = ["sweep", "--fluid", "potential", "--M", "0.125", "--alpha", "2", "--gamma", "0.2", "--param", "W",
+         "--from", "0.5", "--to", "1", "--points", "2"]
+
+
+@pytest.mark.parametrize("text,line,what", [
+    ("t,a\n0,0\n0.1,nan\n0.2,0\n", "line 3", "finite"),
+    ("t,a\n0,0\n0.2,1\n0.1,0\n", "line 4", "increase"),
+    ("# nothing here\n", "no data line", "at least 2"),
+    ("t,a\n0,0\n0.1,1,2\n", "line 3", "fields"),
+])
+def test_bad_records_exit_2_naming_the_file_and_line(tmp_path, capsys, text, line, what):
+    path = tmp_path / "shock.csv"
+    path.write_text(text)
+    rc = main(SWEEP + ["--excitation", str(path)])
+    err = capsys.readouterr().err.splitlines()
+    assert rc == 2 and len(err) == 1
+    assert str(path) in err[0] and line in err[0] and what in err[0]
+
+
+def test_cli_sweep_of_a_record_matches_the_api(capsys):
+    path = ROOT / "examples" / "measured_shock.csv"
+    rc = main(SWEEP + ["--excitation", str(path), "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0
+    api = sweep("potential", "W", np.linspace(0.5, 1, 2), M=0.125, alpha=2.0, gamma=0.2, executor="serial",
+                excitation=read_record(path), progress=False)
+    assert out["results"] == [float(v) for v in api.values]
+    assert out["interpolation_estimates"] == [float(v) for v in api.interpolation_estimate.values]
+    assert out["excitation"] == str(path) and "record's peak" in out["units"]["results"]
