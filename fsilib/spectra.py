@@ -46,7 +46,8 @@ import numpy as np
 
 from . import beam
 
-__all__ = ["record_window", "RecordShockResult", "record_shock", "interpolation_record", "TipEvaluator"]
+__all__ = ["record_window", "RecordShockResult", "record_shock", "interpolation_record", "TipEvaluator",
+           "record_scales", "dimensional_spectrum", "FREQUENCY_UNITS"]
 
 _EPS = 2.220446049250313e-16
 #: local maxima of the sampled history refined per quantity
@@ -452,7 +453,9 @@ class RecordShockResult:
     """The two design quantities of a record at one (fluid, W, M), with their error estimates.
 
     ``error_estimate`` and ``interpolation_estimate`` are dicts by quantity (absolute, in the
-    quantity's unit); ``peak`` is max|ẍ_i| of the record; ``t_max`` the window.
+    quantity's unit; ``interpolation_estimate["max_tip_acceleration"]``: that of max|ẍ_a(1, t)| itself,
+    the ratio's less the change of the record's peak); ``peak`` is max|ẍ_i| of the record; ``t_max``
+    the window.
     """
 
     max_tip_displacement: float
@@ -527,8 +530,91 @@ def record_shock(fluid, W, M, record, N=6, Q=None, method=None, kernels=None):
         smooth = lambda t: ev.response(record, t)["acc"] - ev.scallop_acceleration(record, curvature, t)
         xa_smooth, _ = _zoom_max(smooth, local, smooth(local), t_window)
     interp = {"max_tip_displacement": abs(float(db["x"][0])),
-              "max_tip_acceleration_ratio": abs(xa - xa_smooth + xa / peak * _peak_shortfall(record)) / peak}
+              "max_tip_acceleration_ratio": abs(xa - xa_smooth + xa / peak * _peak_shortfall(record)) / peak,
+              "max_tip_acceleration": abs(xa - xa_smooth)}
     return RecordShockResult(xd, td, xa / peak, ta, t_window, peak, N, ev.method, err, interp,
                              settings={"samples": int(grid.size), "max_frequency": ev.omega_max,
                                        "knots": int(record.t.size), "fluid_modes": ev.fluid_modes,
                                        "interpolation": "piecewise linear, zero outside [t_0, t_K] (exact input)"})
+
+
+#: the units a natural frequency is given in, and its factor to rad/s
+FREQUENCY_UNITS = {"Hz": 2 * math.pi, "rad/s": 1.0}
+
+
+def record_scales(record_si):
+    """(ω_i, U_i) that make a record in s and m/s² dimensionless (Table 1a) as the sine shock is: its
+    last time t_K maps to 2π (ω_i = 2π/t_K) and its peak to ½ (U_i = 2 a_peak/ω_i, as
+    :mod:`fsilib.parameters` for the shock of Eq. 63)."""
+    omega_i = 2 * math.pi / record_si.end
+    return omega_i, 2 * record_si.peak / omega_i
+
+
+def dimensional_spectrum(fluid, record_si, natural_frequencies, *, unit="Hz", M, alpha=None, gamma=None, R1=None,
+                         nu=None, c_f=None, N=6, quantity="max_tip_acceleration_ratio", executor=None, progress=None,
+                         closure=None):
+    """A record's shock response spectrum from SI input, with SI outputs.
+
+    Parameters
+    ----------
+    fluid : "vacuo", "potential", "viscous" or "acoustic"
+    record_si : :class:`fsilib.records.Record` with t in s and ẍ_i in m/s² (``read_record(path)`` of a
+        file in those units, or ``make_record``)
+    natural_frequencies : the beam's first natural frequency in vacuo, ω₁ = W λ₁² ω_i, in ``unit``
+    unit : "Hz" (cyclic, ω₁ = 2π f₁) or "rad/s"
+    M, alpha, gamma : Eqs. (3), (16); R1 (m) with nu (m²/s, viscous: β = R₁²ω_i/ν, Eq. 16) or c_f
+        (m/s, acoustic: Ω = R₁ω_i/c_f, Eq. 17)
+    N, quantity, executor, progress, closure : as :func:`fsilib.sweeps.sweep`
+
+    Returns
+    -------
+    xarray.DataArray over ``natural_frequency`` (in ``unit``), with coordinates W, ``error_estimate``
+    and ``interpolation_estimate``: ``max_tip_acceleration_m_s2`` (max|ẍ_a(1, t)|, m/s²) or
+    ``max_tip_displacement_m`` (max|x(1, t)|, m). The scales ω_i, U_i (:func:`record_scales`) are
+    internal: the result does not depend on them.
+    """
+    from .parameters import compressibility_number, scales, stokes_number
+    from .records import make_record
+    from .sweeps import sweep
+    from .validation import check_array, check_choice, check_real
+
+    check_choice("unit", unit, tuple(FREQUENCY_UNITS))
+    f = check_array("natural_frequencies", natural_frequencies, lo=0, lo_open=True, what="first natural frequency")
+    omega_i, U_i = record_scales(record_si)
+    k = scales(omega_i, U_i)
+    record = make_record(record_si.t / k["time_s"], record_si.a / k["acceleration_m_s2"], name=record_si.name)
+    W = f * FREQUENCY_UNITS[unit] / (omega_i * float(beam.eigenvalue(1)) ** 2)
+    beta = Omega = None
+    if fluid == "viscous":
+        R1, nu = (check_real(n, v, lo=0, lo_open=True, what=w) for n, v, w in
+                  (("R1", R1, "beam radius (m)"), ("nu", nu, "kinematic viscosity (m^2/s)")))
+        beta = float(stokes_number(omega_i, R1, nu))
+    if fluid == "acoustic":
+        R1, c_f = (check_real(n, v, lo=0, lo_open=True, what=w) for n, v, w in
+                   (("R1", R1, "beam radius (m)"), ("c_f", c_f, "speed of sound (m/s)")))
+        Omega = float(compressibility_number(omega_i, R1, c_f))
+    curve = sweep(fluid, "W", W, M=M, alpha=alpha, gamma=gamma, beta=beta, Omega=Omega, N=N, quantity=quantity,
+                  executor=executor, progress=progress, closure=closure, excitation=record)
+    if quantity == "max_tip_displacement":
+        factor, name = k["displacement_m"], "max_tip_displacement_m"
+    else:  # the ratio to the record's peak, times the peak
+        factor, name = record_si.peak, "max_tip_acceleration_m_s2"
+    attrs = dict(curve.attrs, omega_i=omega_i, U_i=U_i, unit=unit, peak_acceleration_m_s2=record_si.peak,
+                 window=f"0 <= t <= t_K + 3 periods of the first mode, t_K = {record_si.end!r} s")
+    if beta is not None:
+        attrs["beta"] = beta
+    if Omega is not None:
+        attrs["Omega"] = Omega
+    # the peak acceleration in m/s² is max|ẍ_a| itself: its estimate without the change of the record's peak
+    return _si_curve(curve, factor, name, f, attrs, "interpolation_estimate_response")
+
+
+def _si_curve(curve, factor, name, f, attrs, estimate):
+    """The dimensionless W curve as an SI curve over the natural frequency (values and estimates × factor)."""
+    import xarray as xr
+
+    return xr.DataArray(curve.values * factor, dims=("natural_frequency",), name=name, attrs=attrs,
+                        coords={"natural_frequency": f, "W": ("natural_frequency", curve.coords["W"].values),
+                                "error_estimate": ("natural_frequency", curve.error_estimate.values * factor),
+                                "interpolation_estimate": ("natural_frequency",
+                                                           curve[estimate].values * factor)})

@@ -183,11 +183,15 @@ def _chunk(fluid_name, params, W_list, M, N, quantity, t_max, max_frequency):
 
 
 def _record_point(fluid, W, M, N, quantity, record, kernels):
-    """(value, error estimate, interpolation estimate) of one point of a record's spectrum."""
+    """(value, error estimate, interpolation estimate, and that of the maximum alone: for the ratio,
+    without the change of the record's peak) of one point of a record's spectrum."""
     from .spectra import record_shock
 
     res = record_shock(fluid, W, M, record, N=N, kernels=kernels)
-    return float(getattr(res, quantity)), float(res.error_estimate[quantity]), float(res.interpolation_estimate[quantity])
+    response = res.interpolation_estimate["max_tip_acceleration"] / res.peak if quantity != "max_tip_displacement" \
+        else res.interpolation_estimate[quantity]
+    return (float(getattr(res, quantity)), float(res.error_estimate[quantity]), float(res.interpolation_estimate[quantity]),
+            float(response))
 
 
 def _record_points(fluid_name, params, W_list, M, N, quantity, kernels, record):
@@ -269,7 +273,8 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     excitation : None (the sine shock of Eq. 63) or a :class:`fsilib.records.Record`: the record's
         shock response spectrum (:func:`fsilib.spectra.record_shock`: the ratio is to the record's
         peak max|a_k|, the window 0 <= t <= t_K + 3 (2 pi/omega_1)), with the further coordinate
-        ``interpolation_estimate`` (what a smooth signal behind the samples would change)
+        ``interpolation_estimate`` (what a smooth signal behind the samples would change) and
+        ``interpolation_estimate_response`` (the same for the maximum alone, the ratio's numerator)
 
     Returns
     -------
@@ -340,7 +345,7 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
     from tqdm import tqdm
 
     show = sys.stderr.isatty() if progress is None else bool(progress)
-    width = 2 if excitation is None else 3  # (value, error) or (value, error, interpolation estimate)
+    width = 2 if excitation is None else 4  # (value, error) or with the two interpolation estimates
     out = np.empty((len(values), width))
     try:
         futures = [(executor.submit(fn, *args), idx) for fn, args, idx in tasks]
@@ -357,6 +362,7 @@ def sweep(fluid, param, values, *, W=None, M, alpha=2.0, gamma=0.2, beta=None, O
         attrs["window"] = "0 <= t <= 2 pi + 3 (2 pi / omega_1), omega_1 = W lambda_1^2"
     else:
         coords["interpolation_estimate"] = (param, out[:, 2])
+        coords["interpolation_estimate_response"] = (param, out[:, 3])
         attrs.update(window=f"0 <= t <= t_K + 3 (2 pi / omega_1), t_K = {excitation.end!r}, omega_1 = W lambda_1^2",
                      excitation=excitation.name, knots=int(excitation.t.size), peak_acceleration=excitation.peak,
                      interpolation="piecewise linear between the samples, zero after the last: the input, exact; "

@@ -185,3 +185,32 @@ def test_cli_sweep_of_a_record_matches_the_api(capsys):
     assert out["results"] == [float(v) for v in api.values]
     assert out["interpolation_estimates"] == [float(v) for v in api.interpolation_estimate.values]
     assert out["excitation"] == str(path) and "record's peak" in out["units"]["results"]
+
+
+# ---------------------------------------------------------------------------------------------
+# SI input: a record in s and m/s², the natural frequency in Hz or rad/s
+# ---------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("fluid,unit", [("potential", "Hz"), ("viscous", "rad/s")])
+def test_si_sine_shock_is_the_dimensionless_sine_curve_in_si_units(fluid, unit):
+    """A 1 ms sine pulse of peak 50 g0 in SI: W = ω₁/(λ₁² ω) and, for the shock of Eq. (63), U_i = 2 a_peak/ω
+    (Table 1a), so x_SI = x̃ U_i/ω and the peak acceleration is ratio × a_peak (fsilib.parameters)."""
+    from fsilib.responses import solve_shock
+    from fsilib.spectra import dimensional_spectrum
+
+    omega, a_peak, R1, nu = 2 * np.pi * 1000.0, 50 * 9.80665, 5e-3, 1e-6
+    t = np.linspace(0.0, 2 * np.pi / omega, 630)
+    rec = make_record(t, a_peak * np.sin(omega * t), name="1 ms sine pulse")
+    f1 = np.array([300.0, 1500.0]) if fluid == "potential" else np.array([2 * np.pi * 1000.0])
+    N = 6 if fluid == "potential" else 3
+    beta = R1**2 * omega / nu
+    model = fluids.Potential(P["alpha"], P["gamma"]) if fluid == "potential" else fluids.Viscous(P["alpha"], P["gamma"], beta)
+    factor = 2 * np.pi if unit == "Hz" else 1.0
+    for quantity, scale in (("max_tip_displacement", 2 * a_peak / omega**2), ("max_tip_acceleration_ratio", a_peak)):
+        curve = dimensional_spectrum(fluid, rec, f1, unit=unit, M=P["M"], alpha=P["alpha"], gamma=P["gamma"], R1=R1,
+                                     nu=nu, N=N, quantity=quantity, executor="serial", progress=False)
+        assert curve.name == ("max_tip_displacement_m" if quantity == "max_tip_displacement" else "max_tip_acceleration_m_s2")
+        for i, f in enumerate(f1):
+            ref = solve_shock(model, f * factor / (omega * beam.eigenvalue(1) ** 2), P["M"], N=N)
+            _agrees_to_prediction(float(curve[i]), getattr(ref, quantity) * scale,
+                                  float(curve.interpolation_estimate[i]),
+                                  float(curve.error_estimate[i]) + ref.error_estimate[quantity] * scale)
