@@ -47,7 +47,7 @@ import numpy as np
 from . import beam
 
 __all__ = ["record_window", "RecordShockResult", "record_shock", "interpolation_record", "TipEvaluator",
-           "record_scales", "dimensional_spectrum", "FREQUENCY_UNITS"]
+           "record_scales", "dimensional_spectrum", "FREQUENCY_UNITS", "classical_spectrum", "decaying_burst"]
 
 _EPS = 2.220446049250313e-16
 #: local maxima of the sampled history refined per quantity
@@ -139,6 +139,14 @@ class TipEvaluator:
 
             self._prepared[t_prep] = prepare(F, t_prep, method=inv.method, lazy_estimate=True, **inv._settings())
         return self._prepared[t_prep]
+
+    @classmethod
+    def oscillator(cls, omega):
+        """The evaluator of one undamped oscillator z̈ + ω² z = −ẍ_i (the classical shock response spectrum)."""
+        ev = object.__new__(cls)
+        ev.method, ev.N, ev.Omega, ev.c = "modal", 1, np.array([float(omega)]), np.array([-1.0])
+        ev.g_tip, ev.omega_max, ev.fluid_modes = -1.0, max(float(omega), 1.0), None
+        return ev
 
     def tail_shifted(self):
         """The same evaluator with every added-mass entry moved by the fluid-mode tail bound (modal), or None."""
@@ -538,6 +546,18 @@ def record_shock(fluid, W, M, record, N=6, Q=None, method=None, kernels=None):
                                        "interpolation": "piecewise linear, zero outside [t_0, t_K] (exact input)"})
 
 
+def decaying_burst(t_end=8.0, step=0.02, frequencies=(1.0, 2.6), amplitudes=(1.0, 0.6), decay=0.5, name="burst"):
+    """A measured-like record, a decaying two-frequency burst: Σ_j A_j sin(ω_j t)·e^{−decay t} under a
+    (1 − cos(2πt/t_end))/2 taper (zero at both ends), sampled with ``step`` on [0, t_end] (dimensionless,
+    Table 1a)."""
+    from .records import make_record
+
+    t = np.linspace(0.0, t_end, int(round(t_end / step)) + 1)
+    taper = (1 - np.cos(2 * np.pi * t / t_end)) / 2
+    a = sum(A * np.sin(w * t) for A, w in zip(amplitudes, frequencies)) * np.exp(-decay * t) * taper
+    return make_record(t, a, name=name)
+
+
 #: the units a natural frequency is given in, and its factor to rad/s
 FREQUENCY_UNITS = {"Hz": 2 * math.pi, "rad/s": 1.0}
 
@@ -618,3 +638,24 @@ def _si_curve(curve, factor, name, f, attrs, estimate):
                                 "error_estimate": ("natural_frequency", curve.error_estimate.values * factor),
                                 "interpolation_estimate": ("natural_frequency",
                                                            curve[estimate].values * factor)})
+
+
+def classical_spectrum(record, omega):
+    """The classical (single-oscillator, undamped) shock response spectrum of a record: for each ω,
+    max_t |z̈ + ẍ_i| / max|ẍ_i| with z̈ + ω² z = −ẍ_i from rest, over 0 ≤ t ≤ t_K + 3·2π/ω.
+
+    The same exact superposition as :func:`record_shock` with one mode of frequency ω, unit
+    participation and unit tip value (the beam in vacuo is this sum over its modes, weighted by φ_n⁰
+    and φ_n(1)). Returns an array (len(omega),).
+    """
+    from .validation import check_array
+
+    omega = check_array("omega", np.atleast_1d(omega), lo=0, lo_open=True, what="oscillator frequency")
+    out = np.empty(omega.size)
+    for i, w in enumerate(omega):
+        ev = TipEvaluator.oscillator(float(w))
+        t_window = record.end + 3 * 2 * math.pi / float(w)
+        grid = _sampling_grid(record, t_window, max(float(w), 1.0))
+        first = ev.response(record, grid)
+        out[i] = _zoom_max(lambda t: ev.response(record, t)["acc"], grid, first["acc"], t_window)[0] / record.peak
+    return out

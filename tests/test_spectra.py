@@ -214,3 +214,46 @@ def test_si_sine_shock_is_the_dimensionless_sine_curve_in_si_units(fluid, unit):
             _agrees_to_prediction(float(curve[i]), getattr(ref, quantity) * scale,
                                   float(curve.interpolation_estimate[i]),
                                   float(curve.error_estimate[i]) + ref.error_estimate[quantity] * scale)
+
+
+# ---------------------------------------------------------------------------------------------
+# the classical spectrum and the figure
+# ---------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("omega", [0.4, 2.5, 7.0])
+def test_classical_spectrum_of_the_sine_shock_is_the_oscillators_closed_form(omega):
+    """z'' + ω² z = −½ sin t on [0, 2π], free after: z = −½ (sin t − sin(ωt)/ω)/(ω² − 1) during the pulse;
+    |z̈ + ẍ_i| = ω²|z| maximised on a fine grid of the closed form (the free vibration continued
+    exactly from the state at 2π); the record sampled with h = 2π/4000 errs by ~h²/12 ≈ 2e-7."""
+    from fsilib.spectra import classical_spectrum
+
+    def z(t):
+        inside = t <= 2 * np.pi
+        zp = -0.5 * (np.sin(t) - np.sin(omega * t) / omega) / (omega**2 - 1)
+        T = 2 * np.pi
+        z0 = -0.5 * (np.sin(T) - np.sin(omega * T) / omega) / (omega**2 - 1)
+        v0 = -0.5 * (np.cos(T) - np.cos(omega * T)) / (omega**2 - 1)
+        free = z0 * np.cos(omega * (t - T)) + v0 / omega * np.sin(omega * (t - T))
+        return np.where(inside, zp, free)
+
+    t = np.linspace(0, 2 * np.pi + 3 * 2 * np.pi / omega, 400001)
+    a = omega**2 * np.abs(z(t))
+    i = int(np.argmax(a))
+    r = scipy.optimize.minimize_scalar(lambda s: -omega**2 * abs(float(z(np.array([s]))[0])),
+                                       bounds=(t[max(i - 1, 0)], t[min(i + 1, t.size - 1)]), method="bounded",
+                                       options={"xatol": 1e-12})
+    exact = max(a[i], -r.fun) / 0.5
+    rec = sampled_sine(2 * np.pi / 4000)
+    value = classical_spectrum(rec, omega)[0] * rec.peak / 0.5  # max|z̈ + ẍ_i| over the sine shock's peak ½
+    assert abs(value - exact) <= 1e-6 * exact
+
+
+def test_record_spectrum_figure_returns_its_curves():
+    from fsilib.figures import record_spectrum
+    from fsilib.spectra import decaying_burst
+
+    rec = decaying_burst(step=0.1)
+    fig, data = record_spectrum(rec, points=2, N=2, W_range=(1.0, 3.0), models=(("vacuo", {}), ("potential", {})))
+    curve = sweep("potential", "W", data["W_dimensionless"], M=P["M"], alpha=P["alpha"], gamma=P["gamma"], N=2,
+                  excitation=rec, executor="serial", progress=False)
+    assert np.array_equal(data["max_acc_ratio_potential_dimensionless"], curve.values)
+    assert data["max_acc_ratio_classical_dimensionless"].shape == (2,) and len(fig.axes) == 2

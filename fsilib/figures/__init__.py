@@ -16,5 +16,7 @@ from .fig7 import fig7a, fig7b, peaks
 from .fig8 import fig8
 from .fig9 import fig9, fig9_panels
 from .fig10 import fig10
+from .record_spectrum import record_spectrum
 
-__all__ = ["design_curve", "new_figure", "fig2a", "fig2b", "fig3", "fig4", "fig5", "fig6", "fig7a", "fig7b", "peaks", "fig8", "fig9", "fig9_panels", "fig10"]
+__all__ = ["design_curve", "new_figure", "fig2a", "fig2b", "fig3", "fig4", "fig5", "fig6", "fig7a", "fig7b", "peaks", "fig8", "fig9", "fig9_panels", "fig10",
+           "record_spectrum"]
