@@ -257,3 +257,37 @@ def test_record_spectrum_figure_returns_its_curves():
                   excitation=rec, executor="serial", progress=False)
     assert np.array_equal(data["max_acc_ratio_potential_dimensionless"], curve.values)
     assert data["max_acc_ratio_classical_dimensionless"].shape == (2,) and len(fig.axes) == 2
+
+
+def test_si_record_cli_is_the_dimensionless_spectrum_at_another_time_scale(capsys):
+    """examples/measured_shock_si.csv is measured_shock.csv at ω_i = 1000 rad/s, U_i = 1 m/s; the SI sweep
+    scales by ω_i = 2π/t_K internally, so agreement checks that the result does not depend on the scale."""
+    f1 = [50.0, 400.0]
+    rc = main(["sweep", "--fluid", "potential", "--M", "0.125", "--alpha", "2", "--gamma", "0.2", "--param",
+               "natural_frequency", "--from", "50", "--to", "400", "--points", "2", "--excitation",
+               str(ROOT / "examples" / "measured_shock_si.csv"), "--excitation-units", "SI", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["units"]["results"] == "m/s^2" and out["results_name"] == "max_tip_acceleration_m_s2"
+    record = read_record(ROOT / "examples" / "measured_shock.csv")
+    W = 2 * np.pi * np.array(f1) / (1000.0 * beam.eigenvalue(1) ** 2)
+    ref = sweep("potential", "W", W, M=0.125, alpha=2.0, gamma=0.2, excitation=record, executor="serial", progress=False)
+    expected = ref.values * record.peak * 1000.0  # ratio × peak, the peak in m/s² (U_i ω_i = 1000 m/s²)
+    assert np.allclose(out["results"], expected, rtol=1e-10, atol=0)
+    # the W reported are those of the internal scale ω_i (in attrs), 2π/t_K with t_K = 8 ms
+    omega_i = float(out["attrs"]["omega_i"])
+    assert omega_i == pytest.approx(2 * np.pi / 0.008, rel=1e-14)
+    assert np.allclose(out["W_values"], 2 * np.pi * np.array(f1) / (omega_i * beam.eigenvalue(1) ** 2), rtol=1e-14)
+
+
+@pytest.mark.parametrize("extra,needle", [
+    (["--fluid", "viscous", "--nu", "1e-6"], "--R1 is required"),
+    (["--fluid", "potential", "--c-f", "1500"], "--c-f"),
+    (["--fluid", "viscous", "--R1", "0.005", "--nu", "1e-6", "--beta", "100"], "--beta"),
+])
+def test_si_record_options_are_checked(capsys, extra, needle):
+    argv = ["sweep", "--M", "0.125", "--alpha", "2", "--gamma", "0.2", "--param", "natural_frequency", "--from", "50",
+            "--to", "400", "--points", "2", "--excitation", str(ROOT / "examples" / "measured_shock_si.csv"),
+            "--excitation-units", "SI"] + extra
+    rc = main(argv)
+    err = capsys.readouterr().err.splitlines()
+    assert rc == 2 and len(err) == 1 and needle in err[0]
