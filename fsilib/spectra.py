@@ -62,8 +62,9 @@ NEWTON_CANDIDATES = 3
 NEWTON_STEPS = 4
 #: sampling pass: points per period of the highest coupled mode (as fsilib.responses)
 PER_PERIOD = 24
-#: superposition block: (output time, knot) pairs evaluated at once
-_BLOCK = 400_000
+#: the largest number of distinct delays evaluated directly at once for a fluid with memory (a record
+#: off a uniform lattice: each delay costs ~0.3 ms of head sums, measured for N = 6, viscous)
+MAX_DIRECT_DELAYS = 200_000
 
 
 def record_window(W, t_end):
@@ -230,6 +231,10 @@ class TipEvaluator:
         # delays merged on a grid of 64 ulp of the window (aligned grids give t_j − t_k a few ulp apart)
         q = 64 * float(np.spacing(max(self.t_window, 1.0)))
         uniq, idx = np.unique(np.round(tau / q) * q, return_inverse=True)
+        if uniq.size > MAX_DIRECT_DELAYS:
+            raise ValueError(f"the record's knots and the sampling times give {uniq.size} distinct delays (more than "
+                             f"{MAX_DIRECT_DELAYS}) for a fluid with memory: sample the record on a uniform step "
+                             "(its knots then lie on the sampling lattice)")
         res = P(uniq, estimate=estimate, derivative=derivative)
         v = np.array(res.values, dtype=float)
         e = np.array(res.error_estimate, dtype=float) if estimate else np.zeros_like(v)

@@ -291,3 +291,23 @@ def test_si_record_options_are_checked(capsys, extra, needle):
     rc = main(argv)
     err = capsys.readouterr().err.splitlines()
     assert rc == 2 and len(err) == 1 and needle in err[0]
+
+
+@pytest.mark.parametrize("uniform", [True, False])
+def test_viscous_maxima_are_values_of_the_record_response_history(uniform):
+    """The reported maxima are |x(1, t)|, |ẍ_a(1, t)| of fsilib.records.record_response (its own inversion on
+    the delays) at the reported times, on the FFT lattice (uniform record) and by direct sums (not)."""
+    from fsilib.records import record_response
+
+    t = np.linspace(0.0, 3.0, 16)
+    if not uniform:
+        t = t + 0.05 * np.sin(7 * t) * (t > 0) * (t < 3)
+    rec = make_record(t, np.sin(2.1 * t) * np.exp(-t / 2))
+    model = fluids.Viscous(P["alpha"], P["gamma"], 1000.0)
+    res = record_shock(model, 1.0, P["M"], rec, N=3)
+    hist = record_response(model, 3, 1.0, P["M"], rec, [res.time_of_max_displacement, res.time_of_max_acceleration])
+    x, xe = hist.tip_displacement()
+    a, ae = hist.tip_acceleration()
+    assert abs(abs(x[0]) - res.max_tip_displacement) <= xe[0] + res.error_estimate["max_tip_displacement"]
+    assert abs(abs(a[1]) / rec.peak - res.max_tip_acceleration_ratio) <= (ae[1] / rec.peak
+                                                                          + res.error_estimate["max_tip_acceleration_ratio"])
