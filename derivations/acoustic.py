@@ -53,6 +53,16 @@ Steps (each asserted in :func:`checks`):
    Both expansions to σ^{−N_FRONT} are checked against the direct q-sum with a model weight whose
    regularised moments are ζ and η values (40 digits: the remainder falls like σ^{−13/2},
    resp. σ^{−7}).
+8. Hankel form (:func:`hankel_form`). With e^{z}K_ν(z) = √(π/2z) h_ν(1/z) and, by DLMF 10.34.2,
+   e^{−z}I_ν(z) = (h_ν(−1/z) + (−1)^ν c e^{−2z} h_ν(1/z))/√(2πz) (c = ±i by the sign of Im z),
+   h_ν(u) = Σ_k a_k(ν) u^k the Hankel series (DLMF 10.17.1, 10.40.2), the scaled ĉ_q(1, s) is
+   exactly, for every c (the e^{−2z} parts cancel between numerator and denominator),
+   ĉ_q(1, s) = Δ_q u (p₁(u) + E p₁(−u))/(p₂(u) − E p₂(−u)), u = 1/κ_q, E = e^{−2κ_q(α−1)},
+   p₁(u) = h₁(u) b(−u/α), p₂(u) = b(u) b(−u/α), b(u) = h₀(u) + u h₁(u) (b(1/z) ∝ −zK₁'(z));
+   as E → 0 (evanescent modes) ĉ_q(1, s) = Δ_q u f(u), f = p₁/p₂. p₁, p₂, f are single power
+   series, so for |κ_q| large one ĉ_q costs two polynomial evaluations instead of 8 Bessel
+   functions. Checked symbolically (h_ν undefined functions) and to 30 digits against the
+   generated kernel with the series truncated, at 32 points with |κ_q| ≥ 60.
 """
 from __future__ import annotations
 
@@ -299,6 +309,63 @@ def _front_expansion_checks():
                 assert abs(b / a / rate - 1) < 0.1, ("front expansion is wrong", origin, res)
 
 
+#: the Hankel-form arguments: u = 1/κ_q, E = e^{−2κ_q(α−1)} and the series values p₁(±u), p₂(±u)
+U, E_SYM = sp.Symbol("u"), sp.Symbol("E")
+P1P, P1M, P2P, P2M = sp.symbols("p1u p1mu p2u p2mu")
+F_U = sp.Symbol("fu")
+_H = (sp.Function("h0"), sp.Function("h1"))
+
+
+def hankel_series_functions():
+    """(b, p₁, p₂) of step 8 as functions of u, in terms of the Hankel series h₀, h₁ (undefined functions)."""
+    b = lambda x: _H[0](x) + x * _H[1](x)  # noqa: E731
+    p1 = lambda x: _H[1](x) * b(-x / alpha)  # noqa: E731
+    p2 = lambda x: b(x) * b(-x / alpha)  # noqa: E731
+    return b, p1, p2
+
+
+def hankel_form():
+    """ĉ_q(1, s)/Δ_q of step 8 in the series values: (u (p₁(u) + E p₁(−u))/(p₂(u) − E p₂(−u)), u f(u))."""
+    return U * (P1P + E_SYM * P1M) / (P2P - E_SYM * P2M), U * F_U
+
+
+def _hankel_form_checks():
+    """Step 8: the Hankel form equals the scaled ĉ_q(1, s) identically in h_ν and c; then to 30 digits
+    with h_ν the truncated Hankel series (|κ| ≥ 60, α from 1.05 to 4; 40-digit arithmetic, as the
+    poles near the imaginary κ-axis cost up to 3 digits)."""
+    c = sp.Symbol("c")
+    Kt = lambda nu, w: sp.sqrt(sp.pi / (2 * w)) * _H[nu](1 / w)  # noqa: E731
+    It = lambda nu, w: (_H[nu](-1 / w) + (-1) ** nu * c * sp.exp(-2 * w) * _H[nu](1 / w)) / sp.sqrt(2 * sp.pi * w)  # noqa: E731
+    cqs1, _ = pot.scaled(*pot.unit_IK(kappa, -Delta, 0), at_r=1)
+    bessel = cqs1.replace(ScaledBesselK, Kt).replace(ScaledBesselI, It)
+    _, p1, p2 = hankel_series_functions()
+    full, free = hankel_form()
+    u = 1 / kappa
+    vals = {U: u, E_SYM: sp.exp(-2 * kappa * (alpha - 1)), P1P: p1(u), P1M: p1(-u), P2P: p2(u), P2M: p2(-u)}
+    num, _ = sp.fraction(sp.together(bessel - Delta * full.subs(vals)))
+    assert sp.expand(sp.powsimp(sp.expand(num), force=True)) == 0, "Hankel form differs from Eq. (58)"
+    assert sp.simplify(full.subs(E_SYM, 0) - free.subs(F_U, P1P / P2P)) == 0, "reflection-free limit is wrong"
+    # numerically: h_ν truncated at 60 terms (first omitted term < 1e-40 at |κ| ≥ 60 for α ≤ 4)
+    f = sp.lambdify((kappa, alpha, Delta), to_unscaled(cqs1), "mpmath")
+    g = sp.lambdify((U, E_SYM, P1P, P1M, P2P, P2M), full, "mpmath")
+    with mpmath.workdps(40):
+        n = 60
+        a = [[mpmath.mpf(sp.Rational(v)) for v in pot.hankel_coefficients(nu, n)] for nu in (0, 1)]
+        hs = lambda nu, x: mpmath.polyval(a[nu][::-1], x)  # noqa: E731
+        bs = lambda x: hs(0, x) + x * hs(1, x)  # noqa: E731
+        worst = 0
+        for av in (mpmath.mpf("1.05"), mpmath.mpf("1.5"), mpmath.mpf(2), mpmath.mpf(4)):
+            for kv in (mpmath.mpc(60, 0), mpmath.mpc("0.3", 80), mpmath.mpc(5, -300), mpmath.mpc(200, 900),
+                       mpmath.mpc("1e-3", 2500), mpmath.mpc(70, 70), mpmath.mpc(1000, 1), mpmath.mpc(61, "-0.5")):
+                u = 1 / kv
+                pv1 = lambda x: hs(1, x) * bs(-x / av)  # noqa: E731
+                pv2 = lambda x: bs(x) * bs(-x / av)  # noqa: E731
+                got = 2 * g(u, mpmath.exp(-2 * kv * (av - 1)), pv1(u), pv1(-u), pv2(u), pv2(-u))
+                ref = f(kv, av, 2)
+                worst = max(worst, abs(got - ref) / abs(ref))
+        assert worst < mpmath.mpf(10) ** -30, ("Hankel form is wrong", worst)
+
+
 def checks():
     ode, c = wave_separated()
     target = sp.expand(sp.diff(c(r), r, 2) + sp.diff(c(r), r) / r - c(r) / r**2
@@ -338,6 +405,7 @@ def checks():
         assert abs(f_sc(mpmath.mpf("1e-15"), mpmath.mpf(2), mpmath.mpf("1.5")) - mpmath.mpf("1.5")) < 1e-12
     _reflection_checks()
     _front_expansion_checks()
+    _hankel_form_checks()
     return True
 
 
@@ -378,6 +446,13 @@ def generate():
                sp.Tuple(*[sp.Tuple(*ser[k]) for k in ("g", "rho", "b", "x")]),
                "Large-kappa expansions of (g, rho, b, x): four tuples of the coefficients of kappa**(-p),\n"
                f"p = 0..{N_REFLECTION} (hidden exponentials dropped): the singular parts of the kernels at the fronts."),
+        Kernel("cq1_hankel", (U, E_SYM, P1P, P1M, P2P, P2M), hankel_form()[0],
+               "c_q(1, s)/Delta_q of Eq. (58) in the Hankel form (derivations.acoustic step 8):\n"
+               "u = 1/kappa_q, E = exp(-2 kappa_q (alpha - 1)), p1u, p1mu, p2u, p2mu the series p1(u), p1(-u),\n"
+               "p2(u), p2(-u). Plain arithmetic: also for Arb balls."),
+        Kernel("cq1_hankel_free", (U, F_U), hankel_form()[1],
+               "c_q(1, s)/Delta_q of the Hankel form as E -> 0 (evanescent modes, derivations.acoustic\n"
+               "step 8): fu the series f(u) = p1(u)/p2(u)."),
         Kernel("front_expansion", (tau, pg) + F_SYM + D_SYM + R_SYM,
                sp.Tuple(*[v for v in front_expansion().values()]),
                "Front k >= 1 of C_m^n(s) (derivations.acoustic step 7): the coefficients of (Omega s)**(-nu),\n"

@@ -5,23 +5,15 @@ terms per sample in the small-t bands of a de Hoog inversion. Each ĉ_q of the g
 (:func:`fsilib._generated.acoustic.cq1_mp`) costs 8 scaled Bessel functions and ~30 mpmath
 operations, 0.5–3 ms at 43 digits (measured). This module computes the same ĉ_q from
 
-**the Hankel form** (|κ| ≥ ``R``): with e^{z}K_ν(z) = √(π/2z) H_ν(z), H_ν(z) = Σ_k a_k(ν) z^{−k}
-(DLMF 10.17.1, 10.40.2) and I_ν written with K_ν(−z) (DLMF 10.34.2), the scaled form of Eq. (58)
-at r = 1 reduces exactly (the e^{−2κ} parts of I₁ cancel between numerator and denominator) to
-
-.. math:: \hat c_q(1,s) = \Delta_q\, u\,\frac{p_1(u) + E\,p_1(-u)}{p_2(u) - E\,p_2(-u)},\qquad
-          u = 1/\kappa_q,\quad E = e^{-2\kappa_q(\alpha-1)},
-
-p₁(u) = h₁(u) b(−u/α), p₂(u) = b(u) b(−u/α), h₁(u) = Σ a_k(1) u^k, b(u) = Σ (a_k(0) + a_{k−1}(1)) u^k
-(b(1/z) = zH₀(z) + H₁(z) ∝ −zK₁'(z)). p₁, p₂ are single power series (coefficients computed once),
-so one ĉ_q costs a square root, an exponential and two polynomial evaluations (even and odd parts
-in u²) instead of 8 Bessel functions; where |E| < 2^{−p−30} (evanescent modes, Re κ large) the
-reflection-free f(u) = u p₁(u)/p₂(u) is one series. The series are asymptotic: they are truncated
-at the first term below 2^{−p−GUARD} at the group's smallest |κ| (|κ| ≥ R, R chosen so that such
-a term exists), and 1000 times that term is added to each value as the radius of its ball
-(the remainder of the Hankel series is at most 2χ(n)e^{|ν²−1/4|π/|z|} times the first omitted
-term, DLMF 10.40.10–11, i.e. ≤ 30 for n ≤ 200 and |z| ≥ 40; the factor also covers the
-truncation of the products);
+**the Hankel form** (|κ| ≥ ``R``), derived and printed as ``cq1_hankel`` in
+:mod:`derivations.acoustic` (step 8): one ĉ_q costs a square root, an exponential and two
+evaluations of the power series p₁, p₂ (even and odd parts in u²; coefficients computed once)
+instead of 8 Bessel functions, and where |E| < 2^{−p−30} (evanescent modes) the reflection-free
+f = p₁/p₂ is one series. The series are asymptotic: they are truncated at the first term below
+2^{−p−GUARD} at the group's smallest |κ| (|κ| ≥ R, R chosen so that such a term exists), and 1000
+times that term is added to each value as the radius of its ball (the remainder of the Hankel
+series is at most 2χ(n)e^{|ν²−1/4|π/|z|} times the first omitted term, DLMF 10.40.10–11, i.e.
+≤ 30 for n ≤ 200 and |z| ≥ 40; the factor also covers the truncation of the products);
 
 **Arb's Bessel functions** (|κ| < R): the generated ĉ_q with :mod:`fsilib._arb` Bessel functions,
 exactly as before.
@@ -260,7 +252,7 @@ class QSum:
                         fe, fo = ef.evaluate(vs, algorithm="iter"), of.evaluate(vs, algorithm="iter")
                         for i, q in enumerate(qs):
                             u = us[i]
-                            out[q] = u * (fe[i] + u * fo[i] + errc)
+                            out[q] = _g.cq1_hankel_free_mp(u, fe[i] + u * fo[i] + errc)
                         continue
                     self.stats["hankel"] += len(qs)
                     E1, O1 = e1.evaluate(vs, algorithm="iter"), o1.evaluate(vs, algorithm="iter")
@@ -269,9 +261,8 @@ class QSum:
                         u = us[i]
                         E = (-2 * am1 * kap[q]).exp()
                         uO1, uO2 = u * O1[i], u * O2[i]
-                        num = (E1[i] + uO1 + errc) + E * (E1[i] - uO1 + errc)
-                        den = (E2[i] + uO2 + errc) - E * (E2[i] - uO2 + errc)
-                        out[q] = u * num / den
+                        out[q] = _g.cq1_hankel_mp(u, E, E1[i] + uO1 + errc, E1[i] - uO1 + errc,
+                                                  E2[i] + uO2 + errc, E2[i] - uO2 + errc)
         return out
 
     def _scaled_hankel(self, zs):

@@ -1,21 +1,12 @@
 r"""ĉ_q(1, s) of Eq. (58) in double precision by the Hankel form, for |κ_q| ≥ ``radius(alpha)``.
 
-The generated kernel (:func:`fsilib._generated.acoustic.cq1_np`) costs 8 scaled Bessel functions
-and ~40 array operations per (s, q). For |κ| large the same value is, exactly up to the truncation
-of asymptotic series (the derivation is in :mod:`fsilib.fluids._acoustic_arb`, where it serves
-the high-precision path; tests/test_high_precision.py checks it against the generated kernel to
-1e-42):
-
-.. math:: \hat c_q(1,s) = \Delta_q\, u\,\frac{p_1(u) + E\,p_1(-u)}{p_2(u) - E\,p_2(-u)},\qquad
-          u = 1/\kappa_q,\quad E = e^{-2\kappa_q(\alpha-1)},
-
-p₁(u) = h₁(u) b(−u/α), p₂(u) = b(u) b(−u/α), h₁(u) = Σ a_k(1) u^k, b(u) = Σ (a_k(0) + a_{k−1}(1)) u^k,
-a_k(ν) the Hankel coefficients (DLMF 10.17.1). Where |E| < 1e-18 (evanescent modes) the value is
-Δ_q u f(u), f = p₁/p₂, one series. Each series is truncated where its first omitted term at the
+The Hankel form ĉ_q = Δ_q u (p₁(u) + E p₁(−u))/(p₂(u) − E p₂(−u)) is derived, and printed as
+``cq1_hankel``, in :mod:`derivations.acoustic` (step 8). Here the power series p₁, p₂ and
+f = p₁/p₂ (for |E| < 1e-18, evanescent modes) are truncated where their first omitted term at the
 group's smallest |κ| is below 1e-18 (the remainder of a Hankel series is at most ~30 times its
-first omitted term at |z| ≥ 20, DLMF 10.40.10–11): the Hankel form agrees with the generated
-kernel within the first-order conditioning bound near the annulus poles, ~1e-15 elsewhere
-(tests/test_acoustic.py); 0.13 against 1.35 µs per term (benchmarks/run.py, part b).
+first omitted term at |z| ≥ 20, DLMF 10.40.10–11): the result agrees with the generated kernel
+within the first-order conditioning bound near the annulus poles, ~1e-15 elsewhere
+(tests/test_acoustic.py), at 0.13 against 1.35 µs per term (benchmarks/run.py, part b).
 """
 from __future__ import annotations
 
@@ -23,6 +14,7 @@ import functools
 
 import numpy as np
 
+from .._generated import acoustic as _g
 from .._special import _hankel_coefficients
 from .._special import horner as _horner
 
@@ -82,13 +74,13 @@ def cq1(kappa, q, alpha):
         ev = np.abs(E) < EPS
         if ev.any():
             ue = u[ev]
-            val[ev] = ue * _horner(f[:K], ue)
+            val[ev] = _g.cq1_hankel_free_np(ue, _horner(f[:K], ue))
         pr = ~ev
         if pr.any():
             up, Ep = u[pr], E[pr]
             w = up * up
             e1, o1 = _horner(p1[0:K:2], w), up * _horner(p1[1:K:2], w)
             e2, o2 = _horner(p2[0:K:2], w), up * _horner(p2[1:K:2], w)
-            val[pr] = up * ((e1 + o1) + Ep * (e1 - o1)) / ((e2 + o2) - Ep * (e2 - o2))
+            val[pr] = _g.cq1_hankel_np(up, Ep, e1 + o1, e1 - o1, e2 + o2, e2 - o2)
         out[sel] = val
     return np.where(np.asarray(q) == 0, 1.0, 2.0) * out
