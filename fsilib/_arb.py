@@ -309,7 +309,7 @@ def _cached(key, keep, make):
 
 def closed_form_tail(G, zeta_table, alt_table, a, b):
     """The bilinear form a Z₄ aᵀ + b Z₈ bᵀ + a W₆ bᵀ + b W₆ aᵀ of
-    :func:`fsilib.fluids.potential.closed_form_tail`, entirely in Arb (one radius check at the end).
+    :func:`fsilib.fluids._qseries.closed_form_tail`, entirely in Arb (one radius check at the end).
 
     ``zeta_table``, ``alt_table``: exact arb balls of the Hurwitz tables ζ̃_p, η̃_p; ``a``, ``b``:
     (N, J) object arrays of mpf; ``G``: the coefficients G_p (mpf: real result, mpc: complex).

@@ -220,7 +220,7 @@ MOMENT_GUARD_DIGITS = 30
 
 @functools.lru_cache(maxsize=64)
 def _weight_moments(m, n, digits, split):
-    from .fluids.potential import hurwitz_tables
+    from .fluids._qseries import hurwitz_tables
 
     N = max(m, n)
     dps = (digits or 15) + MOMENT_GUARD_DIGITS

@@ -11,7 +11,7 @@ import pytest
 
 from fsilib import _arb, _special
 from fsilib.fluids import Acoustic, Potential
-from fsilib.fluids import potential as _pot
+from fsilib.fluids import _qseries as _pot
 
 pytestmark = pytest.mark.skipif(not _arb.AVAILABLE, reason="python-flint not installed: nothing fast to test")
 

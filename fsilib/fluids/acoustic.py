@@ -26,8 +26,9 @@ from .._generated import potential as _gp
 from ..validation import check_array, check_digits, check_int, check_real
 from . import _acoustic_hankel as _hankel
 from . import _acoustic_taylor as _taylor
+from ._qseries import closed_form_tail, cq1_static, g_coefficients, hurwitz_tables, tail_leading
 from .base import FluidKernels, FluidModel
-from .potential import Potential, _g_coefficients, closed_form_tail, hurwitz_tables
+from .potential import Potential
 
 __all__ = ["Acoustic"]
 
@@ -255,7 +256,7 @@ class Acoustic(FluidModel):
         ratio = (float(self.Omega) * smax / (float(self.gamma) * k0)) ** 2
         I = 1 if ratio == 0 else max(1, int(math.ceil(math.log(eps / 100) / math.log(ratio))) + 1)
         kap0 = float(self.gamma) * k0 * math.sqrt(max(1 - ratio, 0.5))
-        g = _g_coefficients(D + 10)
+        g = g_coefficients(D + 10)
         Jg = len(g)
         for j, gj in enumerate(g):
             if abs(float(gj)) / kap0 ** (j + 1) < eps / 1000:
@@ -384,7 +385,7 @@ class Acoustic(FluidModel):
         C_i = beam.phi0(N)[None, :] * ci1[:, None]
         if Q is not None:
             C = self._direct_np(s, N, Q)
-            tail = self._potential._tail_leading(N, Q)
+            tail = tail_leading(N, Q, self.gamma)
             return FluidKernels(C_i=C_i, C=(C + np.swapaxes(C, 1, 2)) / 2, Q=Q, tail_estimate=tail,
                                 settings={**self.parameters(), "tail": False})
         Q0s, base = self.tail_start(s, N)
@@ -398,7 +399,7 @@ class Acoustic(FluidModel):
         if np.any(big):
             sb = s[big]
             C[big] = self._direct_np(sb, N, DIRECT_CAP)
-            lead = self._potential._tail_leading(N, DIRECT_CAP)
+            lead = tail_leading(N, DIRECT_CAP, self.gamma)
             ratio = float(np.max(np.abs(Om * sb))) / (DIRECT_CAP * math.pi * float(self.gamma)) + 1
             est = max(est, lead * ratio, math.sqrt(DIRECT_CAP) * 1.1e-16 * float(np.max(np.abs(C[big]))))
         Q0s = np.where(big, base, Q0s)
@@ -406,7 +407,7 @@ class Acoustic(FluidModel):
         b = np.maximum(0, np.ceil(np.log2(Q0s / base))).astype(int)
         b[big] = -1
         parts = beam.projection_parts(N)
-        g = _g_coefficients(26)
+        g = g_coefficients(26)
         for bb in np.unique(b[b >= 0]):
             idx = np.nonzero(b == bb)[0]
             Q0 = int(base * 2 ** bb)
@@ -460,7 +461,7 @@ class Acoustic(FluidModel):
             if not (fast and sv != 0):   # the fast path keeps its own table (QSum)
                 P, P_rows = self._projections_mp(N, Q0, D)
             if sv == 0:
-                c = self._potential._cq1(Q0, D)
+                c = cq1_static(self.alpha, self.gamma, Q0, D)
                 A = (P * c[None, :]).dot(P.T)
             elif fast:   # Hankel form / Arb Bessel, Arb Gram (fluids/_acoustic_arb.py)
                 A = self._qsum(N, mpmath.mp.prec).gram(sv, Q0)
@@ -477,7 +478,7 @@ class Acoustic(FluidModel):
                 est = max(est, math.sqrt(Q0) * 10.0 ** (-D) * float(max(abs(v) for v in A.ravel())))
             C[k] = A
         if Q is not None:
-            est = self._potential._tail_leading(N, Q)
+            est = tail_leading(N, Q, self.gamma)
         return FluidKernels(C_i=C_i, C=C, Q=Qused, tail_estimate=est,
                             settings={**self.parameters(), "tail": Q is None})
 
@@ -534,7 +535,7 @@ class Acoustic(FluidModel):
         if worst_case:
             smax = max(smax, (Q0 - 1) * math.pi * float(self.gamma) / (2 * float(self.Omega)))
         J, Jg, I = self._tail_orders(Q0, smax, N, D)
-        G = self._G((self.Omega * sv / self.gamma) ** 2, _g_coefficients(mpmath.mp.dps), Jg, I, Jg + 2 * I + 1, "mp")
+        G = self._G((self.Omega * sv / self.gamma) ** 2, g_coefficients(mpmath.mp.dps), Jg, I, Jg + 2 * I + 1, "mp")
         cache = self.__dict__.setdefault("_parts_mp", {})
         key = (N, mpmath.mp.dps, J)
         if key not in cache:   # the same arrays every call (fsilib._arb caches their Arb matrices by id)

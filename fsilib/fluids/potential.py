@@ -24,126 +24,19 @@ import numpy as np
 from .. import _arb, beam
 from .._generated import potential as _g
 from ..validation import check_array, check_digits, check_int, check_real
+from ._qseries import closed_form_tail, cq1_static, g_coefficients, tail_leading
 from .base import FluidKernels, FluidModel
 
-__all__ = ["Potential", "closed_form_tail", "hurwitz_tables"]
-
-@functools.lru_cache(maxsize=8)
-def _g_coefficients(digits):
-    """g_j (j = 1..J) of c_q(1)/Δ_q ~ Σ g_j κ^{−j}, at the requested precision (mpf tuple)."""
-    with mpmath.workdps(digits):
-        return tuple(mpmath.mpf(v) for v in _g.asymptotic_g_mp())
-
+__all__ = ["Potential"]
 
 @functools.lru_cache(maxsize=64)
 def _kappa_hankel(D):
     """Smallest κ (from (D+1)ln10/2 + 5 up, steps of 5 %) where the Hankel series of c_q(1) has a term < 10^{−D}/1000."""
-    logs = [float(mpmath.log10(abs(gj))) for gj in _g_coefficients(30)]
+    logs = [float(mpmath.log10(abs(gj))) for gj in g_coefficients(30)]
     kap = (D + 1) * math.log(10) / 2 + 5
     while min(lg - (j + 1) * math.log10(kap) for j, lg in enumerate(logs)) >= -D - 3:
         kap *= 1.05
     return kap
-
-
-def _hurwitz(p, num, den=1):
-    """ζ(p, num/den) at the working precision: Arb (:func:`fsilib._arb.hurwitz_zeta`, ball checked,
-    ~0.1 ms) when python-flint imports, else ``mpmath.zeta`` (~2 ms); both are correctly rounded to
-    the working precision up to an ulp, and the tables are computed 10 digits above the target."""
-    if _arb.AVAILABLE:
-        return _arb.hurwitz_zeta(p, num, den)
-    return mpmath.zeta(p, mpmath.mpf(num) / den)
-
-
-def _alt_hurwitz(p, Q):
-    """Σ_{q≥Q} (−1)^q q^{−p} = (−1)^Q 2^{−p} [ζ(p, Q/2) − ζ(p, (Q+1)/2)] (working precision)."""
-    sign = 1 if Q % 2 == 0 else -1
-    return sign * mpmath.mpf(2) ** (-p) * (_hurwitz(p, Q, 2) - _hurwitz(p, Q + 1, 2))
-
-
-@functools.lru_cache(maxsize=32)
-def hurwitz_tables(Q0, P, dps):
-    """(ζ̃_p, η̃_p), p < P: Σ_{q≥Q₀} k^{−p} = π^{−p} ζ(p, Q₀) and Σ_{q≥Q₀} (−1)^q k^{−p}, k = qπ, at dps digits.
-
-    Entries p ≤ 1 (divergent sums) are 0 and never used (the tail terms start at k^{−5}).
-    """
-    with mpmath.workdps(dps):
-        zt = tuple(_hurwitz(p, Q0) / mpmath.pi**p if p > 1 else mpmath.mpf(0) for p in range(P))
-        at = tuple(_alt_hurwitz(p, Q0) / mpmath.pi**p if p > 1 else mpmath.mpf(0) for p in range(P))
-    return zt, at
-
-
-#: digits above the target at which the base tables of :func:`_arb_hurwitz_tables` are computed
-_BASE_EXTRA_DIGITS = 20
-
-
-@functools.lru_cache(maxsize=64)
-def _arb_base_table(Qb, Pb, dps):
-    """Fresh Hurwitz tables at Q_b, p < P_b, at dps + ``_BASE_EXTRA_DIGITS`` digits, as Arb balls."""
-    zt, at = hurwitz_tables(Qb, Pb, dps + _BASE_EXTRA_DIGITS)
-    with mpmath.workdps(dps + _BASE_EXTRA_DIGITS):
-        return tuple(_arb.arb_rows([zt])[0]), tuple(_arb.arb_rows([at])[0])
-
-
-@functools.lru_cache(maxsize=32)
-def _arb_hurwitz_tables(Q0, P, dps):
-    """The Hurwitz tables of :func:`hurwitz_tables` (Q₀, p < P) as Arb balls, for
-    :func:`fsilib._arb.closed_form_tail`; a deterministic function of (Q₀, P, dps).
-
-    The acoustic tail starts at a different Q₀ for nearly every s, and a fresh table costs ~3P Hurwitz
-    zeta values (~0.3 s at P ≈ 200). The table at Q₀ is derived from a *base* table at
-    Q_b = Q₀ − (Q₀ mod step) (step a power of two, a function of Q₀ and P only, so the result never
-    depends on the call history) by the exact recurrences ζ̃_p(Q+1) = ζ̃_p(Q) − (Qπ)^{−p},
-    η̃_p(Q+1) = η̃_p(Q) − (−1)^Q (Qπ)^{−p}. The subtraction costs entry p a relative factor
-    (Q₀/Q_b)^p; the base is computed ``_BASE_EXTRA_DIGITS`` digits above the target and
-    (Q₀/Q_b)^P ≤ 10^{EXTRA − 3} is enforced, so every entry keeps the target precision
-    (the balls carry the error; :func:`fsilib._arb.closed_form_tail` checks the result's radius).
-    """
-    Pb = 32 * -(-P // 32)
-    ratio = 10.0 ** ((_BASE_EXTRA_DIGITS - 3) / Pb)          # allowed Q₀/Q_b
-    step = 1
-    while 2 * step <= Q0 * (1 - 1 / ratio):
-        step *= 2
-    Qb = Q0 - Q0 % step
-    if Qb < 1 or (Q0 / Qb) ** Pb > 10.0 ** (_BASE_EXTRA_DIGITS - 3):   # pragma: no cover - guard
-        Qb = Q0
-    zb, ab = _arb_base_table(Qb, Pb, dps)
-    zb, ab = list(zb[:P]), list(ab[:P])
-    if Qb < Q0:
-        fl = _arb._flint
-        with fl.ctx.workprec(int((dps + _BASE_EXTRA_DIGITS) * 3.33) + 24):
-            pi_inv = 1 / fl.arb.pi()
-            for q in range(Qb, Q0):
-                x = pi_inv / q
-                sign = 1 if q % 2 == 0 else -1
-                xp = x * x
-                for p in range(2, P):
-                    zb[p] -= xp
-                    ab[p] -= sign * xp
-                    xp *= x
-    return tuple(zb), tuple(ab)
-
-
-def closed_form_tail(G, Q0, a, b):
-    """Σ_{q≥Q₀} φ_m^q φ_n^q c(q) for c(q) ~ Σ_p G_p k^{−p}, k = qπ, at the current mpmath precision.
-
-    With φ_m^q = (−1)^q E_m + O_m, E_m = Σ_j a[m, j] k^{−(4j+2)}, O_m = Σ_j b[m, j] k^{−(4j+4)}
-    (:meth:`fsilib.beam.ProjectionParts.coefficients`), the tail is the bilinear form
-    a Z₄ aᵀ + b Z₈ bᵀ + a W₆ bᵀ + b W₆ aᵀ with Hankel matrices Z_o[j, l] = Σ_p G_p ζ̃_{4j+4l+o+p}
-    (W: the alternating sums η̃). Shared by the potential (G real) and acoustic (G complex) tails.
-    Returns an object array (N, N).
-    """
-    J = a.shape[1]
-    PG = len(G)
-    if _arb.AVAILABLE:  # the Hankel products and the bilinear form in Arb matrices (radius checked)
-        zb, ab = _arb_hurwitz_tables(Q0, 8 * J + 8 + PG, mpmath.mp.dps)
-        return _arb.closed_form_tail(G, zb, ab, a, b)
-    zt, at = hurwitz_tables(Q0, 8 * J + 8 + PG, mpmath.mp.dps)
-    Z = [mpmath.fsum(G[p] * zt[i + p] for p in range(PG)) for i in range(8 * J + 8)]
-    W = [mpmath.fsum(G[p] * at[i + p] for p in range(PG)) for i in range(8 * J + 8)]
-    H = lambda X, off: mpmath.matrix([[X[4 * j + 4 * l + off] for l in range(J)] for j in range(J)])  # noqa: E731
-    Am, Bm = mpmath.matrix(a.tolist()), mpmath.matrix(b.tolist())
-    T = Am * H(Z, 4) * Am.T + Bm * H(Z, 8) * Bm.T + Am * H(W, 6) * Bm.T + Bm * H(W, 6) * Am.T
-    return np.array(T.tolist(), dtype=object)
 
 
 class Potential(FluidModel):
@@ -245,15 +138,6 @@ class Potential(FluidModel):
                 out[idx] = _g.c0_mp(rv, a) if qv == 0 else _g.cq_mp(rv, qv, a, g)
             return out[()] if scalar else out
 
-    def _cq1(self, Q, digits):
-        """c_q(1) for q = 0..Q−1 (float array or object array of mpf)."""
-        if digits is None:
-            q = np.arange(1, Q)
-            return np.concatenate([[_g.c0_np(1.0, float(self.alpha))], _g.cq1_np(q, float(self.alpha), float(self.gamma))])
-        with mpmath.workdps(digits):
-            a, g = mpmath.mpf(self.alpha), mpmath.mpf(self.gamma)
-            return np.array([_g.c0_mp(mpmath.mpf(1), a)] + [_g.cq1_mp(q, a, g) for q in range(1, Q)], dtype=object)
-
     # ------------------------------------------------------------------ added mass
     def tail_start(self, N, digits=None):
         """Q₀, the first q of the closed-form tail (see module docstring).
@@ -276,7 +160,7 @@ class Potential(FluidModel):
             return self._cache[key]
         if Q is not None:
             Q = check_int("Q", Q, lo=1, what="number of vertical fluid modes q = 0..Q-1")
-            A, tail = self._direct(N, Q, digits), self._tail_leading(N, Q)
+            A, tail = self._direct(N, Q, digits), tail_leading(N, Q, self.gamma)
         else:
             Q = self.tail_start(N, digits) if Q0 is None else check_int("Q0", Q0, lo=self.tail_start(N, digits))
             D = 16 if digits is None else digits
@@ -299,19 +183,13 @@ class Potential(FluidModel):
     def _direct(self, N, Q, digits):
         """Σ_{q<Q} φ_m^q φ_n^q c_q(1)."""
         P = beam.projections(N, Q - 1, digits)
-        c = self._cq1(Q, digits)
+        c = cq1_static(self.alpha, self.gamma, Q, digits)
         if digits is None:
             return (P * c[None, :]) @ P.T
         with mpmath.workdps(digits):
             if _arb.AVAILABLE:  # in Arb, radius checked: ~2N²Q mpmath operations avoided
                 return _arb.gram(_arb.arb_rows(P), list(c))
             return (P * c[None, :]).dot(P.T)
-
-    def _tail_leading(self, N, Q):
-        """Leading-order size of the omitted tail Σ_{q≥Q}: 8 λ_mλ_nτ_mτ_n/γ · π⁻⁵ ζ(5, Q) (max over m, n)."""
-        parts = beam.projection_parts(N)
-        a = np.abs(parts.coefficients(1)[0][:, 0])
-        return float(np.max(np.outer(a, a)) * 2 / float(self.gamma) * float(mpmath.zeta(5, Q)) / math.pi**5)
 
     def _tail(self, N, Q0, D, gamma):
         """Closed-form tail Σ_{q≥Q₀} φ_m^q φ_n^q c_q(1) at the current mpmath precision, and its error
@@ -323,7 +201,7 @@ class Potential(FluidModel):
         J = max(2, int(mpmath.ceil(mpmath.log(eps / 100) / (4 * mpmath.log(lam_N / k0)))) + 1)
         a, b = parts.coefficients(J)                         # E: k^-(4j+2), O: k^-(4j+4)
         kappa0 = gamma * k0
-        g_all = _g_coefficients(mpmath.mp.dps)
+        g_all = g_coefficients(mpmath.mp.dps)
         g = []
         for j, gj in enumerate(g_all):                      # Hankel series up to its smallest term < eps
             g.append(2 * gj)                                # Δ_q = 2 for q ≥ 1
