@@ -4,7 +4,8 @@ Both sum it directly for q < Q₀ and the tail q ≥ Q₀ in closed form: with k
 (from the Hankel expansion c_q(1)/Δ_q ~ Σ_j g_j κ^{−j}, :func:`g_coefficients`, derived in
 :mod:`derivations.potential`) and φ_m^q = (−1)^q E_m(k) + O_m(k) (:func:`fsilib.beam.projection_parts`),
 the tail is a finite combination of Hurwitz zeta values (:func:`hurwitz_tables`,
-:func:`closed_form_tail`).
+:func:`closed_form_tail`). For the acoustic ĉ_q(1, s) the G_p depend on s through the binomial
+series of κ_q^{−j} (:func:`binomial_tail_coefficients`).
 """
 from __future__ import annotations
 
@@ -17,7 +18,8 @@ import numpy as np
 from .. import _arb, beam
 from .._generated import potential as _g
 
-__all__ = ["closed_form_tail", "cq1_static", "g_coefficients", "hurwitz_tables", "tail_leading"]
+__all__ = ["binomial_tail_coefficients", "closed_form_tail", "cq1_static", "g_coefficients", "hurwitz_tables",
+           "tail_leading"]
 
 
 @functools.lru_cache(maxsize=8)
@@ -144,3 +146,63 @@ def tail_leading(N, Q, gamma):
     parts = beam.projection_parts(N)
     a = np.abs(parts.coefficients(1)[0][:, 0])
     return float(np.max(np.outer(a, a)) * 2 / float(gamma) * float(mpmath.zeta(5, Q)) / math.pi**5)
+
+
+def _binom_half(j, i):
+    """binom(−j/2, i) as a float recursion (exact enough for i ≤ 60)."""
+    out = 1.0
+    for k in range(i):
+        out *= (-j / 2 - k) / (k + 1)
+    return out
+
+
+def binomial_tail_coefficients(w, g, gamma, Jg, I, P, backend):
+    """Coefficients G_p (p < P) of the acoustic ĉ_q(1, s) ~ Σ_p G_p k^{−p} for q ≥ Q₀ (Eq. 62), w = (Ωs/γ)²:
+    2 Σ_{j≤Jg} g_j κ_q^{−j} with κ_q^{−j} = (γk)^{−j} Σ_{i≤I} binom(−j/2, i) w^i k^{−2i}.
+
+    ``backend="np"``: w a complex array, G of shape (len(w), P); "mp": w one number, G a list (Arb
+    balls when python-flint imports).
+    """
+    if backend == "np":
+        G = np.zeros((w.size, P), dtype=complex)
+        gam = float(gamma)
+        for j in range(1, Jg + 1):
+            base = 2 * float(g[j - 1]) * gam ** (-j)
+            wp = np.ones(w.size, dtype=complex)
+            for i in range(I + 1):
+                p = j + 2 * i
+                if p < P:
+                    G[:, p] += base * _binom_half(j, i) * wp
+                wp = wp * w
+        return G
+    if _arb.AVAILABLE:   # G_p = Σ_i C[p, i] w^i with the real table C cached: one Arb product
+        # kept as balls: closed_form_tail checks the radius of the tail it forms from them
+        return _arb.polynomial_rows(_binomial_table(g, gamma, Jg, I, P, mpmath.mp.prec), w, I, balls=True)
+    G = [mpmath.mpc(0)] * P
+    gam = mpmath.mpf(gamma)
+    for j in range(1, Jg + 1):
+        base = 2 * g[j - 1] * gam ** (-j)
+        bino, wp = mpmath.mpf(1), mpmath.mpc(1)
+        for i in range(I + 1):
+            p = j + 2 * i
+            if p < P:
+                G[p] += base * bino * wp
+            bino *= (-mpmath.mpf(j) / 2 - i) / (i + 1)
+            wp *= w
+    return G
+
+
+@functools.lru_cache(maxsize=32)
+def _binomial_table(g, gamma, Jg, I, P, prec):
+    """C[p, i] = 2 g_j γ^{−j} binom(−j/2, i), j = p − 2i (1 ≤ j ≤ Jg), as exact Arb balls, computed at
+    the current precision ``prec``: the coefficients of G_p = Σ_i C[p, i] w^i."""
+    gam = mpmath.mpf(gamma)
+    C = [[mpmath.mpf(0)] * (I + 1) for _ in range(P)]
+    for j in range(1, Jg + 1):
+        base = 2 * g[j - 1] * gam ** (-j)
+        bino = mpmath.mpf(1)
+        for i in range(I + 1):
+            if j + 2 * i < P:
+                C[j + 2 * i][i] = base * bino
+            bino *= (-mpmath.mpf(j) / 2 - i) / (i + 1)
+    return _arb._flint.acb_mat(_arb.arb_rows(C))   # exact entries: one conversion, reused

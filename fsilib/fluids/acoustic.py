@@ -26,7 +26,8 @@ from .._generated import potential as _gp
 from ..validation import check_array, check_digits, check_int, check_real
 from . import _acoustic_hankel as _hankel
 from . import _acoustic_taylor as _taylor
-from ._qseries import closed_form_tail, cq1_static, g_coefficients, hurwitz_tables, tail_leading
+from ._qseries import (binomial_tail_coefficients, closed_form_tail, cq1_static, g_coefficients, hurwitz_tables,
+                       tail_leading)
 from .base import FluidKernels, FluidModel
 from .potential import Potential
 
@@ -52,14 +53,6 @@ def _check_s(s, digits):
             if not mpmath.isfinite(v):
                 raise ValueError(f"s = {v} is not finite: every s must be a finite complex number")
         return out
-
-
-def _binom_half(j, i):
-    """binom(−j/2, i) as a float recursion (exact enough for i ≤ 60)."""
-    out = 1.0
-    for k in range(i):
-        out *= (-j / 2 - k) / (k + 1)
-    return out
 
 
 #: high precision: the direct q-sum from the Hankel form of ĉ_q where |κ_q| is large and Arb's Bessel
@@ -264,36 +257,6 @@ class Acoustic(FluidModel):
                 break
         return J, Jg, I
 
-    def _G(self, w, g, Jg, I, P, backend):
-        """Coefficients G_p (p < P) of ĉ_q(1, s) ~ Σ_p G_p k^{−p}, w = (Ωs/γ)²; shape (len(w), P)."""
-        if backend == "np":
-            G = np.zeros((w.size, P), dtype=complex)
-            gam = float(self.gamma)
-            for j in range(1, Jg + 1):
-                base = 2 * float(g[j - 1]) * gam ** (-j)
-                wp = np.ones(w.size, dtype=complex)
-                for i in range(I + 1):
-                    p = j + 2 * i
-                    if p < P:
-                        G[:, p] += base * _binom_half(j, i) * wp
-                    wp = wp * w
-            return G
-        if _arb.AVAILABLE:   # G_p = Σ_i C[p, i] w^i with the real table C cached: one Arb product
-            # kept as balls: closed_form_tail checks the radius of the tail it forms from them
-            return _arb.polynomial_rows(self._G_table(g, Jg, I, P), w, I, balls=True)
-        G = [mpmath.mpc(0)] * P
-        gam = mpmath.mpf(self.gamma)
-        for j in range(1, Jg + 1):
-            base = 2 * g[j - 1] * gam ** (-j)
-            bino, wp = mpmath.mpf(1), mpmath.mpc(1)
-            for i in range(I + 1):
-                p = j + 2 * i
-                if p < P:
-                    G[p] += base * bino * wp
-                bino *= (-mpmath.mpf(j) / 2 - i) / (i + 1)
-                wp *= w
-        return G
-
     def kernels(self, s, N, Q=None, digits=None) -> FluidKernels:
         """Ĉ_i^n(s) = φ_n^0 ĉ_i(1, s) and Ĉ_m^n(s) = Σ_q φ_m^q φ_n^q ĉ_q(1, s) (Eq. 62).
 
@@ -419,7 +382,8 @@ class Acoustic(FluidModel):
             P = 8 * J + 8 + PG
             zt, at = hurwitz_tables(Q0, P, 26)
             zt, at = np.array([float(v) for v in zt]), np.array([float(v) for v in at])
-            G = self._G((Om * sb / float(self.gamma)) ** 2, g, Jg, I, PG, "np")        # (S, PG)
+            w = (Om * sb / float(self.gamma)) ** 2
+            G = binomial_tail_coefficients(w, g, self.gamma, Jg, I, PG, "np")            # (S, PG)
             ii = np.arange(8 * J + 8)[:, None] + np.arange(PG)[None, :]
             Z = G @ zt[ii].T                                                          # (S, 8J+8)
             W = G @ at[ii].T
@@ -491,25 +455,6 @@ class Acoustic(FluidModel):
             cache[(N, prec)] = QSum(self, N, prec)
         return cache[(N, prec)]
 
-    def _G_table(self, g, Jg, I, P):
-        """C[p, i] = 2 g_j γ^{−j} binom(−j/2, i), j = p − 2i (1 ≤ j ≤ Jg), as exact Arb balls (cached
-        per precision): the coefficients of G_p = Σ_i C[p, i] w^i of :meth:`_G`."""
-        cache = self.__dict__.setdefault("_G_tables", {})
-        key = (Jg, I, P, mpmath.mp.prec)
-        if key not in cache:
-            gam = mpmath.mpf(self.gamma)
-            C = [[mpmath.mpf(0)] * (I + 1) for _ in range(P)]
-            for j in range(1, Jg + 1):
-                base = 2 * g[j - 1] * gam ** (-j)
-                bino = mpmath.mpf(1)
-                for i in range(I + 1):
-                    if j + 2 * i < P:
-                        C[j + 2 * i][i] = base * bino
-                    bino *= (-mpmath.mpf(j) / 2 - i) / (i + 1)
-            fl = _arb._flint
-            cache[key] = fl.acb_mat(_arb.arb_rows(C))   # exact entries: one conversion, reused
-        return cache[key]
-
     def _projections_mp(self, N, Q0, D):
         """φ_m^q (q < Q₀) at D digits, sliced from a cached table (each column is computed on its own,
         so a slice equals ``beam.projections(N, Q₀ − 1, D)``), and its rows as exact Arb balls."""
@@ -535,7 +480,8 @@ class Acoustic(FluidModel):
         if worst_case:
             smax = max(smax, (Q0 - 1) * math.pi * float(self.gamma) / (2 * float(self.Omega)))
         J, Jg, I = self._tail_orders(Q0, smax, N, D)
-        G = self._G((self.Omega * sv / self.gamma) ** 2, g_coefficients(mpmath.mp.dps), Jg, I, Jg + 2 * I + 1, "mp")
+        G = binomial_tail_coefficients((self.Omega * sv / self.gamma) ** 2, g_coefficients(mpmath.mp.dps), self.gamma,
+                                       Jg, I, Jg + 2 * I + 1, "mp")
         cache = self.__dict__.setdefault("_parts_mp", {})
         key = (N, mpmath.mp.dps, J)
         if key not in cache:   # the same arrays every call (fsilib._arb caches their Arb matrices by id)
