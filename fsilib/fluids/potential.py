@@ -10,8 +10,9 @@ directly for q < Q₀ and the tail q ≥ Q₀ is summed *in closed form*: with k
 φ_m^q = (−1)^q E_m(k) + O_m(k) (:func:`fsilib.beam.projection_parts`, expansions in 1/k) and
 c_q(1) = 2 Σ_j g_j (γk)^{−j} + O(e^{−2qπγ(α−1)}) (Hankel expansion, :mod:`derivations.potential`),
 so the tail is a finite combination of Hurwitz zeta values Σ_{q≥Q₀} k^{−p} = π^{−p} ζ(p, Q₀) and
-of their alternating counterparts. Q₀ is chosen where the exponentially small part, the
-truncation of the Hankel series and of the beam series are all below the target precision.
+of their alternating counterparts (:mod:`fsilib.fluids._qseries`, shared with the acoustic model).
+Q₀ is chosen where the exponentially small part, the truncation of the Hankel series and of the
+beam series are all below the target precision.
 """
 from __future__ import annotations
 
