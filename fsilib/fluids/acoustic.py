@@ -26,8 +26,10 @@ from .._generated import potential as _gp
 from ..validation import check_array, check_digits, check_int, check_real
 from . import _acoustic_hankel as _hankel
 from . import _acoustic_taylor as _taylor
+from ._qseries import (binomial_tail_coefficients, closed_form_tail, cq1_static, g_coefficients, hurwitz_tables,
+                       tail_leading)
 from .base import FluidKernels, FluidModel
-from .potential import Potential, _g_coefficients, closed_form_tail, hurwitz_tables
+from .potential import Potential
 
 __all__ = ["Acoustic"]
 
@@ -51,14 +53,6 @@ def _check_s(s, digits):
             if not mpmath.isfinite(v):
                 raise ValueError(f"s = {v} is not finite: every s must be a finite complex number")
         return out
-
-
-def _binom_half(j, i):
-    """binom(−j/2, i) as a float recursion (exact enough for i ≤ 60)."""
-    out = 1.0
-    for k in range(i):
-        out *= (-j / 2 - k) / (k + 1)
-    return out
 
 
 #: high precision: the direct q-sum from the Hankel form of ĉ_q where |κ_q| is large and Arb's Bessel
@@ -255,43 +249,13 @@ class Acoustic(FluidModel):
         ratio = (float(self.Omega) * smax / (float(self.gamma) * k0)) ** 2
         I = 1 if ratio == 0 else max(1, int(math.ceil(math.log(eps / 100) / math.log(ratio))) + 1)
         kap0 = float(self.gamma) * k0 * math.sqrt(max(1 - ratio, 0.5))
-        g = _g_coefficients(D + 10)
+        g = g_coefficients(D + 10)
         Jg = len(g)
         for j, gj in enumerate(g):
             if abs(float(gj)) / kap0 ** (j + 1) < eps / 1000:
                 Jg = j + 1
                 break
         return J, Jg, I
-
-    def _G(self, w, g, Jg, I, P, backend):
-        """Coefficients G_p (p < P) of ĉ_q(1, s) ~ Σ_p G_p k^{−p}, w = (Ωs/γ)²; shape (len(w), P)."""
-        if backend == "np":
-            G = np.zeros((w.size, P), dtype=complex)
-            gam = float(self.gamma)
-            for j in range(1, Jg + 1):
-                base = 2 * float(g[j - 1]) * gam ** (-j)
-                wp = np.ones(w.size, dtype=complex)
-                for i in range(I + 1):
-                    p = j + 2 * i
-                    if p < P:
-                        G[:, p] += base * _binom_half(j, i) * wp
-                    wp = wp * w
-            return G
-        if _arb.AVAILABLE:   # G_p = Σ_i C[p, i] w^i with the real table C cached: one Arb product
-            # kept as balls: closed_form_tail checks the radius of the tail it forms from them
-            return _arb.polynomial_rows(self._G_table(g, Jg, I, P), w, I, balls=True)
-        G = [mpmath.mpc(0)] * P
-        gam = mpmath.mpf(self.gamma)
-        for j in range(1, Jg + 1):
-            base = 2 * g[j - 1] * gam ** (-j)
-            bino, wp = mpmath.mpf(1), mpmath.mpc(1)
-            for i in range(I + 1):
-                p = j + 2 * i
-                if p < P:
-                    G[p] += base * bino * wp
-                bino *= (-mpmath.mpf(j) / 2 - i) / (i + 1)
-                wp *= w
-        return G
 
     def kernels(self, s, N, Q=None, digits=None) -> FluidKernels:
         """Ĉ_i^n(s) = φ_n^0 ĉ_i(1, s) and Ĉ_m^n(s) = Σ_q φ_m^q φ_n^q ĉ_q(1, s) (Eq. 62).
@@ -384,7 +348,7 @@ class Acoustic(FluidModel):
         C_i = beam.phi0(N)[None, :] * ci1[:, None]
         if Q is not None:
             C = self._direct_np(s, N, Q)
-            tail = self._potential._tail_leading(N, Q)
+            tail = tail_leading(N, Q, self.gamma)
             return FluidKernels(C_i=C_i, C=(C + np.swapaxes(C, 1, 2)) / 2, Q=Q, tail_estimate=tail,
                                 settings={**self.parameters(), "tail": False})
         Q0s, base = self.tail_start(s, N)
@@ -398,7 +362,7 @@ class Acoustic(FluidModel):
         if np.any(big):
             sb = s[big]
             C[big] = self._direct_np(sb, N, DIRECT_CAP)
-            lead = self._potential._tail_leading(N, DIRECT_CAP)
+            lead = tail_leading(N, DIRECT_CAP, self.gamma)
             ratio = float(np.max(np.abs(Om * sb))) / (DIRECT_CAP * math.pi * float(self.gamma)) + 1
             est = max(est, lead * ratio, math.sqrt(DIRECT_CAP) * 1.1e-16 * float(np.max(np.abs(C[big]))))
         Q0s = np.where(big, base, Q0s)
@@ -406,7 +370,7 @@ class Acoustic(FluidModel):
         b = np.maximum(0, np.ceil(np.log2(Q0s / base))).astype(int)
         b[big] = -1
         parts = beam.projection_parts(N)
-        g = _g_coefficients(26)
+        g = g_coefficients(26)
         for bb in np.unique(b[b >= 0]):
             idx = np.nonzero(b == bb)[0]
             Q0 = int(base * 2 ** bb)
@@ -418,7 +382,8 @@ class Acoustic(FluidModel):
             P = 8 * J + 8 + PG
             zt, at = hurwitz_tables(Q0, P, 26)
             zt, at = np.array([float(v) for v in zt]), np.array([float(v) for v in at])
-            G = self._G((Om * sb / float(self.gamma)) ** 2, g, Jg, I, PG, "np")        # (S, PG)
+            w = (Om * sb / float(self.gamma)) ** 2
+            G = binomial_tail_coefficients(w, g, self.gamma, Jg, I, PG, "np")            # (S, PG)
             ii = np.arange(8 * J + 8)[:, None] + np.arange(PG)[None, :]
             Z = G @ zt[ii].T                                                          # (S, 8J+8)
             W = G @ at[ii].T
@@ -460,7 +425,7 @@ class Acoustic(FluidModel):
             if not (fast and sv != 0):   # the fast path keeps its own table (QSum)
                 P, P_rows = self._projections_mp(N, Q0, D)
             if sv == 0:
-                c = self._potential._cq1(Q0, D)
+                c = cq1_static(self.alpha, self.gamma, Q0, D)
                 A = (P * c[None, :]).dot(P.T)
             elif fast:   # Hankel form / Arb Bessel, Arb Gram (fluids/_acoustic_arb.py)
                 A = self._qsum(N, mpmath.mp.prec).gram(sv, Q0)
@@ -477,7 +442,7 @@ class Acoustic(FluidModel):
                 est = max(est, math.sqrt(Q0) * 10.0 ** (-D) * float(max(abs(v) for v in A.ravel())))
             C[k] = A
         if Q is not None:
-            est = self._potential._tail_leading(N, Q)
+            est = tail_leading(N, Q, self.gamma)
         return FluidKernels(C_i=C_i, C=C, Q=Qused, tail_estimate=est,
                             settings={**self.parameters(), "tail": Q is None})
 
@@ -489,25 +454,6 @@ class Acoustic(FluidModel):
 
             cache[(N, prec)] = QSum(self, N, prec)
         return cache[(N, prec)]
-
-    def _G_table(self, g, Jg, I, P):
-        """C[p, i] = 2 g_j γ^{−j} binom(−j/2, i), j = p − 2i (1 ≤ j ≤ Jg), as exact Arb balls (cached
-        per precision): the coefficients of G_p = Σ_i C[p, i] w^i of :meth:`_G`."""
-        cache = self.__dict__.setdefault("_G_tables", {})
-        key = (Jg, I, P, mpmath.mp.prec)
-        if key not in cache:
-            gam = mpmath.mpf(self.gamma)
-            C = [[mpmath.mpf(0)] * (I + 1) for _ in range(P)]
-            for j in range(1, Jg + 1):
-                base = 2 * g[j - 1] * gam ** (-j)
-                bino = mpmath.mpf(1)
-                for i in range(I + 1):
-                    if j + 2 * i < P:
-                        C[j + 2 * i][i] = base * bino
-                    bino *= (-mpmath.mpf(j) / 2 - i) / (i + 1)
-            fl = _arb._flint
-            cache[key] = fl.acb_mat(_arb.arb_rows(C))   # exact entries: one conversion, reused
-        return cache[key]
 
     def _projections_mp(self, N, Q0, D):
         """φ_m^q (q < Q₀) at D digits, sliced from a cached table (each column is computed on its own,
@@ -534,7 +480,8 @@ class Acoustic(FluidModel):
         if worst_case:
             smax = max(smax, (Q0 - 1) * math.pi * float(self.gamma) / (2 * float(self.Omega)))
         J, Jg, I = self._tail_orders(Q0, smax, N, D)
-        G = self._G((self.Omega * sv / self.gamma) ** 2, _g_coefficients(mpmath.mp.dps), Jg, I, Jg + 2 * I + 1, "mp")
+        G = binomial_tail_coefficients((self.Omega * sv / self.gamma) ** 2, g_coefficients(mpmath.mp.dps), self.gamma,
+                                       Jg, I, Jg + 2 * I + 1, "mp")
         cache = self.__dict__.setdefault("_parts_mp", {})
         key = (N, mpmath.mp.dps, J)
         if key not in cache:   # the same arrays every call (fsilib._arb caches their Arb matrices by id)
