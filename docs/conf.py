@@ -32,6 +32,8 @@ autodoc_member_order = "bysource"
 autodoc_default_options = {"members": True, "undoc-members": False}
 suppress_warnings = ["myst.header", "mystnb.unknown_mime_type"]
 html_theme = "alabaster"
+# the notebooks' code lines run to ~120 characters: a page wide enough to show them unwrapped
+html_theme_options = {"page_width": "1320px", "sidebar_width": "240px", "body_max_width": "none"}
 # MathJax is loaded from its CDN unless FSILIB_MATHJAX names a local tex-mml-chtml.js (offline builds)
 if os.environ.get("FSILIB_MATHJAX"):
     html_static_path = [os.path.dirname(os.environ["FSILIB_MATHJAX"])]
