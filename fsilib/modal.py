@@ -167,6 +167,15 @@ class ModalSolution:
                                                tip=d["tip"].astype(float), instantaneous=d["instantaneous"].astype(float)))
         return copy
 
+    def with_frequencies_scaled(self, factor):
+        """A copy whose coupled frequencies Ω_k are multiplied by ``factor`` (same modes, gains and
+        precision): compared with this solution, it estimates the effect of rounding the phases Ω_k t."""
+        copy = object.__new__(ModalSolution)
+        for name in ("fluid", "N", "W", "M", "Q", "kernels", "digits"):
+            object.__setattr__(copy, name, getattr(self, name))
+        object.__setattr__(copy, "_data", dict(self._data, Omega=self._data["Omega"] * factor))
+        return copy
+
     # -- public quantities ------------------------------------------------------------------
     @property
     def coupled_frequencies(self):
