@@ -374,9 +374,10 @@ def _write_history(args, fluid, res):
     """The tip history of the result (its N, window and inversion coverage) on HISTORY_POINTS times,
     in double precision, with the error estimate of each value; written atomically."""
     import os
-    import tempfile
 
     import numpy as np
+
+    from ._io import atomic_write
 
     from .responses import tip_history
 
@@ -385,17 +386,14 @@ def _write_history(args, fluid, res):
                     method=res.method, max_frequency=res.settings.get("max_frequency") if res.method != "modal" else None)
     columns = [t, h["tip_displacement"], h["tip_absolute_acceleration"], h["tip_displacement_error_estimate"],
                h["tip_absolute_acceleration_error_estimate"]]
-    directory = os.path.dirname(os.path.abspath(args.history))
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".history.", suffix=".tmp")
-    try:  # written under a temporary name, renamed when complete; removed on any failure
-        with os.fdopen(fd, "w") as fh:
+
+    def write(tmp):
+        with open(tmp, "w") as fh:
             fh.write(",".join(HISTORY_COLUMNS) + "\n")
             for row in zip(*columns):
                 fh.write(",".join(repr(float(v)) for v in row) + "\n")
-        os.replace(tmp, args.history)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+
+    atomic_write(os.path.abspath(args.history), write)
 
 
 def _cmd_response(args):
@@ -470,16 +468,10 @@ def _cmd_sweep(args):
                   N=args.modes, quantity=args.quantity, closure=args.closure)
     if args.out:
         import os
-        import tempfile
 
-        fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(args.out)), suffix=".tmp")
-        os.close(fd)
-        try:  # renamed when complete; removed on any failure
-            curve.to_netcdf(tmp)
-            os.replace(tmp, args.out)
-        finally:
-            if os.path.exists(tmp):
-                os.remove(tmp)
+        from ._io import atomic_write
+
+        atomic_write(os.path.abspath(args.out), curve.to_netcdf)
     params = _parameters(args)
     params.update({"from": args.start, "to": args.stop})
     _emit({"fluid": args.fluid, "param": args.param, "values": [float(v) for v in values], "quantity": args.quantity,

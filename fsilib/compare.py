@@ -115,11 +115,12 @@ from __future__ import annotations
 import math
 import os
 import re
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from ._io import atomic_write
 
 __all__ = ["VALIDATION_CASES", "ComparisonError", "read_results", "compare", "figure", "add_parser", "run"]
 
@@ -607,16 +608,7 @@ def _write_png(comp, out):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     final = out / f"{comp.report['case']}_{comp.report['quantity']}_compare.png"
-    fd, tmp = tempfile.mkstemp(dir=out, prefix=f".{final.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        figure(comp).savefig(tmp, format="png")
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, final)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    return str(final)
+    return atomic_write(final, lambda tmp: figure(comp).savefig(tmp, format="png"))
 
 
 # ---------------------------------------------------------------------------------------------

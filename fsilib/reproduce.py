@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import csv
 import math
-import os
-import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
 from . import claims, figures
+from ._io import atomic_write
 
 __all__ = ["reproduce"]
 
@@ -37,20 +36,9 @@ QUICK_FIG7B_POINTS = 40
 CLOSURES = ("paper", "two-wall")
 
 
-def _atomic_write(path: Path, writer):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    os.close(fd)
-    try:
-        writer(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-
-
 def _save(out: Path, name: str, fig, data: dict, description: str):
-    _atomic_write(out / f"{name}.png", lambda p: fig.savefig(p, dpi=120, format="png"))
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write(out / f"{name}.png", lambda p: fig.savefig(p, dpi=120, format="png"))
 
     def write_csv(p):
         cols = list(data)
@@ -60,10 +48,10 @@ def _save(out: Path, name: str, fig, data: dict, description: str):
             for row in zip(*(np.asarray(data[c]) for c in cols)):
                 w.writerow([_cell(v) for v in row])
 
-    _atomic_write(out / f"{name}.csv", write_csv)
+    atomic_write(out / f"{name}.csv", write_csv)
     if any(k.endswith(claims.ERROR_SUFFIX) for k in data) and "_error" not in description:
         description = description.strip() + " *_error columns: each point's own error estimate (same units)."
-    _atomic_write(out / f"{name}.columns.txt",
+    atomic_write(out / f"{name}.columns.txt",
                   lambda p: Path(p).write_text(description.strip() + "\n\ncolumns: " + ", ".join(data) + "\n"))
 
 
@@ -237,7 +225,8 @@ def reproduce(out="out", quick=False, executor=None):
         "feature is outside the grid or at its edge is NOT RESOLVED.\n\n"
     )
     path = out / "REPORT.md"
-    _atomic_write(path, lambda p: Path(p).write_text(report.text(header)))
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write(path, lambda p: Path(p).write_text(report.text(header)))
     print(f"wrote {path} and figures into {out}/ in {time.perf_counter() - start:.1f} s")
     return path
 
