@@ -328,7 +328,7 @@ def test_failure_while_writing_leaves_no_files(tmp_path, monkeypatch):
         Path(path).write_text("half a file")
         raise RuntimeError("disk full")
 
-    monkeypatch.setattr(reference, "_write_netcdf", broken)
+    monkeypatch.setattr(reference.io, "_write_netcdf", broken)
     spec = reference.load_spec(_write(tmp_path / "s.toml", SMALL_VISCOUS.replace("N = 4", "N = 2")))
     with pytest.raises(RuntimeError):
         reference.generate(spec, tmp_path / "out")
@@ -387,3 +387,31 @@ def test_record_spec_from_sidecar_and_changed_record(tmp_path):
     with pytest.raises(ValueError, match="has changed since the sidecar"):
         reference.regenerate(tmp_path / "one" / "small.json", tmp_path / "three")
     assert not (tmp_path / "three").exists()
+
+
+# ---------------------------------------------------------------------------------------------
+# the package's public names
+# ---------------------------------------------------------------------------------------------
+#: every name the library, tests, notebooks and docs take from fsilib.reference (and the other public ones)
+PUBLIC_NAMES = ("CASES", "VALIDATION_CASES", "FLUIDS", "FLUID_PARAMETERS", "PARAMETER_RANGES", "DIMENSIONAL",
+                "MAX_ALPHA", "MAX_DIGITS", "MAX_DIRECT_FLUID_MODES", "MAX_MODES", "MAX_TIMES", "MAX_Z_POINTS",
+                "MAX_FIELD_VALUES", "MAX_SWEEP_POINTS", "MAX_NAME_BYTES", "MAX_MODAL_PHASE", "TOP_KEYS", "OUTPUT_KEYS",
+                "METHODS", "KERNELS", "SpecError", "load_spec", "dimensional_case", "dimensionless_parameters",
+                "Resolved", "resolve", "Column", "UNIT_TAGS", "MODAL_GUARD_DIGITS", "generate", "exact_json",
+                "regenerate", "main",
+                "_compute", "_key")  # used by fsilib.compare and the fuzz tests
+
+
+def test_public_names_importable_from_the_package():
+    missing = [n for n in PUBLIC_NAMES if not hasattr(reference, n)]
+    assert not missing
+    assert set(reference.__all__) <= set(PUBLIC_NAMES)
+    from fsilib.reference import MAX_TIMES, main  # noqa: F401 (as fsilib.__main__ imports them)
+
+
+def test_one_atomic_write_routine():
+    """Every module that writes files goes through fsilib._io (no other mkstemp/os.replace pair)."""
+    root = Path(reference.__file__).resolve().parents[1]
+    writers = sorted(str(p.relative_to(root)) for p in root.rglob("*.py")
+                     if p.name != "_io.py" and ("mkstemp" in p.read_text() or "os.replace" in p.read_text()))
+    assert writers == []

@@ -590,7 +590,7 @@ def test_interrupted_renames_leave_no_complete_looking_partial_dataset(fail_at, 
             raise OSError(28, "No space left on device", str(dst))
         real_replace(src, dst)
 
-    with mock.patch.object(reference.os, "replace", failing_replace):
+    with mock.patch.object(os, "replace", failing_replace):
         try:
             reference.generate(spec, out)
             completed = True
@@ -696,7 +696,7 @@ def test_computed_nan_is_refused_not_written(monkeypatch):
         cols[1].values[3] = np.nan
         return files, info
 
-    monkeypatch.setattr(reference, "_compute", with_nan)
+    monkeypatch.setattr(reference.io, "_compute", with_nan)
     rc, stdout, err, out, _ = run_spec(toml_dumps(BASES["potential"]))
     assert_refused(rc, stdout, err, out, "tip_displacement_dimensionless is not finite at t = 1.5")
 
