@@ -66,15 +66,18 @@ def check_real(name, value, lo=None, hi=None, lo_open=False, hi_open=False, what
     return value
 
 
-def check_int(name, value, lo=None, hi=None, what=""):
-    """An integer (not a bool, not a float with integral value) in [lo, hi]."""
+def check_int(name, value, lo=None, hi=None, what="", shown=repr):
+    """An integer (not a bool, not a float with integral value) in [lo, hi].
+
+    ``shown`` turns the value into the text of the message (e.g. a repr cut to one short line).
+    """
     rng = _describe_range(lo, hi, False, False)
     suffix = f" ({what})" if what else ""
     if isinstance(value, bool) or not isinstance(value, (numbers.Integral, np.integer)):
-        raise ValueError(f"{name} = {value!r} is not an integer: {name} must be an integer {rng}{suffix}")
+        raise ValueError(f"{name} = {shown(value)} is not an integer: {name} must be an integer {rng}{suffix}")
     value = int(value)
     if (lo is not None and value < lo) or (hi is not None and value > hi):
-        raise ValueError(f"{name} = {value!r} is out of range: {name} must be an integer {rng}{suffix}")
+        raise ValueError(f"{name} = {shown(value)} is out of range: {name} must be an integer {rng}{suffix}")
     return value
 
 

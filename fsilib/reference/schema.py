@@ -7,6 +7,7 @@ import os
 from pathlib import Path
 
 from .. import parameters as _parameters
+from .._checks import check_int
 from ..fluids import NAMES as FLUIDS  # noqa: F401 (the fluid names a spec accepts)
 #: dimensionless parameters each fluid model needs (W and M only when a beam output is asked for)
 from ..fluids import PARAMETERS as FLUID_PARAMETERS  # noqa: F401
@@ -92,12 +93,10 @@ def _real(where, value, lo=None, lo_open=False, what="", hi=None):
 
 
 def _int(where, value, lo, hi=None):
-    rng = f">= {lo}" + (f" and <= {hi}" if hi is not None else "")
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise SpecError(f"{where} = {_short(value)} is not an integer: {where} must be an integer {rng}")
-    if value < lo or (hi is not None and value > hi):
-        raise SpecError(f"{where} = {_short(value)} is out of range: {where} must be an integer {rng}")
-    return value
+    try:
+        return check_int(where, value, lo=lo, hi=hi, shown=_short)
+    except ValueError as exc:
+        raise SpecError(str(exc)) from None
 
 
 def _key(where, k):
