@@ -68,8 +68,7 @@ def _catalogue():
     return out
 
 
-#: the paper's cases by name (each a spec dict in the TOML schema); acoustic cases need fsilib.fluids.Acoustic
+#: the paper's cases, then the solver-validation cases, by name (each a spec dict in the TOML schema);
+#: acoustic cases need fsilib.fluids.Acoustic
 CASES = _catalogue()
-
-
 CASES.update(VALIDATION_CASES)

@@ -9,8 +9,7 @@ from pathlib import Path
 from .. import parameters as _parameters
 from .._checks import check_int
 from ..fluids import NAMES as FLUIDS  # noqa: F401 (the fluid names a spec accepts)
-#: dimensionless parameters each fluid model needs (W and M only when a beam output is asked for)
-from ..fluids import PARAMETERS as FLUID_PARAMETERS  # noqa: F401
+from ..fluids import PARAMETERS as FLUID_PARAMETERS  # noqa: F401 (the parameters each fluid needs; W, M for beam outputs)
 from ..parameters import GivenFloat
 
 PARAMETER_RANGES = {  # name: (lo, lo_open, meaning); alpha is also <= validation.MAX_ALPHA
