@@ -378,9 +378,10 @@ def _write_history(args, fluid, res):
     """The tip history of the result (its N, window and inversion coverage) on HISTORY_POINTS times,
     in double precision, with the error estimate of each value; written atomically."""
     import os
-    import tempfile
 
     import numpy as np
+
+    from ._io import atomic_write
 
     from .responses import tip_history
 
@@ -389,17 +390,14 @@ def _write_history(args, fluid, res):
                     method=res.method, max_frequency=res.settings.get("max_frequency") if res.method != "modal" else None)
     columns = [t, h["tip_displacement"], h["tip_absolute_acceleration"], h["tip_displacement_error_estimate"],
                h["tip_absolute_acceleration_error_estimate"]]
-    directory = os.path.dirname(os.path.abspath(args.history))
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".history.", suffix=".tmp")
-    try:  # written under a temporary name, renamed when complete; removed on any failure
-        with os.fdopen(fd, "w") as fh:
+
+    def write(tmp):
+        with open(tmp, "w") as fh:
             fh.write(",".join(HISTORY_COLUMNS) + "\n")
             for row in zip(*columns):
                 fh.write(",".join(repr(float(v)) for v in row) + "\n")
-        os.replace(tmp, args.history)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+
+    atomic_write(os.path.abspath(args.history), write)
 
 
 def _cmd_response(args):
@@ -564,20 +562,14 @@ def _cmd_sweep(args):
 
 
 def _write_netcdf(curve, path):
-    """The curve as NetCDF at ``path`` (None: nothing), written under a temporary name and renamed."""
+    """The curve as NetCDF at ``path`` (None: nothing), written atomically (:func:`fsilib._io.atomic_write`)."""
     if not path:
         return
     import os
-    import tempfile
 
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), suffix=".tmp")
-    os.close(fd)
-    try:  # renamed when complete; removed on any failure
-        curve.to_netcdf(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    from ._io import atomic_write
+
+    atomic_write(os.path.abspath(path), curve.to_netcdf)
 
 
 def _cmd_reproduce(args):
