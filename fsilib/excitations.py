@@ -1,58 +1,170 @@
 """Imposed motions ẍ_i(t) of the whole system, as sums of delayed pieces.
 
-An excitation is ẍ_i(t) = Σ_k u(t − τ_k) g_k(t − τ_k), with Laplace transform
-Σ_k e^{−τ_k s} ĝ_k(s). Each piece keeps its delay τ_k *explicit*: inversion methods are never fed
+An excitation is ẍ_i(t) = Σ_k a_k u(t − τ_k) g_k(t − τ_k), with Laplace transform
+Σ_k a_k e^{−τ_k s} ĝ_k(s). Each piece keeps its delay τ_k *explicit*: inversion methods are never fed
 e^{−τ s} (which no Talbot contour and no truncated Fourier series handles well); the response to a
 piece is inverted on the shifted grid t − τ_k and added where t ≥ τ_k.
 
-* :class:`SineShock` — one period of sinusoidal acceleration, Eqs. (63)–(64):
-  ẍ_i(t) = ½ sin t on [0, 2π], 0 after; ẍ̂_i(s) = (1 − e^{−2πs}) / (2(s² + 1)).
-* :class:`Impulse` — ẍ_i(t) = δ(t), ẍ̂_i(s) = 1: the response is the response function H_n(t) of Eq. (42).
+A piece is a class holding everything the solvers ask of the shape g: its transform ĝ, the time
+function and its derivatives, its poles, how fast ĝ decays, and the modal Duhamel integral
+∫₀ᵗ sin(Ω(t − τ))/Ω g(τ) dτ (the response of one coupled mode, Eq. 42). The solvers call these
+methods and never test which shape a piece has.
+
+* :class:`SinePiece` — g(t) = sin t, ĝ(s) = 1/(s² + 1);
+* :class:`DeltaPiece` — g(t) = δ(t), ĝ(s) = 1;
+* :func:`Piece` builds either from a name, ``Piece(delay, "sine" | "delta", amplitude)``;
+* :func:`SineShock` — one period of sinusoidal acceleration, Eqs. (63)–(64):
+  ẍ_i(t) = ½ sin t on [0, 2π], 0 after; ẍ̂_i(s) = (1 − e^{−2πs}) / (2(s² + 1));
+* :func:`Impulse` — ẍ_i(t) = δ(t), ẍ̂_i(s) = 1: the response is the response function H_n(t) of Eq. (42).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import mpmath
 import numpy as np
 
-__all__ = ["Piece", "Excitation", "SineShock", "Impulse"]
+__all__ = ["Piece", "PieceShape", "SinePiece", "DeltaPiece", "Excitation", "SineShock", "Impulse"]
+
+
+def _funcs(digits):
+    """Vectorised sin, cos, sinc (sin x / x) for float arrays or mpmath object arrays."""
+    if digits is None:
+        return np.sin, np.cos, lambda x: np.sinc(np.asarray(x) / np.pi)
+    sin, cos = np.frompyfunc(mpmath.sin, 1, 1), np.frompyfunc(mpmath.cos, 1, 1)
+    return sin, cos, np.frompyfunc(mpmath.sinc, 1, 1)
 
 
 @dataclass(frozen=True)
-class Piece:
-    """One delayed piece u(t − delay)·g(t − delay) of an excitation.
+class PieceShape:
+    """One delayed piece amplitude·u(t − delay)·g(t − delay) of an excitation (base class).
 
-    ``kind`` names the undelayed function g: "sine" (amplitude·sin t, ĝ = amplitude/(s²+1)) or
-    "delta" (amplitude·δ(t), ĝ = amplitude).
+    A subclass sets ``kind`` (its name for :func:`Piece`), ``decay`` (ĝ(s) = O(s^−decay) as
+    s → ∞) and ``poles`` (of ĝ), and implements :meth:`response_transform`, :meth:`derivative`
+    and :meth:`duhamel` for the unit piece g.
     """
 
     delay: float
-    kind: str
     amplitude: float
 
+    kind: ClassVar[str]
+    decay: ClassVar[int]
+    #: poles of ĝ(s) (the inversion must cover them)
+    poles: ClassVar[tuple]
+
     def transform(self, s):
-        """ĝ(s) of the undelayed piece (numpy array or object array of mpc)."""
-        s = np.asarray(s)
-        if self.kind == "sine":
-            return self.amplitude / (s * s + 1)
-        if self.kind == "delta":
-            return np.full(s.shape, self.amplitude, dtype=s.dtype)
-        raise ValueError(f"kind = {self.kind!r} is not a known excitation piece: kind must be 'sine' or 'delta'")
+        """amplitude·ĝ(s) of the undelayed piece (numpy array or object array of mpc)."""
+        raise NotImplementedError
+
+    def response_transform(self, F, s):
+        """F(s)·ĝ(s) for the unit piece: the transform of the response to g of a system whose
+        response function has the transform F (array (len(s), k))."""
+        raise NotImplementedError
 
     def time(self, t):
-        """g(t) for the undelayed piece (without the Dirac part of a delta piece)."""
+        """amplitude·g(t) for the undelayed piece, t ≥ 0 (without a Dirac part)."""
+        return self.derivative(t, 0)
+
+    def derivative(self, t, m):
+        """amplitude·d^m/dt^m g(t) for the undelayed piece, t ≥ 0 (without a Dirac part)."""
+        raise NotImplementedError
+
+    def duhamel(self, Omega, t, derivative, digits):
+        """∫₀ᵗ sin(Ω(t − τ))/Ω g(τ) dτ for the unit piece, and its time derivatives: the response of
+        η̈ + Ω²η = g(t) from rest, by broadcasting Omega against t (float or mpmath object arrays)."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class SinePiece(PieceShape):
+    """g(t) = sin t, ĝ(s) = 1/(s² + 1): the two pieces of the sine shock of Eqs. (63)–(64)."""
+
+    kind: ClassVar[str] = "sine"
+    decay: ClassVar[int] = 2
+    poles: ClassVar[tuple] = (1j, -1j)
+
+    def transform(self, s):
+        s = np.asarray(s)
+        return self.amplitude / (s * s + 1)
+
+    def response_transform(self, F, s):
+        return F / (s * s + 1)[:, None]
+
+    def derivative(self, t, m):
+        """amplitude·sin(t + mπ/2), as ±sin t or ±cos t (no rounding of t + mπ/2)."""
         t = np.asarray(t)
-        if self.kind == "sine":
-            if t.dtype == object:
-                return np.array([self.amplitude * mpmath.sin(x) for x in t.flat], dtype=object).reshape(t.shape)
-            return self.amplitude * np.sin(t)
+        sign, f = ((1, "sin"), (1, "cos"), (-1, "sin"), (-1, "cos"))[m % 4]
+        if t.dtype == object:
+            g = getattr(mpmath, f)
+            return np.array([sign * self.amplitude * g(x) for x in t.flat], dtype=object).reshape(t.shape)
+        return sign * self.amplitude * getattr(np, f)(t)
+
+    def duhamel(self, Omega, t, derivative, digits):
+        """∫₀ᵗ sin(Ω(t−τ)) sin τ dτ / Ω and its time derivatives 0–4, exact also for Ω → 1.
+
+        With δ = Ω − 1, sin(δt)/δ = t sinc(δt) and 2 sin²(δt/2)/δ = (δt²/2) sinc²(δt/2) remove the
+        0/0 of (Ω sin t − sin Ωt)/(Ω(Ω² − 1)) at the resonance Ω = 1.
+        """
+        sin, cos, sinc = _funcs(digits)
+        d = Omega - 1
+        st, ct = sin(t), cos(t)
+        s1 = t * sinc(d * t)                     # sin(δt)/δ
+        s2 = (d * t * t / 2) * sinc(d * t / 2) ** 2  # 2 sin²(δt/2)/δ = (1 − cos δt)/δ
+        c_dt = 1 - d * s2                        # cos δt
+        if derivative == 0:   # (Ω sin t − sin Ωt)/(Ω(Ω²−1))
+            return (st * (1 + s2) - ct * s1) / ((2 + d) * Omega)
+        if derivative == 1:   # (cos t − cos Ωt)/(Ω²−1)
+            return (ct * s2 + st * s1) / (2 + d)
+        if derivative == 2:   # (Ω sin Ωt − sin t)/(Ω²−1)
+            return (-st * s2 + st * c_dt + (1 + d) * ct * s1) / (2 + d)
+        if derivative == 3:   # (Ω² cos Ωt − cos t)/(Ω²−1) = cos t + Ω² (cos Ωt − cos t)/(Ω²−1)
+            return ct - Omega**2 * (ct * s2 + st * s1) / (2 + d)
+        if derivative == 4:   # (sin t − Ω³ sin Ωt)/(Ω²−1) = −sin t − Ω² (Ω sin Ωt − sin t)/(Ω²−1)
+            return -st - Omega**2 * (-st * s2 + st * c_dt + (1 + d) * ct * s1) / (2 + d)
+        raise ValueError(f"derivative = {derivative!r} is out of range: derivative must be 0, 1, 2, 3 or 4")
+
+
+@dataclass(frozen=True)
+class DeltaPiece(PieceShape):
+    """g(t) = δ(t), ĝ(s) = 1: the response is the response function H_n(t) of Eq. (42)."""
+
+    kind: ClassVar[str] = "delta"
+    decay: ClassVar[int] = 0
+    poles: ClassVar[tuple] = ()
+
+    def transform(self, s):
+        s = np.asarray(s)
+        return np.full(s.shape, self.amplitude, dtype=s.dtype)
+
+    def response_transform(self, F, s):
+        return F
+
+    def derivative(self, t, m):
+        """0: a Dirac has no continuous part after t = 0."""
+        t = np.asarray(t)
         return np.zeros(t.shape, dtype=t.dtype)
 
-    @property
-    def poles(self):
-        """Poles of ĝ(s) (the inversion must cover them): ±i for a sine piece."""
-        return (1j, -1j) if self.kind == "sine" else ()
+    def duhamel(self, Omega, t, derivative, digits):
+        """sin(Ωt)/Ω and its time derivatives 0–4 (the response of η̈ + Ω²η = δ(t))."""
+        sin, cos, _ = _funcs(digits)
+        x = Omega * t
+        return [sin(x) / Omega, cos(x), -Omega * sin(x), -Omega**2 * cos(x), Omega**3 * sin(x)][derivative]
+
+
+#: the piece classes by name, for :func:`Piece`
+_SHAPES = {cls.kind: cls for cls in (SinePiece, DeltaPiece)}
+
+
+def Piece(delay, kind, amplitude) -> PieceShape:
+    """The piece amplitude·u(t − delay)·g(t − delay) whose shape g is named by ``kind``:
+    "sine" (:class:`SinePiece`) or "delta" (:class:`DeltaPiece`)."""
+    try:
+        cls = _SHAPES[kind]
+    except (KeyError, TypeError):
+        raise ValueError(f"kind = {kind!r} is not a known excitation piece: kind must be one of "
+                         f"{', '.join(repr(k) for k in _SHAPES)}") from None
+    return cls(delay, amplitude)
 
 
 @dataclass(frozen=True)
@@ -66,13 +178,19 @@ class Excitation:
 
     def acceleration(self, t):
         """ẍ_i(t), continuous part (Dirac pieces are not represented)."""
+        return self.derivative(t, 0)
+
+    def derivative(self, t, m):
+        """d^m/dt^m ẍ_i(t), continuous part (Dirac pieces are not represented)."""
         t = np.asarray(t)
         out = np.zeros(t.shape, dtype=object if t.dtype == object else float)
+        if t.dtype == object:
+            out[...] = mpmath.mpf(0)
         for p in self.pieces:
             shifted = t - p.delay
             on = shifted >= 0
             if np.any(on):
-                out[on] = out[on] + p.time(shifted[on])
+                out[on] = out[on] + p.derivative(shifted[on], m)
         return out
 
     def transform(self, s):
@@ -105,9 +223,9 @@ def SineShock(digits=None) -> Excitation:
     else:
         with mpmath.workdps(digits):
             two_pi, half = 2 * mpmath.pi, mpmath.mpf(1) / 2
-    return Excitation(pieces=(Piece(0, "sine", half), Piece(two_pi, "sine", -half)), name="sine shock", peak=half)
+    return Excitation(pieces=(SinePiece(0, half), SinePiece(two_pi, -half)), name="sine shock", peak=half)
 
 
 def Impulse() -> Excitation:
     """ẍ_i(t) = δ(t): responses to it are the response functions H_n(t) of Eq. (42)."""
-    return Excitation(pieces=(Piece(0, "delta", 1.0),), name="impulse", peak=None)
+    return Excitation(pieces=(DeltaPiece(0, 1.0),), name="impulse", peak=None)

@@ -11,8 +11,9 @@ obeys η̈_k + Ω_k² η_k = (ψ_kᵀ b) ẍ_i(t). The response function of Eq. 
 
     H_n(t) = Σ_k ψ_nk (ψ_kᵀ b) sin(Ω_k t) / Ω_k,
 
-and so are the Duhamel integrals of the sine-shock pieces (written in a form that stays exact when
-Ω_k → 1, the shock frequency). No Laplace inversion: this is the yardstick for the inversion methods.
+and so are the Duhamel integrals of the excitation's pieces (each piece's ``duhamel`` method,
+:mod:`fsilib.excitations`; the sine piece's stays exact when Ω_k → 1, the shock frequency). No
+Laplace inversion: this is the yardstick for the inversion methods.
 """
 from __future__ import annotations
 
@@ -24,50 +25,14 @@ import numpy as np
 import scipy.linalg
 
 from . import beam
+from .excitations import DeltaPiece
 from .precision import for_precision
 from .validation import check_array, check_digits, check_int, check_kernels, check_modes, check_real
 
 __all__ = ["ModalSolution", "instantaneous_kernels"]
 
-
-def _funcs(digits):
-    """Vectorised sin, cos, sinc (sin x / x) for float arrays or mpmath object arrays."""
-    if digits is None:
-        return np.sin, np.cos, lambda x: np.sinc(np.asarray(x) / np.pi)
-    sin, cos = np.frompyfunc(mpmath.sin, 1, 1), np.frompyfunc(mpmath.cos, 1, 1)
-    return sin, cos, np.frompyfunc(mpmath.sinc, 1, 1)
-
-
-def _sine_duhamel(Omega, t, derivative, digits):
-    """∫₀ᵗ sin(Ω(t−τ)) sin τ dτ / Ω and its time derivatives 1–4, exact also for Ω → 1.
-
-    With δ = Ω − 1, sin(δt)/δ = t sinc(δt) and 2 sin²(δt/2)/δ = (δt²/2) sinc²(δt/2) remove the
-    0/0 of (Ω sin t − sin Ωt)/(Ω(Ω² − 1)) at the resonance Ω = 1.
-    """
-    sin, cos, sinc = _funcs(digits)
-    d = Omega - 1
-    st, ct = sin(t), cos(t)
-    s1 = t * sinc(d * t)                     # sin(δt)/δ
-    s2 = (d * t * t / 2) * sinc(d * t / 2) ** 2  # 2 sin²(δt/2)/δ = (1 − cos δt)/δ
-    c_dt = 1 - d * s2                        # cos δt
-    if derivative == 0:   # (Ω sin t − sin Ωt)/(Ω(Ω²−1))
-        return (st * (1 + s2) - ct * s1) / ((2 + d) * Omega)
-    if derivative == 1:   # (cos t − cos Ωt)/(Ω²−1)
-        return (ct * s2 + st * s1) / (2 + d)
-    if derivative == 2:   # (Ω sin Ωt − sin t)/(Ω²−1)
-        return (-st * s2 + st * c_dt + (1 + d) * ct * s1) / (2 + d)
-    if derivative == 3:   # (Ω² cos Ωt − cos t)/(Ω²−1) = cos t + Ω² (cos Ωt − cos t)/(Ω²−1)
-        return ct - Omega**2 * (ct * s2 + st * s1) / (2 + d)
-    if derivative == 4:   # (sin t − Ω³ sin Ωt)/(Ω²−1) = −sin t − Ω² (Ω sin Ωt − sin t)/(Ω²−1)
-        return -st - Omega**2 * (-st * s2 + st * c_dt + (1 + d) * ct * s1) / (2 + d)
-    raise ValueError(f"derivative = {derivative!r} is out of range: derivative must be 0, 1, 2, 3 or 4")
-
-
-def _delta_response(Omega, t, derivative, digits):
-    """sin(Ωt)/Ω and its time derivatives (response of η̈ + Ω²η = δ(t))."""
-    sin, cos, _ = _funcs(digits)
-    x = Omega * t
-    return [sin(x) / Omega, cos(x), -Omega * sin(x), -Omega**2 * cos(x), Omega**3 * sin(x)][derivative]
+#: δ(t): the Duhamel integral of a unit impulse is the response function of Eq. (42)
+_UNIT_IMPULSE = DeltaPiece(0, 1.0)
 
 
 def instantaneous_kernels(fluid, N, Q=None, digits=None):
@@ -188,7 +153,7 @@ class ModalSolution:
         with self._precision():
             t = self._times(t)
             Omega, R = self._data["Omega"], self._data["R"]
-            basis = _delta_response(np.asarray(Omega)[None, :], t[:, None], derivative, self.digits)
+            basis = _UNIT_IMPULSE.duhamel(np.asarray(Omega)[None, :], t[:, None], derivative, self.digits)
             return basis.dot(R.T)
 
     def modal_response(self, excitation, t, derivative=0):
@@ -207,12 +172,7 @@ class ModalSolution:
             if not np.any(on):
                 continue
             # every coupled mode at once: (times, 1) against (1, modes)
-            if piece.kind == "sine":
-                basis = _sine_duhamel(np.asarray(Omega)[None, :], tau[on][:, None], derivative, self.digits)
-            elif piece.kind == "delta":
-                basis = _delta_response(np.asarray(Omega)[None, :], tau[on][:, None], derivative, self.digits)
-            else:
-                raise ValueError(f"excitation piece kind = {piece.kind!r} is not supported by the modal solution")
+            basis = piece.duhamel(np.asarray(Omega)[None, :], tau[on][:, None], derivative, self.digits)
             total[on] = total[on] + piece.amplitude * basis.dot(R.T)
         return total
 

@@ -97,7 +97,7 @@ def _modal_tip_maxima(sol, excitation, t_max, digits, per_period=24):
         disp = lambda t: s.tip(s.modal_response(exc, t, 0))
         vel = lambda t: s.tip(s.modal_response(exc, t, 1))
         acc = lambda t: s.tip(s.modal_response(exc, t, 2)) + exc.acceleration(t)
-        jerk = lambda t: s.tip(s.modal_response(exc, t, 3)) + _jerk(exc, t)
+        jerk = lambda t: s.tip(s.modal_response(exc, t, 3)) + exc.derivative(t, 1)
         return disp, vel, acc, jerk
 
     disp, vel, acc, jerk = quantities(sol, excitation)
@@ -105,26 +105,13 @@ def _modal_tip_maxima(sol, excitation, t_max, digits, per_period=24):
         # refined by Newton on the analytic derivatives, all candidates at once (Brent's scalar
         # search took ~90 % of a modal solve: 88 ms, measured)
         rel_acc = lambda t: sol.tip(sol.modal_response(excitation, t, 2))
-        snap = lambda t: sol.tip(sol.modal_response(excitation, t, 4)) + _excitation_derivative(excitation, t, 2)
+        snap = lambda t: sol.tip(sol.modal_response(excitation, t, 4)) + excitation.derivative(t, 2)
         return (max_abs(disp, t_max, n, derivative=vel, second_derivative=rel_acc),
                 max_abs(acc, t_max, n, derivative=jerk, second_derivative=snap))
     dsol = sol.double()
     ddisp, _, dacc, _ = quantities(dsol, SineShock())
     return (max_abs(disp, t_max, n, digits=digits, coarse=ddisp, derivative=vel),
             max_abs(acc, t_max, n, digits=digits, coarse=dacc, derivative=jerk))
-
-
-def _jerk(excitation, t):
-    """d/dt ẍ_i(t) for sine pieces (amplitude·cos(t − τ) after each delay)."""
-    t = np.asarray(t)
-    out = np.zeros(t.shape, dtype=t.dtype)
-    for p in excitation.pieces:
-        on = (t - p.delay) >= 0
-        if p.kind == "sine" and np.any(on):
-            tau = t[on] - p.delay
-            c = np.array([mpmath.cos(x) for x in tau], dtype=object) if t.dtype == object else np.cos(tau)
-            out[on] = out[on] + p.amplitude * c
-    return out
 
 
 #: the ranges of the solves' real inputs (fsilib.validation.check_real keywords)
@@ -400,8 +387,10 @@ class InvertedSolution:
     * absolute tip acceleration ẍ_a(1, t) = L⁻¹[φ(1)ᵀ (s² Ĥ(s) − G∞) ẍ̂_i(s)] + (φ(1)ᵀ G∞ + 1) ẍ_i(t),
       G∞ = lim s² Ĥ(s), subtracted analytically so that the transform inverted decays (docs/errata.md);
     * their time derivatives (``derivative=m``) from the same samples, by inverting s^m times the
-      transform (both start from rest: x, ẋ, ẍ and the relative ẍ, d/dt ẍ vanish at t = 0+);
-    * the sine shock as two delayed pieces (never e^{−2πs} inside a series).
+      transform (both start from rest: for the sine shock x, ẋ, ẍ and the relative ẍ, d/dt ẍ
+      vanish at t = 0+; :meth:`_at_rest` counts them from the pieces' decay);
+    * the excitation (default: the sine shock of Eqs. 63–64) as delayed pieces of one shape
+      (never e^{−2πs} inside a series).
 
     ``max_frequency`` (default max(ω_N, 1)) and ``kernels`` (a :class:`SharedKernels`, whose
     window and frequency then apply) serve the sweeps. W and M accept decimal strings; with digits
@@ -411,7 +400,7 @@ class InvertedSolution:
     """
 
     def __init__(self, fluid, N, W, M, t_max, Q=None, digits=None, method="dehoog", kernels=None,
-                 max_frequency=None):
+                 max_frequency=None, excitation=None):
         from .coupling import ModalSystem
 
         W, M = for_precision("W", W, digits, warn=False), for_precision("M", M, digits, warn=False)
@@ -419,7 +408,10 @@ class InvertedSolution:
         self.fluid, self.N, self.digits, self.method = fluid, N, digits, method
         self.shared = kernels
         self.t_max = float(for_precision("t_max", t_max, None))
-        self.excitation = SineShock(digits)
+        self.excitation = SineShock(digits) if excitation is None else excitation
+        if len({type(p) for p in self.excitation.pieces}) != 1:
+            raise ValueError(f"excitation = {self.excitation.name!r} mixes piece shapes: one prepared inversion "
+                             "serves the pieces of one shape (give one InvertedSolution per shape)")
         self.omega_max = max(float(self.system.omega[-1]), 1.0)
         if self.omega_max * self.t_max > MAX_INVERSION_PERIODS:
             raise ValueError(f"t_max = {self.t_max:.6g} is out of range for W = {W!r}, N = {N}: the Laplace inversion must "
@@ -499,10 +491,11 @@ class InvertedSolution:
     def prepared(self, quantity, grid=None, floor=None):
         """The prepared inversion of "displacement", "relative_acceleration" or "response_functions".
 
-        For the tip quantities it is the inversion of the response to one *unit* sine piece,
-        transform(s)/(s² + 1): the sine shock's pieces ±½ sin(t − τ_k) u(t − τ_k) are that one
-        function evaluated at the shifted times (one sample set and one set of QD tables serve
-        both pieces, and one call evaluates both; see :meth:`_shock_sum`).
+        For the tip quantities it is the inversion of the response to one *unit* piece,
+        transform(s)·ĝ(s) (the piece's ``response_transform``; ĝ = 1/(s² + 1) for the sine shock's
+        pieces ±½ sin(t − τ_k) u(t − τ_k)), evaluated at the shifted times of every piece (one
+        sample set and one set of QD tables serve all pieces, and one call evaluates them; see
+        :meth:`_shock_sum`).
 
         ``grid`` (used at high precision only, on the first call): the (shifted) times the first
         evaluation asks for. Only the bands holding a positive time of it are drawn at once
@@ -522,7 +515,8 @@ class InvertedSolution:
                 F = self._H
             else:
                 tr = (lambda s: self._tip_H(s)[:, None]) if quantity == "displacement" else self._relative
-                F = lambda s, tr=tr: tr(s) / (s * s + 1)[:, None]
+                unit = self.excitation.pieces[0]
+                F = lambda s, tr=tr: unit.response_transform(tr(s), s)
             hint, t_min = None, None
             if self.method != "talbot" and grid is not None:
                 g = np.asarray(grid, dtype=float).ravel()
@@ -541,7 +535,7 @@ class InvertedSolution:
         return self._prepared[quantity]
 
     def _shock_sum(self, quantity, t, estimate, derivative, order=None, floor=None):
-        """Σ_k a_k u(t − τ_k) g(t − τ_k) over the sine pieces (a_k, τ_k), g the unit-piece response.
+        """Σ_k a_k u(t − τ_k) g(t − τ_k) over the pieces (a_k, τ_k), g the unit-piece response.
 
         One prepared inversion serves every piece (t − τ_k formed at digits + 10 with mpmath: exact
         delays 2π). Error estimates add (weighted by |a_k|).
@@ -549,14 +543,11 @@ class InvertedSolution:
         from .laplace import Inversion
 
         pieces = self.excitation.pieces
-        if any(p.kind != "sine" for p in pieces):
-            raise ValueError(f"excitation = {self.excitation.name!r}: InvertedSolution's tip quantities "
-                             "are written for sine pieces")
         t = np.atleast_1d(np.asarray(t))
         tf = np.asarray(t, dtype=float).ravel()
         # the response starts from rest: up to this derivative the value at t − τ_k = 0 is 0, known
         # without the initial-value theorem (whose real s ~ 1e3·ω_max·4^j are costly for some fluids)
-        at_rest = 3 if quantity == "displacement" else 2
+        at_rest = self._at_rest(quantity)
         masks, shifted = [], []
         for p in pieces:
             mask = tf > float(p.delay) if derivative < at_rest else tf >= float(p.delay)
@@ -586,6 +577,12 @@ class InvertedSolution:
             err[mask] += abs(float(p.amplitude)) * res.error_estimate[:, 0]
             info.append({"delay": p.delay, "points": int(mask.sum()), "settings": res.settings})
         return Inversion(values, err, prep.method, {"method": prep.method, "digits": self.digits, "pieces": info})
+
+    def _at_rest(self, quantity):
+        """How many time derivatives (from the 0th) of the unit-piece response of ``quantity`` vanish
+        at 0+: its transform is O(s^−(decay+2)) (displacement, Ĥ ~ s^−2) or O(s^−(decay+1)) (the
+        relative acceleration) for a piece ĝ = O(s^−decay); 3 and 2 for the sine shock."""
+        return self.excitation.pieces[0].decay + (1 if quantity == "displacement" else 0)
 
     def fft_step(self, h):
         """A time step ≤ h whose uniform grids are summed by FFT in every band (see PreparedInversion)."""
@@ -622,7 +619,7 @@ class InvertedSolution:
         """
         t = np.atleast_1d(t)
         res = self._shock_sum("displacement", t, estimate, derivative, order, floor)
-        if derivative < 3:  # F ~ s^-4: x, ẋ, ẍ vanish at 0+
+        if derivative < self._at_rest("displacement"):
             res = self._from_rest(res, t)
         return res
 
@@ -631,38 +628,16 @@ class InvertedSolution:
         ``estimate``, ``order``, ``floor`` as for :meth:`tip_displacement`."""
         t = np.atleast_1d(t)
         res = self._shock_sum("relative_acceleration", t, estimate, derivative, order, floor)
-        if derivative < 2:  # the relative part ~ s^-3: it and its first derivative vanish at 0+
+        if derivative < self._at_rest("relative_acceleration"):
             res = self._from_rest(res, t)
         if self.digits is None:
             tt = np.asarray(t, dtype=float)
-            values = res.values + (self.g_tip + 1) * _excitation_derivative(self.excitation, tt, derivative)
+            values = res.values + (self.g_tip + 1) * self.excitation.derivative(tt, derivative)
         else:
             with mpmath.workdps(self.digits):  # object-array arithmetic rounds to the current precision
                 t_arr = np.array([mpmath.mpf(x) for x in np.asarray(t).ravel()], dtype=object)
-                values = res.values + (self.g_tip + 1) * _excitation_derivative(self.excitation, t_arr, derivative)
+                values = res.values + (self.g_tip + 1) * self.excitation.derivative(t_arr, derivative)
         return type(res)(values, res.error_estimate, res.method, res.settings)
-
-
-def _excitation_derivative(excitation, t, m):
-    """d^m/dt^m ẍ_i(t) for sine pieces (amplitude·sin(t − τ + mπ/2) after each delay), t > 0."""
-    if m == 0:
-        return excitation.acceleration(t)
-    t = np.asarray(t)
-    out = np.zeros(t.shape, dtype=t.dtype)
-    if t.dtype == object:
-        out[...] = mpmath.mpf(0)
-    for p in excitation.pieces:
-        if p.kind != "sine":
-            raise ValueError(f"excitation piece kind = {p.kind!r}: derivatives of ẍ_i are implemented for sine pieces")
-        on = (t - p.delay) >= 0
-        if np.any(on):
-            tau = t[on] - p.delay
-            if t.dtype == object:
-                v = np.array([mpmath.sin(x + m * mpmath.pi / 2) for x in tau], dtype=object)
-            else:
-                v = np.sin(tau + m * np.pi / 2)
-            out[on] = out[on] + p.amplitude * v
-    return out
 
 
 def _tail_shifted(kernels, digits):
