@@ -12,7 +12,9 @@ methods and never test which shape a piece has.
 
 * :class:`SinePiece` — g(t) = sin t, ĝ(s) = 1/(s² + 1);
 * :class:`DeltaPiece` — g(t) = δ(t), ĝ(s) = 1;
-* :func:`Piece` builds either from a name, ``Piece(delay, "sine" | "delta", amplitude)``;
+* :class:`StepPiece`, :class:`RampPiece` — g(t) = u(t), t·u(t), ĝ(s) = 1/s, 1/s²: the pieces of a
+  sampled record's piecewise-linear interpolant (:mod:`fsilib.records`);
+* :func:`Piece` builds one from a name, ``Piece(delay, "sine" | "delta" | "step" | "ramp", amplitude)``;
 * :func:`SineShock` — one period of sinusoidal acceleration, Eqs. (63)–(64):
   ẍ_i(t) = ½ sin t on [0, 2π], 0 after; ẍ̂_i(s) = (1 − e^{−2πs}) / (2(s² + 1));
 * :func:`Impulse` — ẍ_i(t) = δ(t), ẍ̂_i(s) = 1: the response is the response function H_n(t) of Eq. (42).
@@ -25,7 +27,8 @@ from typing import ClassVar
 import mpmath
 import numpy as np
 
-__all__ = ["Piece", "PieceShape", "SinePiece", "DeltaPiece", "Excitation", "SineShock", "Impulse"]
+__all__ = ["Piece", "PieceShape", "SinePiece", "DeltaPiece", "StepPiece", "RampPiece", "Excitation", "SineShock",
+           "Impulse"]
 
 
 def _funcs(digits):
@@ -152,13 +155,104 @@ class DeltaPiece(PieceShape):
         return [sin(x) / Omega, cos(x), -Omega * sin(x), -Omega**2 * cos(x), Omega**3 * sin(x)][derivative]
 
 
+def _one_minus_cos(x, digits):
+    """1 − cos x = 2 sin²(x/2), without cancellation at small x."""
+    sin, _, _ = _funcs(digits)
+    return 2 * sin(x / 2) ** 2
+
+
+def _x_minus_sin(x, digits):
+    """x − sin x without cancellation at small x (a series below |x| = 1e-2 in double; at
+    ``digits``, each value at the precision raised by the digits the difference cancels)."""
+    if digits is None:
+        small = np.abs(x) < 1e-2
+        xs = np.where(small, x, 0.0)
+        return np.where(small, xs**3 / 6 * (1 - xs**2 / 20 * (1 - xs**2 / 42)), x - np.sin(x))
+
+    def one(v):
+        lost = max(0, -2 * int(mpmath.floor(mpmath.log10(abs(v))))) if v != 0 else 0
+        with mpmath.workdps(mpmath.mp.dps + lost + 5):
+            d = v - mpmath.sin(v)
+        return +d
+    return np.frompyfunc(one, 1, 1)(x)
+
+
+@dataclass(frozen=True)
+class StepPiece(PieceShape):
+    """g(t) = u(t) (a unit step), ĝ(s) = 1/s: the jumps of a sampled record's interpolant."""
+
+    kind: ClassVar[str] = "step"
+    decay: ClassVar[int] = 1
+    poles: ClassVar[tuple] = (0j,)
+
+    def transform(self, s):
+        s = np.asarray(s)
+        return self.amplitude / s
+
+    def response_transform(self, F, s):
+        return F / s[:, None]
+
+    def derivative(self, t, m):
+        """amplitude for m = 0, else 0 (the Dirac of the jump at t = 0 is not represented)."""
+        t = np.asarray(t)
+        out = np.zeros(t.shape, dtype=t.dtype if t.dtype == object else float)
+        if m == 0:
+            out[...] = self.amplitude
+        return out
+
+    def duhamel(self, Omega, t, derivative, digits):
+        """(1 − cos Ωt)/Ω² and its time derivatives 0–4."""
+        sin, cos, _ = _funcs(digits)
+        x = Omega * t
+        if derivative == 0:
+            return _one_minus_cos(x, digits) / Omega**2
+        return [sin(x) / Omega, cos(x), -Omega * sin(x), -Omega**2 * cos(x)][derivative - 1]
+
+
+@dataclass(frozen=True)
+class RampPiece(PieceShape):
+    """g(t) = t·u(t) (a unit ramp), ĝ(s) = 1/s²: the slope changes of a sampled record's interpolant."""
+
+    kind: ClassVar[str] = "ramp"
+    decay: ClassVar[int] = 2
+    poles: ClassVar[tuple] = (0j,)
+
+    def transform(self, s):
+        s = np.asarray(s)
+        return self.amplitude / s**2
+
+    def response_transform(self, F, s):
+        return F / s[:, None] ** 2
+
+    def derivative(self, t, m):
+        """amplitude·t, amplitude, then 0."""
+        t = np.asarray(t)
+        out = np.zeros(t.shape, dtype=t.dtype if t.dtype == object else float)
+        if m == 0:
+            out[...] = self.amplitude * t
+        elif m == 1:
+            out[...] = self.amplitude
+        return out
+
+    def duhamel(self, Omega, t, derivative, digits):
+        """(Ωt − sin Ωt)/Ω³ and its time derivatives 0–4."""
+        sin, cos, _ = _funcs(digits)
+        x = Omega * t
+        if derivative == 0:
+            return _x_minus_sin(x, digits) / Omega**3
+        if derivative == 1:
+            return _one_minus_cos(x, digits) / Omega**2
+        return [sin(x) / Omega, cos(x), -Omega * sin(x)][derivative - 2]
+
+
 #: the piece classes by name, for :func:`Piece`
-_SHAPES = {cls.kind: cls for cls in (SinePiece, DeltaPiece)}
+_SHAPES = {cls.kind: cls for cls in (SinePiece, DeltaPiece, StepPiece, RampPiece)}
 
 
 def Piece(delay, kind, amplitude) -> PieceShape:
-    """The piece amplitude·u(t − delay)·g(t − delay) whose shape g is named by ``kind``:
-    "sine" (:class:`SinePiece`) or "delta" (:class:`DeltaPiece`)."""
+    """The piece amplitude·u(t − delay)·g(t − delay) whose shape g is named by ``kind``: "sine"
+    (:class:`SinePiece`), "delta" (:class:`DeltaPiece`), "step" (:class:`StepPiece`) or "ramp"
+    (:class:`RampPiece`)."""
     try:
         cls = _SHAPES[kind]
     except (KeyError, TypeError):

@@ -60,6 +60,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import beam
+from .excitations import Excitation, RampPiece, StepPiece
 
 __all__ = ["Record", "read_record", "make_record", "RecordResponse", "record_response", "MAX_DELAYS"]
 
@@ -75,6 +76,8 @@ DELAY_QUANTUM_ULPS = 64
 #: superposition block size (pairs of output times and knots evaluated at once)
 _BLOCK = 1_000_000
 _EPS = 2.220446049250313e-16
+#: the unit ramp and step whose delayed copies make up the interpolant
+_RAMP, _STEP = RampPiece(0, 1.0), StepPiece(0, 1.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -121,6 +124,16 @@ class Record:
         out = np.interp(t, self.t, self.a)
         out[(t < self.t[0]) | (t > self.t[-1])] = 0.0
         return out
+
+    @property
+    def excitation(self):
+        """The interpolant as an :class:`fsilib.excitations.Excitation` of delayed steps J_k u(t − t_k)
+        and ramps S_k (t − t_k) u(t − t_k) (for checks and single solutions; record_response
+        superposes the same pieces over the distinct delays)."""
+        J, S = self.jumps, self.slope_changes
+        pieces = tuple(StepPiece(float(tk), float(j)) for tk, j in zip(self.t, J) if j != 0)
+        pieces += tuple(RampPiece(float(tk), float(m)) for tk, m in zip(self.t, S) if m != 0)
+        return Excitation(pieces, name=self.name, peak=self.peak)
 
     def transform(self, s):
         """Exact Laplace transform of the interpolant: Σ_k e^{−t_k s}(J_k/s + S_k/s²) (checks only)."""
@@ -281,18 +294,14 @@ class RecordResponse:
 # the four basic responses: R (ramp), U (step), H (impulse), Hd (H')
 # ---------------------------------------------------------------------------------------------
 def _modal_basis(sol, tau, need_step):
-    """R, U, H, H' (each (len(tau), N)) from the coupled modes of a ModalSolution (closed forms)."""
-    Om, Rm = sol._data["Omega"], sol._data["R"]  # R[n, k] = ψ_nk (ψ_kᵀ b)
-    x = tau[:, None] * Om[None, :]
-    sx = np.sin(x)
-    # x − sin x and 1 − cos x without cancellation at small x
-    small = np.abs(x) < 1e-2
-    xs = np.where(small, x, 0.0)
-    x_minus_sin = np.where(small, xs**3 / 6 * (1 - xs**2 / 20 * (1 - xs**2 / 42)), x - sx)
-    out = {"R": (x_minus_sin / Om**3) @ Rm.T, "H": (sx / Om) @ Rm.T}
+    """R, U, H, H' (each (len(tau), N)) from the coupled modes of a ModalSolution: the Duhamel
+    integrals of the unit ramp (R and its second derivative H) and step (U and its second derivative H')."""
+    Om, Rm = sol._data["Omega"][None, :], sol._data["R"]  # R[n, k] = ψ_nk (ψ_kᵀ b)
+    tau = tau[:, None]
+    out = {"R": _RAMP.duhamel(Om, tau, 0, None) @ Rm.T, "H": _RAMP.duhamel(Om, tau, 2, None) @ Rm.T}
     if need_step:
-        out["U"] = (2 * np.sin(x / 2) ** 2 / Om**2) @ Rm.T
-        out["Hd"] = np.cos(x) @ Rm.T
+        out["U"] = _STEP.duhamel(Om, tau, 0, None) @ Rm.T
+        out["Hd"] = _STEP.duhamel(Om, tau, 2, None) @ Rm.T
     return out
 
 
@@ -336,9 +345,9 @@ def _inverted_basis(inv, tau, need_step):
         H = inv._H(s)
         s1 = s[:, None]
         # the ramp response grows like Ĥ(0) τ: invert (Ĥ − Ĥ(0))/s², bounded, and add Ĥ(0) τ exactly
-        parts = [(H - H0[None, :]) / s1**2, H]
+        parts = [_RAMP.response_transform(H - H0[None, :], s), H]
         if need_step:  # H' = L^-1[s H(s)] jumps to G_inf at 0+: invert s H - G_inf/s (continuous), add G_inf back
-            parts += [H / s1, s1 * H - inv.G_inf[None, :] / s1]
+            parts += [_STEP.response_transform(H, s), s1 * H - inv.G_inf[None, :] / s1]
         return np.concatenate(parts, axis=1)
 
     settings = inv._settings()

@@ -122,7 +122,7 @@ times = st.lists(st.floats(0.0, 40.0), min_size=1, max_size=8)
 
 
 @settings(FAST, max_examples=25)
-@given(sol=modal_systems(), kind=st.sampled_from(["sine", "delta"]), a1=st.floats(-3, 3), a2=st.floats(-3, 3),
+@given(sol=modal_systems(), kind=st.sampled_from(["sine", "delta", "step", "ramp"]), a1=st.floats(-3, 3), a2=st.floats(-3, 3),
        tau1=st.floats(0, 10), tau2=st.floats(0, 10), t=times, derivative=st.integers(0, 2))
 def test_linearity_in_the_excitation(sol, kind, a1, a2, tau1, tau2, t, derivative):
     unit1 = sol.modal_response(Excitation((Piece(tau1, kind, 1.0),)), t, derivative)
@@ -134,7 +134,7 @@ def test_linearity_in_the_excitation(sol, kind, a1, a2, tau1, tau2, t, derivativ
 
 
 @settings(FAST, max_examples=25)
-@given(sol=modal_systems(), kind=st.sampled_from(["sine", "delta"]), tau=st.floats(0.0, 10.0), t=times,
+@given(sol=modal_systems(), kind=st.sampled_from(["sine", "delta", "step", "ramp"]), tau=st.floats(0.0, 10.0), t=times,
        derivative=st.integers(0, 2))
 def test_time_shift_invariance(sol, kind, tau, t, derivative):
     t = np.asarray(t)
@@ -277,3 +277,32 @@ def test_api_fuzz_finite_result_or_value_error(fluid, alpha, gamma, W, M, N):
         return
     values = [res.max_tip_displacement, res.max_tip_acceleration_ratio, *res.error_estimate.values()]
     assert all(math.isfinite(float(v)) for v in values), (values, res)
+
+
+@pytest.mark.parametrize("kind", ["sine", "delta", "step", "ramp"])
+def test_piece_duhamel_derivatives_are_consistent(kind):
+    # each derivative of the modal Duhamel integral is the central difference of the one below it
+    piece = Piece(0.0, kind, 1.0)
+    Omega, t, h = np.array([[0.3, 1.0, 7.0]]), np.array([[0.05], [1.0], [5.0], [20.0]]), 1e-6
+    for d in range(4):
+        fd = (piece.duhamel(Omega, t + h, d, None) - piece.duhamel(Omega, t - h, d, None)) / (2 * h)
+        exact = piece.duhamel(Omega, t, d + 1, None)
+        assert np.allclose(fd, exact, rtol=0, atol=1e-7 * (1 + np.abs(exact).max()))
+    # and the time function's derivatives likewise, after t = 0
+    tt = np.array([0.5, 2.0, 4.0])
+    for d in range(3):
+        fd = (piece.derivative(tt + h, d) - piece.derivative(tt - h, d)) / (2 * h)
+        assert np.allclose(fd, piece.derivative(tt, d + 1), rtol=0, atol=1e-8)
+
+
+def test_record_as_an_excitation_matches_record_response():
+    from fsilib.records import make_record, record_response
+
+    rec = make_record(np.linspace(0.0, 2 * np.pi, 33), 0.5 * np.sin(np.linspace(0.0, 2 * np.pi, 33)) + 0.1)
+    t = np.linspace(0.0, 12.0, 61)
+    assert np.allclose(rec.excitation.acceleration(t), rec.acceleration(t), rtol=0, atol=1e-14)
+    fluid = fluids.Potential(2.0, 0.2)
+    sol = ModalSolution(fluid, 3, 0.3, 0.125, digits=25).double()
+    rr = record_response(fluid, 3, 0.3, 0.125, rec, t)
+    assert np.allclose(sol.modal_response(rec.excitation, t, 0), rr.x, rtol=0, atol=1e-12)
+    assert np.allclose(sol.modal_response(rec.excitation, t, 2), rr.acc, rtol=0, atol=1e-12)
