@@ -63,3 +63,23 @@ def test_thirty_digit_shock_maxima_are_backed_by_forty_digits():
         assert abs(r30.max_tip_displacement - r40.max_tip_displacement) < mpmath.mpf(10) ** -27
         assert abs(r30.max_tip_acceleration_ratio - r40.max_tip_acceleration_ratio) < mpmath.mpf(10) ** -27
         assert r30.error_estimate["max_tip_displacement"] < mpmath.mpf(10) ** -25
+
+
+@pytest.mark.parametrize("kind, amplitudes", [("step", (0.5, -0.5)), ("ramp", (0.2, -0.4, 0.2))])
+def test_inversion_of_step_and_ramp_pulses_matches_modal(kind, amplitudes):
+    from fsilib.excitations import Excitation, Piece
+    from fsilib.fluids import Potential
+
+    fluid, delays = Potential(2.0, 0.2), (0.0, 2.0, 4.0)[:len(amplitudes)]
+    exc = Excitation(tuple(Piece(d, kind, a) for d, a in zip(delays, amplitudes)))
+    t = np.linspace(0, 30, 301)
+    away = np.min(np.abs(t[:, None] - np.array(delays)[None, :]), axis=1) > 0.05  # a step's ẍ_a jumps at its delay
+    exact = ModalSolution(fluid, 4, W, M)
+    inv = InvertedSolution(fluid, 4, W, M, 30.0, excitation=exc)
+    for m in (0, 1):
+        x = exact.tip(exact.modal_response(exc, t, m))
+        a = exact.tip(exact.modal_response(exc, t, 2 + m)) + exc.derivative(t, m)
+        for computed, ref in ((inv.tip_displacement(t, m), x), (inv.tip_acceleration(t, m), a)):
+            err = np.abs(computed.values - ref)[away]
+            assert err.max() <= 1e-10 * np.abs(ref).max()
+            assert np.all(err <= 3 * computed.error_estimate[away] + 1e-15 * np.abs(ref).max())
