@@ -1,0 +1,1 @@
+"""The subcommands of ``python -m fsilib`` (the entry point, parser and dispatch are in fsilib.__main__)."""
