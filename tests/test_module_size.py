@@ -1,0 +1,36 @@
+"""Every hand-written module of fsilib stays within 600 lines (the generated code in fsilib/_generated/ aside).
+
+A module over the limit is split into a package whose ``__init__`` re-exports the names its
+readers use; the modules still over it today are listed in ``STILL_OVER``.
+"""
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent / "fsilib"
+LIMIT = 600
+# modules over the limit today: this list must only shrink (split a module, then delete its entry)
+STILL_OVER = {"__main__.py", "responses.py", "spectra.py"}
+
+
+def _modules():
+    return sorted(p for p in ROOT.rglob("*.py") if "_generated" not in p.relative_to(ROOT).parts)
+
+
+def _lines(path):
+    return len(path.read_text(encoding="utf-8").splitlines())
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(ROOT)))
+def test_module_within_the_line_limit(path):
+    name = str(path.relative_to(ROOT))
+    if name in STILL_OVER:
+        pytest.skip(f"{name} is still over {LIMIT} lines (STILL_OVER)")
+    assert _lines(path) <= LIMIT, f"{name}: {_lines(path)} lines; split it into a package"
+
+
+def test_still_over_lists_only_modules_over_the_limit():
+    """An entry whose module was split or shrunk is removed, so the list cannot hide a new one."""
+    present = {str(p.relative_to(ROOT)): _lines(p) for p in _modules()}
+    stale = sorted(n for n in STILL_OVER if present.get(n, 0) <= LIMIT)
+    assert stale == [], f"remove from STILL_OVER: {stale}"
