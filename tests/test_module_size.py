@@ -10,7 +10,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent / "fsilib"
 LIMIT = 600
 # modules over the limit today: this list must only shrink (split a module, then delete its entry)
-STILL_OVER = {"__main__.py", "responses.py", "spectra.py"}
+STILL_OVER = {"responses.py", "spectra.py"}
 
 
 def _modules():
