@@ -24,7 +24,7 @@ import math
 import mpmath
 import numpy as np
 
-from . import beam
+from . import _arb, beam
 from .coupling import ModalSystem
 from .kernels import acoustic_fronts, front_powers
 
@@ -41,11 +41,12 @@ class CoupledFronts:
 
     Parameters: an Acoustic fluid, N beam modes, W, M, t_cut (fronts j·u ≤ t_cut kept), digits
     (None: double). ``h_max``: half-powers kept in F (default 20: through s^{−10}, complete since
-    the kernels' first omitted terms give s^{−10.5}).
+    the kernels' first omitted terms give s^{−10.5}). ``t_near``: beyond it only h ≤ ``far_h``.
     """
 
-    def __init__(self, fluid, N, W, M, t_cut, digits=None, h_max=20):
+    def __init__(self, fluid, N, W, M, t_cut, digits=None, h_max=20, t_near=None, far_h=10):
         self.fluid, self.N, self.digits, self.h_max = fluid, N, digits, h_max
+        self.t_near, self.far_h = t_near, far_h
         self.system = ModalSystem(fluid, N, W, M, digits=digits)
         mp = digits is not None
         with mpmath.workdps(digits or 15):
@@ -53,6 +54,11 @@ class CoupledFronts:
                 (float(fluid.alpha) - 1) * float(fluid.Omega)
             self.J = int(math.floor(float(t_cut) / float(self.u) + 1e-9))
             self.coef = self._expansion()
+            if t_near is not None:   # fronts beyond t_near: only their leading powers (their high-order
+                # coefficients grow like the number of reflection paths, ~4e7 at j u = 61)
+                for j in range(self.J + 1):
+                    if j * float(self.u) > t_near:
+                        self.coef[j, far_h + 1:] = 0
             self._basis()
 
     # ---------------------------------------------------------------- formal series (j, h)
@@ -64,15 +70,55 @@ class CoupledFronts:
         return z
 
     def _mul(self, A, B):
-        """Truncated product of two series (matrix or vector entries; matrix @ matrix/vector)."""
+        """Truncated product of two series (matrix @ matrix or matrix @ vector entries), as slice
+        updates: out[j1 + j, h1 + h] += A[j1, h1] B[j, h] for every nonzero A[j1, h1]."""
         out = self._zeros(self._prod_shape(A.shape[2:], B.shape[2:]))
-        nzA = [(j, h) for j in range(A.shape[0]) for h in range(A.shape[1]) if np.any(A[j, h] != 0)]
-        nzB = [(j, h) for j in range(B.shape[0]) for h in range(B.shape[1]) if np.any(B[j, h] != 0)]
-        for j1, h1 in nzA:
-            for j2, h2 in nzB:
-                j, h = j1 + j2, h1 + h2
-                if j <= self.J and h <= self.h_max:
-                    out[j, h] = out[j, h] + np.dot(A[j1, h1], B[j2, h2])
+        J, H = self.J, self.h_max
+        if self.digits is not None and _arb.AVAILABLE:
+            return self._mul_arb(A, B, out)
+        for j1 in range(A.shape[0]):
+            for h1 in range(A.shape[1]):
+                a = A[j1, h1]
+                if not np.any(a != 0):
+                    continue
+                blk = B[:J + 1 - j1, :H + 1 - h1]
+                dst = out[j1:, h1:]
+                for n in range(a.shape[0]):
+                    for k in range(a.shape[1]):
+                        if a[n, k] != 0:
+                            dst[:, :, n] = dst[:, :, n] + blk[:, :, k] * a[n, k]   # array first: mpf * ndarray would convert the array
+        return out
+
+    def _mul_arb(self, A, B, out):
+        """_mul at high precision: each entry a bivariate polynomial in (e^{−us}, s^{−1/2}) packed into
+        one Arb polynomial (index j·(2H+1) + h: no carry from h into j), multiplied by Arb."""
+        J, H = self.J, self.h_max
+        stride = 2 * H + 1
+        fl = _arb._flint
+        vec = B.ndim == 3
+        Bm = B[..., None] if vec else B
+        om = out[..., None] if vec else out
+        with fl.ctx.workprec(mpmath.mp.prec + 64):
+            def pack(S):
+                c = [fl.arb(0)] * ((J + 1) * stride)
+                for j in range(S.shape[0]):
+                    for h in range(S.shape[1]):
+                        if S[j, h] != 0:
+                            c[j * stride + h] = _arb._arb_of(S[j, h])
+                return fl.arb_poly(c)
+            PA = {(n, k): pack(A[:, :, n, k]) for n in range(A.shape[2]) for k in range(A.shape[3])}
+            PB = {(k, m): pack(Bm[:, :, k, m]) for k in range(Bm.shape[2]) for m in range(Bm.shape[3])}
+            for n in range(A.shape[2]):
+                for m in range(Bm.shape[3]):
+                    acc = fl.arb_poly(0)
+                    for k in range(A.shape[3]):
+                        acc = acc + PA[(n, k)] * PB[(k, m)]
+                    coeffs = acc.coeffs()
+                    for j in range(J + 1):
+                        for h in range(H + 1):
+                            i = j * stride + h
+                            if i < len(coeffs):
+                                om[j, h, n, m] = _arb._mpf_of(coeffs[i])
         return out
 
     @staticmethod
