@@ -28,7 +28,7 @@ from . import _arb, beam
 from .coupling import ModalSystem
 from .kernels import acoustic_fronts, front_powers
 
-__all__ = ["CoupledFronts"]
+__all__ = ["CoupledFronts", "shock_displacement_max"]
 
 #: orders of the kernel expansions used (the largest the derivation prints): Ĉ to s^{−6}, ĉ_i to s^{−8}
 ORDER_C, ORDER_CI = 10, 8
@@ -241,9 +241,11 @@ class CoupledFronts:
             out[k] = acc
         return out
 
-    def singular_time(self, t):
-        """L⁻¹[F_sing](t) in closed form: Σ_{j u ≤ t} e^{−σx} Σ e_i x^{ν₀+i−1}/Γ(ν₀+i), x = t − j u."""
+    def singular_time(self, t, derivative=0):
+        """d^m/dt^m L⁻¹[F_sing](t) in closed form (m = ``derivative``): Σ_{j u < t} of
+        d^m/dt^m [e^{−σx} Σ e_i x^{ν₀+i−1}/Γ(ν₀+i)], x = t − j u (Leibniz on e^{−σx}·x^{ν−1})."""
         mp = self.digits is not None
+        gam = mpmath.gamma if mp else math.gamma
         out = []
         for tv in np.atleast_1d(t):
             tt = mpmath.mpf(tv) if mp else float(tv)
@@ -254,8 +256,13 @@ class CoupledFronts:
                     continue
                 ex = mpmath.exp(-SIGMA * x) if mp else math.exp(-SIGMA * x)
                 for nu0, e in fams:
-                    acc += ex * sum(ei * x ** (nu0 + i - 1) / (mpmath.gamma(nu0 + i) if mp else math.gamma(nu0 + i))
-                                    for i, ei in enumerate(e))
+                    for i, ei in enumerate(e):
+                        nu = nu0 + i
+                        for k in range(derivative + 1):   # d^k x^{ν−1}/Γ(ν) = x^{ν−1−k}/Γ(ν−k)
+                            if float(nu - k) <= 0 and float(nu - k) == int(float(nu - k)):
+                                continue   # 1/Γ at a pole: the term vanishes
+                            acc += (ei * math.comb(derivative, k) * (-SIGMA) ** (derivative - k)
+                                    * ex * x ** (nu - 1 - k) / gam(nu - k))
             out.append(acc)
         return np.array(out, dtype=object if mp else float)
 
@@ -272,3 +279,45 @@ class CoupledFronts:
         tip = [beam.mode_shape(n, 1.0, digits=dps) for n in range(1, self.N + 1)]
         return np.array([sum(H[k, n] * tip[n] for n in range(self.N)) / (s[k] * s[k] + 1)
                          for k in range(s.size)], dtype=object)
+
+
+def shock_displacement_max(fluid, N, W, M, t_max, digits, coverage, t_guess, newton=4, t_near=None):
+    """max |x(1, t)| of the sine shock (Eqs. 63–64) near ``t_guess``, with the coupled fronts subtracted.
+
+    x(t) = ½ x₁(t) − ½ x₁(t − 2π), x₁ the unit-piece response; x₁ = L⁻¹[F − F_sing] (de Hoog at
+    ``digits`` with ``coverage`` directly summed frequencies, samples drawn once for the bands of t_guess
+    and t_guess − 2π) + L⁻¹[F_sing] in closed form; the maximum by Newton on x'(t) from t_guess.
+    Returns (x(t*), t*, seconds, samples).
+    """
+    import time
+
+    from .laplace import prepare
+
+    t0 = time.process_time()
+    guard = 15
+    cf = CoupledFronts(fluid, N, W, M, t_cut=4 * float(t_max) + 1, digits=digits + guard, t_near=t_near)
+
+    def R(s):
+        return cf.full(s) - cf.singular(s)
+
+    two_pi = 2 * mpmath.pi
+    grid = [float(t_guess)] + ([float(t_guess) - 2 * math.pi] if t_guess > 2 * math.pi else [])
+    P = prepare(R, float(t_max), method="dehoog", digits=digits, grid=np.array(grid),
+                max_frequency=coverage, singularities="imaginary-axis-infinite", estimate="order", check_coverage=1.0)
+
+    def x(tv, m):
+        with mpmath.workdps(digits + guard):
+            ts = [tv] + ([tv - two_pi] if tv > two_pi else [])
+            vals = P(np.array(ts, dtype=object), estimate=False, derivative=m).values
+            sing = cf.singular_time(ts, derivative=m)
+            out = (vals[0] + sing[0]) / 2
+            if len(ts) > 1:
+                out -= (vals[1] + sing[1]) / 2
+            return out
+
+    with mpmath.workdps(digits + guard):
+        tv = mpmath.mpf(t_guess)
+        for _ in range(newton):
+            tv = tv - x(tv, 1) / x(tv, 2)
+        val = x(tv, 0)
+    return abs(val), tv, time.process_time() - t0, P.n_samples
