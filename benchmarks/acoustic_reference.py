@@ -2,7 +2,7 @@
 
     python benchmarks/acoustic_reference.py            # double-precision table (~1 min)
     python benchmarks/acoustic_reference.py --mp       # also the 30/40-digit unit-piece runs (~10-30 min)
-    python benchmarks/acoustic_reference.py --max      # also the 30/40-digit shock maximum (~5-15 min)
+    python benchmarks/acoustic_reference.py --max      # also the 30/40-digit shock maximum (~4 min CPU)
 
 Case: α = 1.6, γ = 0.25, Ω = 0.7, W = 0.6, M = 0.15, window t_max = 15.2 (the default window of
 W = 0.6 is 15.218), N = 1 beam mode (the issue's case has N = 6: see the note for why it is not
@@ -14,20 +14,30 @@ Routes (measured on this shared 2-core machine at load ~5; CPU seconds of this p
 1. Direct de Hoog (the library's acoustic path): coverage-limited, error ~ coverage⁻⁵.
 2. Coupled fronts subtracted (fsilib.coupled_fronts): remainder O(s^{−10.5}) on the Bromwich line.
 
-MEASURED (see the functions below; values rounded):
+MEASURED (load 5-8; the full discussion is docs/acoustic_reference.md):
 
-double, unit piece x₁ at t = 1, 2.5, 8.5, 12, 15, largest difference to the fronts method at coverage 80
-(t_near = 25, far_h = 8) over those t:
+double, unit piece x₁ at t = 1, 2.5, 8.5, 12, 15, max difference to the fronts method at coverage 80
+(far fronts beyond 25 dropped), and CPU s:
 
-    direct, coverage 10 / 40 / 100 / 300 : see ``python benchmarks/acoustic_reference.py`` output
-    fronts, coverage 10 / 20 / 40         : 7e-9 / 2e-11 / 6e-14 (full-order far fronts, vs 160)
+    fronts coverage 10 / 20 / 40 / 160 :  6.6e-9 / 5.0e-11 / 5.7e-14 / 5.7e-14   (0.3 / 0.4 / 0.4 / 1.6 s)
+    direct coverage 10 / 40 / 100 / 300 : 2.3e-6 / 9.9e-9 / 2.4e-10 / 2.4e-10   (0.2 / 0.4 / 0.8 / 2.9 s)
+    (the 2.4e-10 floor is the double fronts run's aliasing at t = 2.5; the 30-digit values confirm
+    the direct path there)
 
-30 and 40 digits, unit piece x₁, t = 2.5, 8.5, 15 (estimate='order', samples of the two bands):
+high precision, unit piece x₁(2.5), x₁(8.5), x₁(15) (estimate='order'; two bands):
 
-    D = 30, coverage 100: 208 s CPU, x₁ = -0.349186874290387581412384714093154,
-                                         -0.128189580596389436351383298979172,
-                                          0.285307990767667027659462096907776
-    D = 30, coverage 160 and D = 40, coverage 130: MP_RESULTS below (filled from the runs)
+    D = 30, coverage 100:  208 s  -0.349186874290387581412384714093  -0.128189580596389436351383298979  0.285307990767667027659462096908
+    D = 30, coverage 160:  324 s  -0.349186874290387581412736717474  -0.128189580596389440411206690789  0.285307990767666949606113295167
+    D = 40, coverage 130:  349 s  -0.349186874290387581412806798469  -0.128189580596389440003340169752  0.285307990767666957387403105334
+    30/160 vs 40/130: 7.0e-23, 4.1e-19, 7.8e-18 (22, 18, 17 digits); estimate |x(100) - x(160)|
+    3.5e-22, 4.1e-18, 7.8e-17 covers it
+
+sine-shock maximum max|x(1, t)|, N = 1 (one band, Newton from the double solve_shock time):
+
+    D = 30, coverage 100:   51 s, 326 samples  0.271206995962402996891427164882771
+    D = 30, coverage 160:   78 s, 471 samples  0.271206995962402996891427164882771
+    D = 40, coverage 130:   89 s, 422 samples  0.2712069959624029968914271648827707394957542
+    direct double, coverage 300: 0.27120699596235825; solve_shock default double: 0.2712070154310578
 """
 from __future__ import annotations
 
@@ -95,7 +105,7 @@ def mp_runs(runs=((30, 100), (30, 160), (40, 130))):
                   + ", ".join(mpmath.nstr(v, D + 3) for v in x), flush=True)
 
 
-def max_runs(runs=((30, 100), (30, 160), (40, 160))):
+def max_runs(runs=((30, 100), (30, 160), (40, 130))):
     import mpmath
 
     fl = Acoustic(ALPHA, GAMMA, OMEGA)
