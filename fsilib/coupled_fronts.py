@@ -28,7 +28,7 @@ from . import _arb, beam
 from .coupling import ModalSystem
 from .kernels import acoustic_fronts, front_powers
 
-__all__ = ["CoupledFronts", "shock_displacement_max"]
+__all__ = ["CoupledFronts", "shock_acceleration_max", "shock_displacement_max"]
 
 #: orders of the kernel expansions used (the largest the derivation prints): Ĉ to s^{−6}, ĉ_i to s^{−8}
 ORDER_C, ORDER_CI = 10, 8
@@ -321,3 +321,52 @@ def shock_displacement_max(fluid, N, W, M, t_max, digits, coverage, t_guess, new
             tv = tv - x(tv, 1) / x(tv, 2)
         val = x(tv, 0)
     return abs(val), tv, time.process_time() - t0, P.n_samples
+
+
+def shock_acceleration_max(fluid, N, W, M, t_max, digits, coverage, t_guess, secant=6):
+    """max |ẍ_a(1, t)| / (1/2) of the sine shock near ``t_guess`` (absolute tip acceleration, §5.1).
+
+    ẍ_a(t) = ½ x₁''(t) − ½ x₁''(t − 2π) + ẍ_i(t), x₁'' = L⁻¹[s²(F − F_sing)] + d²/dt² L⁻¹[F_sing]
+    (x₁, x₁' vanish at 0+); the remainder s²R decays like s^{−8.5}, two orders less than for x₁.
+    The maximum by secant iterations on d/dt ẍ_a (``derivative=3`` of the prepared inversion).
+    Returns (ratio, t*, seconds, samples).
+    """
+    import time
+
+    from .laplace import prepare
+
+    t0 = time.process_time()
+    guard = 15
+    cf = CoupledFronts(fluid, N, W, M, t_cut=4 * float(t_max) + 1, digits=digits + guard)
+
+    def R(s):
+        return cf.full(s) - cf.singular(s)
+
+    two_pi = 2 * mpmath.pi
+    grid = [float(t_guess)] + ([float(t_guess) - 2 * math.pi] if t_guess > 2 * math.pi else [])
+    P = prepare(R, float(t_max), method="dehoog", digits=digits, grid=np.array(grid),
+                max_frequency=coverage, singularities="imaginary-axis-infinite", estimate="order", check_coverage=1.0)
+
+    def acc(tv, m):
+        """d^m/dt^m ẍ_a(t), m = 0 or 1 (t inside the window)."""
+        with mpmath.workdps(digits + guard):
+            ts = [tv] + ([tv - two_pi] if tv > two_pi else [])
+            vals = P(np.array(ts, dtype=object), estimate=False, derivative=2 + m).values
+            sing = cf.singular_time(ts, derivative=2 + m)
+            out = (vals[0] + sing[0]) / 2
+            if len(ts) > 1:
+                out -= (vals[1] + sing[1]) / 2
+            if tv <= two_pi:   # ẍ_i = ½ sin t on [0, 2π]
+                out += (mpmath.sin(tv) if m == 0 else mpmath.cos(tv)) / 2
+            return out
+
+    with mpmath.workdps(digits + guard):
+        a, b = mpmath.mpf(t_guess), mpmath.mpf(t_guess) * (1 + mpmath.mpf(10) ** -6)
+        fa, fb = acc(a, 1), acc(b, 1)
+        for _ in range(secant):
+            if fb == fa:
+                break
+            a, b, fa = b, b - fb * (b - a) / (fb - fa), fb
+            fb = acc(b, 1)
+        val = acc(b, 0)
+    return 2 * abs(val), b, time.process_time() - t0, P.n_samples

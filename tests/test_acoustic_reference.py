@@ -65,3 +65,10 @@ def test_agrees_with_the_direct_inversion_and_converges_faster(fronts):
     # the same coverage change moves the direct inversion by >1e-9 and the remainder's by <1e-11
     assert np.max(np.abs(direct_low - direct)) > 1e-9
     assert np.max(np.abs(x40 - x80)) < 1e-11
+
+
+@pytest.mark.parametrize("derivative", [1, 2, 3])
+def test_singular_time_derivatives_are_derivatives(fronts, derivative):
+    t, h = np.array([1.0, 3.3, 9.1]), 1e-5   # between fronts (j u = 0.42 j)
+    fd = (fronts.singular_time(t + h, derivative - 1) - fronts.singular_time(t - h, derivative - 1)) / (2 * h)
+    assert np.allclose(fronts.singular_time(t, derivative), fd, rtol=1e-7, atol=1e-7)
