@@ -3,6 +3,8 @@
     python benchmarks/acoustic_reference.py            # double-precision table (~1 min)
     python benchmarks/acoustic_reference.py --mp       # also the 30/40-digit unit-piece runs (~10-30 min)
     python benchmarks/acoustic_reference.py --max      # also the 30/40-digit shock maximum (~4 min CPU)
+    python benchmarks/acoustic_reference.py --acc      # also the acceleration maximum (~4 min CPU)
+    python benchmarks/acoustic_reference.py --n2       # also N = 2 (~6 min CPU)
 
 Case: α = 1.6, γ = 0.25, Ω = 0.7, W = 0.6, M = 0.15, window t_max = 15.2 (the default window of
 W = 0.6 is 15.218), N = 1 beam mode (the issue's case has N = 6: see the note for why it is not
@@ -38,6 +40,17 @@ sine-shock maximum max|x(1, t)|, N = 1 (one band, Newton from the double solve_s
     D = 30, coverage 160:   78 s, 471 samples  0.271206995962402996891427164882771
     D = 40, coverage 130:   89 s, 422 samples  0.2712069959624029968914271648827707394957542
     direct double, coverage 300: 0.27120699596235825; solve_shock default double: 0.2712070154310578
+
+sine-shock maximum of the absolute acceleration, max|ẍ_a(1, t)|/(1/2), N = 1:
+
+    D = 20, coverage 60:    29 s, 205 samples  2.1795481438507371407809
+    D = 30, coverage 100:   54 s, 326 samples  2.17954814385074158167299174237996
+    D = 30, coverage 160:   77 s, 471 samples  2.17954814385074158167299174237996
+    D = 40, coverage 130:   89 s, 422 samples  2.179548143850741581672991742379963397979736
+    direct double, coverage 128 omega_1: 2.179548143307499; solve_shock default double: 2.179572
+
+displacement maximum, N = 2 (omega_2 = 13.2), D = 30: coverage 320 (143 s, 859 samples) and 480 (195 s,
+1246 samples) both 0.269352394498594271965430380078033; solve_shock double 0.2693523967201765
 """
 from __future__ import annotations
 
@@ -50,12 +63,14 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
-from fsilib.coupled_fronts import CoupledFronts, shock_displacement_max  # noqa: E402
+from fsilib.coupled_fronts import CoupledFronts, shock_acceleration_max, shock_displacement_max  # noqa: E402
 from fsilib.fluids import Acoustic  # noqa: E402
 from fsilib.laplace import invert  # noqa: E402
 
 ALPHA, GAMMA, OMEGA, W, M, T_MAX = "1.6", "0.25", "0.7", "0.6", "0.15", 15.2
 TIMES = np.array([1.0, 2.5, 8.5, 12.0, 15.0])
+#: the default window of W = 0.6 (fsilib.responses.default_window), used by the maxima runs
+WINDOW = 15.218279195238617
 SETTINGS = dict(method="dehoog", singularities="imaginary-axis-infinite", t_max=T_MAX)
 
 
@@ -111,22 +126,52 @@ def max_runs(runs=((30, 100), (30, 160), (40, 130))):
     fl = Acoustic(ALPHA, GAMMA, OMEGA)
     t_guess = 1.9418344776224725   # solve_shock(Acoustic(1.6, 0.25, 0.7), 0.6, 0.15, N=1) in double
     for D, cov in runs:
-        val, tv, cpu, n = shock_displacement_max(fl, 1, W, M, T_MAX, D, cov, t_guess)
+        val, tv, cpu, n = shock_displacement_max(fl, 1, W, M, WINDOW, D, cov, t_guess)
         with mpmath.workdps(D + 5):
             print(f"max|x|, D = {D}, coverage {cov}: {mpmath.nstr(val, D + 3)} at t = {mpmath.nstr(tv, 20)} "
                   f"({cpu:.0f} s CPU, {n} samples, {load()})", flush=True)
+
+
+def acc_runs(runs=((20, 60), (30, 100), (30, 160), (40, 130))):
+    import mpmath
+
+    fl = Acoustic(ALPHA, GAMMA, OMEGA)
+    t_guess = 1.9950215705714973   # solve_shock(Acoustic(1.6, 0.25, 0.7), 0.6, 0.15, N=1) in double
+    for D, cov in runs:
+        val, tv, cpu, n = shock_acceleration_max(fl, 1, W, M, WINDOW, D, cov, t_guess)
+        with mpmath.workdps(D + 5):
+            print(f"max|a|/(1/2), D = {D}, coverage {cov}: {mpmath.nstr(val, D + 3)} at t = {mpmath.nstr(tv, 20)} "
+                  f"({cpu:.0f} s CPU, {n} samples, {load()})", flush=True)
+
+
+def n2_runs(runs=((30, 320), (30, 480))):
+    import mpmath
+
+    fl = Acoustic(ALPHA, GAMMA, OMEGA)
+    t_guess = 1.9474062964896783   # solve_shock(Acoustic(1.6, 0.25, 0.7), 0.6, 0.15, N=2) in double
+    for D, cov in runs:
+        val, tv, cpu, n = shock_displacement_max(fl, 2, W, M, WINDOW, D, cov, t_guess)
+        with mpmath.workdps(D + 5):
+            print(f"N = 2 max|x|, D = {D}, coverage {cov}: {mpmath.nstr(val, D + 3)} ({cpu:.0f} s CPU, {n} samples)",
+                  flush=True)
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mp", action="store_true", help="the 30/40-digit unit-piece runs")
     ap.add_argument("--max", action="store_true", help="the 30/40-digit shock maximum")
+    ap.add_argument("--acc", action="store_true", help="the 20/30/40-digit acceleration maximum")
+    ap.add_argument("--n2", action="store_true", help="the N = 2 displacement maximum at 30 digits")
     args = ap.parse_args(argv)
     double_table()
     if args.mp:
         mp_runs()
     if args.max:
         max_runs()
+    if args.acc:
+        acc_runs()
+    if args.n2:
+        n2_runs()
     return 0
 
 

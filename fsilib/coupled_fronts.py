@@ -18,8 +18,8 @@ Double precision or mpmath digits; read-only use of :mod:`fsilib.coupling`, :mod
 :mod:`fsilib.laplace`.
 
 Limits (measured, docs/acoustic_reference.md): the expansion contains K s^{−2} = diag(ω_n²) s^{−2},
-so the remainder is small only for |s| ≫ ω_N (coverage ≳ 24 ω_N; N = 6 of W = 0.6 is out of reach
-at high precision); the coefficients of late fronts grow with the number of reflection paths
+so the remainder is small only for |s| ≫ ω_N (N = 2 was run at 24 and 36 ω_N; N = 6 of W = 0.6,
+ω_6 = 179, is out of reach at high precision); the coefficients of late fronts grow with the number of reflection paths
 (3.9e7 at j u = 61), which in double aliases back at e^{−2aT} ≈ 1e-13 unless the far fronts are
 dropped (``t_near``), leaving ~1e-10 in the small-t bands. N = 1, α = 1.6, γ = 0.25, Ω = 0.7,
 W = 0.6, M = 0.15: the 30-digit sine-shock maxima from coverage 100 and 160 agree to 33 digits.
