@@ -206,10 +206,13 @@ def part_b(n=400):
     kap = np.sqrt(S**2 + np.pi**2 * 0.04 * Qg**2)
     big = np.abs(kap) >= H.radius(2.0)
     g_val, w_g, c_g = timed(lambda: G.cq1_np(S[big], Qg[big], 2.0, 0.2, 1.0))
+    H.cq1(kap[big][:8], Qg[big][:8], 2.0)  # the compiled loop loaded (or compiled) once, not timed
     h_val, w_h, c_h = timed(lambda: H.cq1(kap[big], Qg[big], 2.0))
+    n_val, w_n, c_n = timed(lambda: H.cq1_numpy(kap[big], Qg[big], 2.0))
     row("b", f"acoustic q-terms (|kappa| >= 22.6, {big.sum()} terms)", f"generated kernel (AMOS) {c_g / big.sum() * 1e6:.2f} us/term cpu",
-        f"Hankel form {c_h / big.sum() * 1e6:.2f} us/term cpu", f"ratio {c_g / c_h:.1f}x",
-        f"max rel. difference {np.max(np.abs(g_val - h_val) / np.abs(g_val)):.1e}", f"load {load()}")
+        f"Hankel form: numpy {c_n / big.sum() * 1e6:.3f}, compiled {c_h / big.sum() * 1e6:.3f} us/term cpu",
+        f"ratio AMOS/compiled {c_g / c_h:.1f}x", f"max rel. difference {np.max(np.abs(g_val - h_val) / np.abs(g_val)):.1e} "
+        f"(compiled vs numpy {np.max(np.abs(n_val - h_val) / np.abs(n_val)):.1e})", f"load {load()}")
     try:
         import flint
     except ImportError:

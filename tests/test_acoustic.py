@@ -202,6 +202,7 @@ def test_double_hankel_form_against_30_digits(alpha):
     cancellation of the two squares) moves E by 2(α−1)|κ|·εm: relative error
     ≤ 8ε·cond·(1 + 2(α−1)|κ| m) plus 4e-15 for the series. The generated double kernel (AMOS) is held to the same bound: both
     routes lose digits alike there (measured: 1e-13 at |κ| ~ 1e3 for both); elsewhere ~1e-15.
+    The compiled loop and its numpy twin are held to it each.
     """
     import mpmath
     from fsilib.fluids import _acoustic_hankel as H
@@ -213,6 +214,7 @@ def test_double_hankel_form_against_30_digits(alpha):
     keep = np.abs(kappa) >= H.radius(alpha)
     assert keep.sum() >= 10
     val = H.cq1(kappa[keep], q[keep], alpha)
+    twin = H.cq1_numpy(kappa[keep], q[keep], alpha)
     gen = G.cq1_np(s[keep], q[keep], alpha, 0.2, 1.0)
     p1, p2, _ = H._series(alpha)
     u = 1 / kappa[keep]
@@ -221,11 +223,12 @@ def test_double_hankel_form_against_30_digits(alpha):
     cond = (np.abs(P2p) + np.abs(E * P2m)) / np.abs(P2p - E * P2m)
     eps = 2.2e-16
     with mpmath.workdps(30):
-        for v, g, sv, qv, kv, c in zip(val, gen, s[keep], q[keep], kappa[keep], cond):
+        for v, w, g, sv, qv, kv, c in zip(val, twin, gen, s[keep], q[keep], kappa[keep], cond):
             ref = complex(G.cq1_mp(mpmath.mpc(sv), int(qv), mpmath.mpf(alpha), mpmath.mpf("0.2"), mpmath.mpf(1)))
             m = (abs(sv) ** 2 + (np.pi * 0.2 * qv) ** 2) / abs(kv) ** 2
             tol = 4e-15 + 8 * eps * c * (1 + 2 * (alpha - 1) * abs(kv) * m)
             assert abs(v - ref) <= tol * abs(ref), (sv, qv, abs(v - ref) / abs(ref), tol)
+            assert abs(w - ref) <= tol * abs(ref), (sv, qv, abs(w - ref) / abs(ref), tol)
             assert abs(g - ref) <= tol * abs(ref), (sv, qv, abs(g - ref) / abs(ref), tol)
 
 

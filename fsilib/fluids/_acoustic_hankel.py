@@ -6,19 +6,25 @@ f = p₁/p₂ (for |E| < 1e-18, evanescent modes) are truncated where their firs
 group's smallest |κ| is below 1e-18 (the remainder of a Hankel series is at most ~30 times its
 first omitted term at |z| ≥ 20, DLMF 10.40.10–11): the result agrees with the generated kernel
 within the first-order conditioning bound near the annulus poles, ~1e-15 elsewhere
-(tests/test_acoustic.py), at 0.13 against 1.35 µs per term (benchmarks/run.py, part b).
+(tests/test_acoustic.py).
+
+The terms are evaluated by one compiled loop (numba): per term a handful of Horner steps, one complex
+exponential and the generated expression, which numpy would run as ~60 array passes with a temporary
+each (benchmarks/run.py, part b, prints both costs). The generated expressions are compiled as they
+are (``numba.njit`` of the functions of :mod:`fsilib._generated.acoustic`), never retyped.
 """
 from __future__ import annotations
 
 import functools
 
+import numba
 import numpy as np
 
 from .._generated import acoustic as _g
 from .._special import _hankel_coefficients
 from .._special import horner as _horner
 
-__all__ = ["radius", "cq1"]
+__all__ = ["radius", "cq1", "cq1_numpy"]
 
 #: first omitted term of every truncated series, relative
 EPS = 1e-18
@@ -54,8 +60,8 @@ def radius(alpha):
     return _schedule(float(alpha))[0][0]
 
 
-def cq1(kappa, q, alpha):
-    """ĉ_q(1, s) for κ_q (complex array, Re κ ≥ 0, |κ| ≥ radius(α)) and q (same shape, integers)."""
+def cq1_numpy(kappa, q, alpha):
+    """:func:`cq1` by numpy array operations (the second implementation the compiled loop is tested against)."""
     alpha = float(alpha)
     p1, p2, f = _series(alpha)
     sched = _schedule(alpha)
@@ -84,3 +90,61 @@ def cq1(kappa, q, alpha):
             val[pr] = _g.cq1_hankel_np(up, Ep, e1 + o1, e1 - o1, e2 + o2, e2 - o2)
         out[sel] = val
     return np.where(np.asarray(q) == 0, 1.0, 2.0) * out
+
+
+_expression = numba.njit(_g.cq1_hankel_np, inline="always")
+_expression_free = numba.njit(_g.cq1_hankel_free_np, inline="always")
+
+
+@numba.njit(cache=True)
+def _cq1_loop(kappa, q, alpha, p1, p2, f, lows, terms, eps):
+    """The terms of :func:`cq1_numpy`, one at a time: K from the |κ| schedule, E, the series, Δ_q."""
+    out = np.empty(kappa.size, dtype=np.complex128)
+    for i in range(kappa.size):
+        k = kappa[i]
+        r = abs(k)
+        K = terms[0]
+        for j in range(lows.size - 1, 0, -1):
+            if r >= lows[j]:
+                K = terms[j]
+                break
+        u = 1.0 / k
+        E = np.exp(-2.0 * (alpha - 1.0) * k)
+        if abs(E) < eps:
+            acc = f[K - 1] + 0j
+            for n in range(K - 2, -1, -1):
+                acc = acc * u + f[n]
+            v = _expression_free(u, acc)
+        else:
+            w = u * u
+            e1 = 0j
+            e2 = 0j
+            for n in range((K - 1) // 2 * 2, -1, -2):
+                e1 = e1 * w + p1[n]
+                e2 = e2 * w + p2[n]
+            o1 = 0j
+            o2 = 0j
+            for n in range((K - 2) // 2 * 2 + 1, 0, -2):
+                o1 = o1 * w + p1[n]
+                o2 = o2 * w + p2[n]
+            o1 *= u
+            o2 *= u
+            v = _expression(u, E, e1 + o1, e1 - o1, e2 + o2, e2 - o2)
+        out[i] = (1.0 if q[i] == 0 else 2.0) * v
+    return out
+
+
+@functools.lru_cache(maxsize=32)
+def _tables(alpha):
+    """(p₁, p₂, f, schedule radii, schedule terms) as contiguous arrays for the compiled loop."""
+    sched = _schedule(alpha)
+    return (*_series(alpha), np.array([r for r, _ in sched]), np.array([K for _, K in sched], dtype=np.int64))
+
+
+def cq1(kappa, q, alpha):
+    """ĉ_q(1, s) for κ_q (complex array, Re κ ≥ 0, |κ| ≥ radius(α)) and q (same shape, integers)."""
+    alpha = float(alpha)
+    kappa = np.asarray(kappa, dtype=complex)
+    flat_k = np.ascontiguousarray(kappa.ravel())
+    flat_q = np.ascontiguousarray(np.broadcast_to(q, kappa.shape).ravel(), dtype=np.int64)
+    return _cq1_loop(flat_k, flat_q, alpha, *_tables(alpha), EPS).reshape(kappa.shape)
