@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 import mpmath
+import numba
 import numpy as np
 
 from ._constants import M_DOUBLE, M_PER_DIGIT, P_DOUBLE
@@ -52,6 +53,24 @@ def _cf(d, z, sqrt):
     for k in range(n - 2, 0, -1):
         u = (d[k][None, :] * zz) / (1 + u)
     return d[0][None, :] / (1 + u)
+
+
+@numba.njit(cache=True)
+def _cf_double(d, z):
+    """:func:`_cf` in double precision as one compiled loop over (t, component): the backward
+    recurrence runs per scalar, where numpy would run 3 array passes per level on arrays of a few
+    times (the maxima search evaluates a handful of candidates per call)."""
+    n, P = d.shape
+    out = np.empty((z.size, P), dtype=np.complex128)
+    for i in range(z.size):
+        zi = z[i]
+        for p in range(P):
+            h = (1 + (d[n - 2, p] - d[n - 1, p]) * zi) / 2
+            u = -h * (1 - np.sqrt(1 + d[n - 1, p] * zi / (h * h)))
+            for k in range(n - 2, 0, -1):
+                u = (d[k, p] * zi) / (1 + u)
+            out[i, p] = d[0, p] / (1 + u)
+    return out
 
 
 def _wynn(S):
@@ -122,7 +141,8 @@ class DeHoogQD:
         z = phase(np.array([1.0]), x)[0]
         zK = phase(np.array([float(K0)]), x)[0][:, None]
         with np.errstate(all="ignore"):
-            tail = _cf(self.coefficients(cache, i, ak, K0, n, None), z, np.sqrt)
+            tail = _cf_double(np.ascontiguousarray(self.coefficients(cache, i, ak, K0, n, None), dtype=complex),
+                              np.ascontiguousarray(z, dtype=complex))
         zero = ~np.any(ak[K0:K0 + n] != 0, axis=0)  # a zero tail: its continued fraction is 0, not 0/0
         if np.any(zero):
             tail[:, zero] = 0

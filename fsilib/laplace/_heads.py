@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import mpmath
+import numba
 import numpy as np
 
 from ._constants import SCALE
@@ -29,13 +30,24 @@ def phase(k, x):
     k·x_hi and its reduction mod 2 are exact: the phase of term k is accurate to ~eps, not to
     ~k·eps (with k ~ 10^4 terms, a k·eps phase error costs 1e-10 of the response).
     """
-    x = np.asarray(x, dtype=float)
-    c = 134217729.0 * x
-    hi = c - (c - x)
-    lo = x - hi
-    k = np.asarray(k, dtype=float)
-    ph = np.mod(np.outer(k, hi), 2.0) + np.outer(k, lo)
-    return np.exp(1j * np.pi * ph)
+    x = np.ascontiguousarray(np.ravel(x), dtype=float)
+    k = np.ascontiguousarray(np.ravel(k), dtype=float)
+    return _phase_loop(k, x)
+
+
+@numba.njit(cache=True)
+def _phase_loop(k, x):
+    """:func:`phase` as one compiled loop (its callers pass a few times at once: numpy's ~8 array
+    passes with temporaries would cost more than the arithmetic)."""
+    out = np.empty((k.size, x.size), dtype=np.complex128)
+    for j in range(x.size):
+        c = 134217729.0 * x[j]
+        hi = c - (c - x[j])
+        lo = x[j] - hi
+        for i in range(k.size):
+            ph = np.mod(k[i] * hi, 2.0) + k[i] * lo
+            out[i, j] = np.exp(1j * np.pi * ph)
+    return out
 
 
 def head_double(ak, tb, T, uniform):
