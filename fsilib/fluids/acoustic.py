@@ -25,6 +25,7 @@ from .._generated import acoustic as _g
 from .._generated import potential as _gp
 from ..validation import check_array, check_digits, check_int, check_real
 from . import _acoustic_hankel as _hankel
+from . import _acoustic_poles as _poles
 from . import _acoustic_taylor as _taylor
 from ._qseries import (binomial_tail_coefficients, closed_form_tail, cq1_static, g_coefficients, hurwitz_tables,
                        tail_leading)
@@ -320,12 +321,15 @@ class Acoustic(FluidModel):
     def _cq1_np(self, s, q):
         """ĉ_q(1, s) on the grid s × q (double): the Hankel form where |κ_q| ≥ 22.6
         (:mod:`fsilib.fluids._acoustic_hankel`, ~8x cheaper per term), below it the Taylor series in
-        (Ωs)² where |Ωs|² ≤ (k_q² + μ₁²)/4 (:mod:`fsilib.fluids._acoustic_taylor`: small Ω), the
-        generated kernel elsewhere."""
+        (Ωs)² where |Ωs|² ≤ k_q²/4 (:mod:`fsilib.fluids._acoustic_taylor`: small Ω), the poles and
+        Taylor series of G(κ_q²) elsewhere in |κ_q| < 22.6 (:mod:`fsilib.fluids._acoustic_poles`,
+        ~20x cheaper per term at α = 2), and the generated kernel for what remains (α with too many
+        poles)."""
         a, g, Om = float(self.alpha), float(self.gamma), float(self.Omega)
         S, Qb = np.broadcast_arrays(s[:, None], q[None, :])
         w = (Om * S) ** 2
-        kappa = np.sqrt(w + math.pi**2 * g**2 * Qb**2)   # as the generated kernel (principal root)
+        z = w + math.pi**2 * g**2 * Qb**2
+        kappa = np.sqrt(z)   # as the generated kernel (principal root)
         big = np.abs(kappa) >= _hankel.radius(a)
         if big.all():
             return _hankel.cq1(kappa, Qb, a)
@@ -335,6 +339,10 @@ class Acoustic(FluidModel):
         series = small & _taylor.applies(w, Qb, a, g)
         c[series] = _taylor.cq1(w[series], Qb[series], a, g)
         rest = small & ~series
+        disc = np.zeros(S.shape, dtype=bool)
+        disc[rest] = _poles.applies(z[rest], a)
+        c[disc] = _poles.cq1(z[disc], Qb[disc], a)
+        rest &= ~disc
         c[rest] = _g.cq1_np(S[rest], Qb[rest], a, g, Om)
         return c
 

@@ -1,0 +1,155 @@
+r"""ĉ_q(1, s) of Eq. (58) in double precision by the poles of G, for |κ_q| < ``radius(alpha)`` ≈ 22.6.
+
+ĉ_q(1, s) = Δ_q G(z), z = κ_q² = (Ωs)² + k_q², with one meromorphic function G of z per confinement
+ratio α (:mod:`fsilib.fluids._acoustic_taylor`). Its poles are the eigenvalues z = −μ_j² of the
+annulus problem Lψ = ψ'' + ψ'/r − ψ/r² = zψ, ψ'(1) = ψ'(α) = 0; L is self-adjoint and negative
+definite in the weight r, so they are real, negative and simple. At z = −μ², ψ = A J₁(μr) + B Y₁(μr)
+and the boundary conditions give
+
+    G(−μ²) = −N(μ) / (μ F(μ)),  F = J₁'(μ) Y₁'(αμ) − Y₁'(μ) J₁'(αμ),  N = J₁(μ) Y₁'(αμ) − Y₁(μ) J₁'(αμ),
+
+so μ_j are the zeros of the cross product F (μ₁ ≈ 0.677 for α = 2, then μ_j ≈ (j − 1)π/(α − 1):
+McMahon), and the residue of G in z at −μ_j² is ρ_j = 2N(μ_j)/F'(μ_j) (z + μ_j² = −2μ_j(μ − μ_j) to
+first order). ρ_j > 0 (G is a Stieltjes function: the resolvent of a negative operator), ρ_j → 2/(α − 1).
+
+The zeros are bracketed by the sign changes of F on a grid of step π/(20(α − 1)) (no two zeros are
+closer than ~π/(α − 1)), then polished by Newton in double precision (scipy's J₀, J₁, Y₀, Y₁ for
+real arguments; measured against mpmath at 30 digits: ≤ 3e-16 relative, tests/test_acoustic_poles.py).
+
+On the disc |z| ≤ r_u = radius(α)² (the Hankel form takes |κ| ≥ radius),
+
+    G(z) = Σ_{j≤J} ρ_j / (z + μ_j²) + h(z),   h analytic in |z| < μ_{J+1}²,
+
+with J the number of poles with μ_j < 2·radius (then r_u/μ_{J+1}² ≤ 1/4; one pole more when the
+midpoint below would fall under √2·radius). h(z) = Σ_n b_n ζⁿ, ζ = z/R_c, with R_c = μ_c²,
+μ_c = (μ_J + μ_{J+1})/2, half a pole spacing from both neighbours. Its Taylor coefficients are a discrete
+Cauchy integral (FFT with ``NODES`` = 64 points) on |z| = R_c of G − Σ_{j≤J'} ρ_j/(z + μ_j²), where the
+poles up to μ_{J'}² < 2R_c ≤ μ_{J'+1}² are removed so that the sampled function is analytic in
+|z| < 2R_c and the aliasing error is ≤ 2^{−64} of its size; the exact coefficients
+(ρ_j/μ_j²)(−R_c/μ_j²)ⁿ of the poles J < j ≤ J' are added back. G on the circle is the generated kernel
+(|κ| = μ_c, half a spacing from every pole: well conditioned). The terms of the series at |z| ≤ r_u fall
+like (r_u/μ_{J+1}²)ⁿ ≤ 4^{−n}; ``TERMS`` is the smallest n with (r_u/μ_{J+1}²)ⁿ ≤ 2^{−60} (30 at most).
+The rounding of the coefficients (ε times the size of h on the circle) is amplified by at most
+1/(1 − r_u/R_c) ≤ 2 at |z| ≤ r_u.
+
+A term then costs J + TERMS complex multiply-adds (J = 15, TERMS = 30 at α = 2) against 8 AMOS Bessel
+calls for the generated kernel. J grows like 2·radius·(α − 1)/π (~130 at α = 10); beyond ``MAX_POLES``
+:func:`table` returns None and the generated kernel is kept.
+"""
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+import scipy.special as _sp
+
+from . import _acoustic_hankel as _hankel
+from ._acoustic_taylor import _G
+
+__all__ = ["poles", "table", "applies", "cq1"]
+
+NODES = 64
+#: largest number of poles in the partial-fraction sum; beyond it the generated kernel is kept
+MAX_POLES = 200
+#: ratio (r_u/μ_{J+1}²)^TERMS of the first omitted term of the series
+SERIES_EPS = 2.0**-60
+#: evaluation points are processed in chunks of about this many point-pole pairs (the temporaries
+#: stay in cache: measured 10x slower per term at 4096 points × 130 poles than at 1024 × 130)
+_PAIRS = 2**17
+
+
+def _cross(mu, alpha):
+    """F(μ), F'(μ) and N(μ) of the module docstring (floats, vectorized; J₁'' from Bessel's equation)."""
+    def parts(x):
+        j1, y1 = _sp.j1(x), _sp.y1(x)
+        dj, dy = _sp.j0(x) - j1 / x, _sp.y0(x) - y1 / x
+        c = 1.0 - 1.0 / (x * x)
+        return j1, y1, dj, dy, -dj / x - c * j1, -dy / x - c * y1
+
+    j1x, y1x, djx, dyx, ddjx, ddyx = parts(mu)
+    _, _, djy, dyy, ddjy, ddyy = parts(alpha * mu)
+    F = djx * dyy - dyx * djy
+    dF = ddjx * dyy + alpha * djx * ddyy - ddyx * djy - alpha * dyx * ddjy
+    N = j1x * dyy - y1x * djy
+    return F, dF, N
+
+
+@functools.lru_cache(maxsize=32)
+def poles(alpha, mu_max):
+    """(μ_j, ρ_j) for every zero μ_j ≤ mu_max of F (ascending; residues of G in z at −μ_j²)."""
+    alpha = float(alpha)
+    h = min(math.pi / (20 * (alpha - 1)), 0.05)
+    mu = np.arange(1, int(mu_max / h) + 2) * h
+    F = _cross(mu, alpha)[0]
+    i = np.nonzero(np.signbit(F[:-1]) != np.signbit(F[1:]))[0]
+    lo, hi = mu[i], mu[i + 1]
+    m = lo - F[i] * (hi - lo) / (F[i + 1] - F[i])          # secant start inside the bracket
+    for _ in range(50):
+        F, dF, _N = _cross(m, alpha)
+        new = np.clip(m - F / dF, lo, hi)
+        done = np.all(np.abs(new - m) <= 1e-15 * m)
+        m = new
+        if done:
+            break
+    F, dF, N = _cross(m, alpha)
+    keep = m <= mu_max
+    return m[keep], (2.0 * N / dF)[keep]
+
+
+@functools.lru_cache(maxsize=32)
+def table(alpha):
+    """(p, ρ, R_c, b) for α: p = μ_j², ρ_j (j ≤ J), the circle R_c and the coefficients b_n of h in
+    ζ = z/R_c (n < TERMS); None where J > MAX_POLES."""
+    alpha = float(alpha)
+    rad = _hankel.radius(alpha)
+    if 2 * rad * (alpha - 1) / math.pi > MAX_POLES + 2:     # McMahon count of the poles below 2·radius
+        return None
+    mu, rho = poles(alpha, 6 * rad + 4 * math.pi / (alpha - 1))   # beyond √2·μ_c
+    J = int(np.searchsorted(mu, 2 * rad))                 # μ_j < 2·radius for j ≤ J
+    if (mu[J - 1] + mu[J]) / 2 < math.sqrt(2) * rad:
+        J += 1
+    if J > MAX_POLES:
+        return None
+    mu_c = (mu[J - 1] + mu[J]) / 2
+    Rc = mu_c * mu_c
+    Jx = int(np.searchsorted(mu, math.sqrt(2) * mu_c))    # poles removed from the samples: μ_j² < 2R_c
+    p = mu**2
+    z = Rc * np.exp(2j * np.pi * np.arange(NODES) / NODES)
+    vals = _G(z, alpha) - (rho[:Jx, None] / (z[None, :] + p[:Jx, None])).sum(axis=0)
+    c = (np.fft.fft(vals) / NODES).real                    # G(z̄) = conj G(z): real coefficients
+    x = rad * rad / p[J]
+    terms = max(4, math.ceil(math.log(SERIES_EPS) / math.log(x)))
+    n = np.arange(terms)
+    b = c[:terms] + ((rho[J:Jx] / p[J:Jx])[:, None] * (-Rc / p[J:Jx, None]) ** n[None, :]).sum(axis=0)
+    return p[:J], rho[:J], Rc, b
+
+
+def applies(z, alpha):
+    """Mask: |z| ≤ radius(α)² and a pole table exists for α (z = κ_q², broadcast)."""
+    alpha = float(alpha)
+    z = np.asarray(z)
+    if table(alpha) is None:
+        return np.zeros(z.shape, dtype=bool)
+    return np.abs(z) <= _hankel.radius(alpha) ** 2
+
+
+def cq1(z, q, alpha):
+    """ĉ_q(1, s) = Δ_q G(z) for z = κ_q² and q (same shape; every element with :func:`applies` true)."""
+    p, rho, Rc, b = table(float(alpha))
+    z = np.asarray(z, dtype=complex)
+    flat = z.ravel()
+    out = np.empty(flat.shape, dtype=complex)
+    chunk = min(16384, max(1024, _PAIRS // p.size))
+    for k in range(0, flat.size, chunk):
+        zz = flat[k:k + chunk]
+        zeta = zz / Rc
+        acc = np.full(zz.shape, b[-1], dtype=complex)
+        for bn in b[-2::-1]:
+            acc = acc * zeta + bn
+        # Σ_j ρ_j/(z + p_j) in real arithmetic: 1/(x + p + iy) = (x + p − iy)/((x + p)² + y²)
+        X = zz.real[:, None] + p[None, :]
+        y = zz.imag
+        D = 1.0 / (X * X + (y * y)[:, None])
+        out[k:k + chunk] = acc + ((X * D) @ rho - 1j * y * (D @ rho))
+    return np.where(np.asarray(q) == 0, 1.0, 2.0) * out.reshape(z.shape)
