@@ -14,7 +14,11 @@ first order). ρ_j > 0 (G is a Stieltjes function: the resolvent of a negative o
 
 The zeros are bracketed by the sign changes of F on a grid of step π/(20(α − 1)) (no two zeros are
 closer than ~π/(α − 1)), then polished by Newton in double precision (scipy's J₀, J₁, Y₀, Y₁ for
-real arguments; measured against mpmath at 30 digits: ≤ 3e-16 relative, tests/test_acoustic_poles.py).
+real arguments). That is not double precision: the phases μ and αμ carry ~ε·μ each and their
+difference (α − 1)μ fixes the zero (measured against mpmath: 1.8e-15 relative at α = 1.05), and
+2N/F' from double Bessel values is off by up to 6e-15 (α = 10, μ₁). The J poles of the sum are
+therefore refined at 30 digits (:func:`_refine`, ~6 ms a pole with python-flint: 0.1 s at α = 2,
+0.8 s at α = 10, once per α).
 
 On the disc |z| ≤ r_u = radius(α)² (the Hankel form takes |κ| ≥ radius),
 
@@ -41,6 +45,7 @@ from __future__ import annotations
 import functools
 import math
 
+import mpmath
 import numpy as np
 import scipy.special as _sp
 
@@ -97,6 +102,27 @@ def poles(alpha, mu_max):
     return m[keep], (2.0 * N / dF)[keep]
 
 
+def _refine(mu, alpha):
+    """μ_j and ρ_j at 30 digits, rounded: one secant step on the generated denominator at κ = iμ
+    (from the double zero: error ~1e-23), and ρ = δ(G(−p + δ) − G(−p − δ))/2, δ = 1e-10·p (error
+    δ²|h'|) from the generated kernel; ~4 ms a pole with python-flint."""
+    from .._generated import acoustic as _g
+
+    out_mu, out_rho = np.empty(mu.size), np.empty(mu.size)
+    with mpmath.workdps(30):
+        a, zero, one = mpmath.mpf(alpha), mpmath.mpf(0), mpmath.mpf(1)
+        for k, m in enumerate(mu):
+            m0 = mpmath.mpf(m)
+            h = m0 * mpmath.mpf(10) ** -10
+            d0, d1 = (sum(_g.denominator_terms_mp(mpmath.mpc(0, x), a)) for x in (m0, m0 + h))
+            m1 = m0 - mpmath.re(d0 * h / (d1 - d0))
+            p = m1 * m1
+            dl = p * mpmath.mpf(10) ** -10
+            gp, gm = (_g.cq1_mp(mpmath.mpc(0, mpmath.sqrt(x)), 0, a, zero, one) for x in (p - dl, p + dl))
+            out_mu[k], out_rho[k] = float(m1), float(mpmath.re(dl * (gp - gm) / 2))
+    return out_mu, out_rho
+
+
 @functools.lru_cache(maxsize=32)
 def table(alpha):
     """(p, ρ, R_c, b) for α: p = μ_j², ρ_j (j ≤ J), the circle R_c and the coefficients b_n of h in
@@ -114,6 +140,10 @@ def table(alpha):
     mu_c = (mu[J - 1] + mu[J]) / 2
     Rc = mu_c * mu_c
     Jx = int(np.searchsorted(mu, math.sqrt(2) * mu_c))    # poles removed from the samples: μ_j² < 2R_c
+    # only the J poles of the sum need 30-digit values: the poles J < j ≤ J' are removed from the
+    # samples and their coefficients added back with the same values (their errors cancel)
+    mu, rho = mu.copy(), rho.copy()
+    mu[:J], rho[:J] = _refine(mu[:J], alpha)
     p = mu**2
     z = Rc * np.exp(2j * np.pi * np.arange(NODES) / NODES)
     vals = _G(z, alpha) - (rho[:Jx, None] / (z[None, :] + p[:Jx, None])).sum(axis=0)

@@ -341,7 +341,8 @@ class Acoustic(FluidModel):
         rest = small & ~series
         disc = np.zeros(S.shape, dtype=bool)
         disc[rest] = _poles.applies(z[rest], a)
-        c[disc] = _poles.cq1(z[disc], Qb[disc], a)
+        if disc.any():
+            c[disc] = _poles.cq1(z[disc], Qb[disc], a)
         rest &= ~disc
         c[rest] = _g.cq1_np(S[rest], Qb[rest], a, g, Om)
         return c
