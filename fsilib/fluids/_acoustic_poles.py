@@ -10,7 +10,8 @@ and the boundary conditions give
 
 so μ_j are the zeros of the cross product F (μ₁ ≈ 0.677 for α = 2, then μ_j ≈ (j − 1)π/(α − 1):
 McMahon), and the residue of G in z at −μ_j² is ρ_j = 2N(μ_j)/F'(μ_j) (z + μ_j² = −2μ_j(μ − μ_j) to
-first order). ρ_j > 0 (G is a Stieltjes function: the resolvent of a negative operator), ρ_j → 2/(α − 1).
+first order). ρ_j > 0 (the eigenfunction expansion of the resolvent gives ρ_j = ψ_j(1)²/∫ψ_j² r dr: G is a Stieltjes
+function), ρ_j → 2/(α − 1).
 
 The zeros are bracketed by the sign changes of F on a grid of step π/(20(α − 1)) (no two zeros are
 closer than ~π/(α − 1)), then polished by Newton in double precision (scipy's J₀, J₁, Y₀, Y₁ for
@@ -32,12 +33,13 @@ poles up to μ_{J'}² < 2R_c ≤ μ_{J'+1}² are removed so that the sampled fun
 |z| < 2R_c and the aliasing error is ≤ 2^{−64} of its size; the exact coefficients
 (ρ_j/μ_j²)(−R_c/μ_j²)ⁿ of the poles J < j ≤ J' are added back. G on the circle is the generated kernel
 (|κ| = μ_c, half a spacing from every pole: well conditioned). The terms of the series at |z| ≤ r_u fall
-like (r_u/μ_{J+1}²)ⁿ ≤ 4^{−n}; ``TERMS`` is the smallest n with (r_u/μ_{J+1}²)ⁿ ≤ 2^{−60} (30 at most).
+like (r_u/μ_{J+1}²)ⁿ ≤ 4^{−n}; the number of terms T is the smallest n with (r_u/μ_{J+1}²)ⁿ ≤ 2^{−60}
+(``SERIES_EPS``; 30 at most).
 The rounding of the coefficients (ε times the size of h on the circle) is amplified by at most
 1/(1 − r_u/R_c) ≤ 2 at |z| ≤ r_u.
 
-A term then costs J + TERMS complex multiply-adds (J = 15, TERMS = 30 at α = 2) against 8 AMOS Bessel
-calls for the generated kernel. J grows like 2·radius·(α − 1)/π (~130 at α = 10); beyond ``MAX_POLES``
+A term then costs J + T multiply-adds (J = 15, T = 29 at α = 2; the pole sum in real arithmetic):
+measured 0.2 µs against 4 µs for the 8 AMOS Bessel calls of the generated kernel (0.6 µs at α = 10). J grows like 2·radius·(α − 1)/π (~130 at α = 10); beyond ``MAX_POLES``
 :func:`table` returns None and the generated kernel is kept.
 """
 from __future__ import annotations
