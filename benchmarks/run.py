@@ -1,6 +1,6 @@
 """Timings of the fast paths, printed as one table.
 
-    python benchmarks/run.py [--full] [--skip-reproduce] [--acoustic-sweep]
+    python benchmarks/run.py [--full] [--skip-reproduce] [--acoustic-sweep] [--targets]
 
 (a) one sine-shock tip history (1000 time points, N = 9, W = 0.3, M = 1/8, α = 2, γ = 0.2) per fluid
     model: the naive route (one ``mpmath.invertlaplace(method="dehoog")`` call per time point and piece, at 30 digits,
@@ -10,8 +10,11 @@
 (b) Bessel kernels per s-sample: mpmath vs scipy (vs python-flint if importable, with the radius of
     its error ball);
 (c) a 200-point W sweep (W in [0.02, 10], N = 6, viscous β = 1000) against one W;
-(d) ``python -m fsilib reproduce --quick`` (and the full run with ``--full``) wall time;
-(e) the potential model by its exact modal solution against the same by inversion.
+(e) the potential model by its exact modal solution against the same by inversion;
+(f) the speed targets side by side with the figures measured before the compiled loops (one solve
+    per model, the acoustic/potential ratio, a 200-point acoustic W sweep against one solve,
+    ``python -m fsilib reproduce --quick`` and, with ``--full``, the full run's wall times):
+    ``--targets`` runs (f) alone.
 
 Wall times by ``time.perf_counter`` and CPU times by ``time.process_time`` (this machine is shared:
 the load average is printed with every row; CPU time is the fairer figure under load). Everything
@@ -263,18 +266,6 @@ def part_c(points=200, N=6, beta=1000.0, acoustic=False):
             f"sweep process pool ({os.cpu_count()} workers) {w_par:.1f} s wall ({w_par / w1:.0f}x)", f"load {load()}")
 
 
-def part_d(full=False):
-    print("\n(d) python -m fsilib reproduce", flush=True)
-    root = os.path.join(os.path.dirname(__file__), "..")
-    for flag in (["--quick"] + ([] if not full else [None])):
-        with tempfile.TemporaryDirectory() as out:
-            cmd = [sys.executable, "-m", "fsilib", "reproduce", "--out", out] + ([flag] if flag else [])
-            w = time.perf_counter()
-            proc = subprocess.run(cmd, cwd=root, capture_output=True, text=True)
-            row("d", " ".join(cmd[1:4] + ([flag] if flag else [])), f"{time.perf_counter() - w:.1f} s wall",
-                f"exit {proc.returncode}", f"load {load()}")
-
-
 def part_e(N=6, W=0.3, M=0.125):
     print("\n(e) potential flow: exact modal solution vs inversion (solve_shock maxima)", flush=True)
     fluid = Potential(2.0, 0.2)
@@ -287,11 +278,55 @@ def part_e(N=6, W=0.3, M=0.125):
         f"max displacement diff {d:.1e}", f"max acc. ratio diff {a:.1e}", f"load {load()}")
 
 
+#: the figures the targets were set against (main at d133163, this 2-core machine, one BLAS thread):
+#: CPU seconds of one solve_shock (alpha = 2, gamma = 0.2, Omega = 1, beta = 1000, W = 0.3, M = 1/8,
+#: N = 6), the 200-point sweep over one solve (wall, two workers) and the reproduce wall times
+BEFORE = {"vacuo": None, "potential": 0.05, "viscous": None, "acoustic": 0.76, "acoustic / potential": 15.0,
+          "200-W acoustic sweep / one solve": 13.5, "reproduce --quick": 40.0, "reproduce": 712.0}
+TARGETS = {"acoustic / potential": 4.0, "200-W acoustic sweep / one solve": 3.0, "reproduce --quick": 15.0,
+           "reproduce": 120.0}
+
+
+def part_f(full=False, reproduce=True, sweep_points=200):
+    """The speed targets: now against BEFORE and TARGETS, one table."""
+    from fsilib.sweeps import sweep
+
+    print("\n(f) speed targets: before | now | target", flush=True)
+    fluids = {"vacuo": InVacuo(), "potential": Potential(2.0, 0.2), "viscous": Viscous(2.0, 0.2, 1000.0),
+              "acoustic": Acoustic(2.0, 0.2, 1.0)}
+    now = {}
+    for name, fluid in fluids.items():
+        solve_shock(fluid, 0.3, 0.125, N=6)  # one-off costs (added mass, compiled loops) not timed
+        best = min(timed(lambda: solve_shock(fluid, 0.3, 0.125, N=6))[1:] for _ in range(3))
+        now[name] = best[1]
+        row("f", f"one solve, {name}", f"before {BEFORE[name] or '-'} s cpu", f"now {best[1]:.3f} s cpu ({best[0]:.3f} s wall)",
+            "target -", f"load {load()}")
+    ratio = now["acoustic"] / now["potential"]
+    row("f", "acoustic / potential (cpu)", f"before {BEFORE['acoustic / potential']:.0f}x", f"now {ratio:.1f}x",
+        f"target <= {TARGETS['acoustic / potential']:.0f}x", f"load {load()}")
+    one = min(timed(lambda: solve_shock(fluids["acoustic"], 0.3, 0.125, N=6))[1] for _ in range(2))
+    W = np.geomspace(0.02, 10.0, sweep_points)
+    _, w_sw, _ = timed(lambda: sweep("acoustic", "W", W, M=0.125, N=6, alpha=2.0, gamma=0.2, Omega=1.0))
+    row("f", f"{sweep_points}-W acoustic sweep in [0.02, 10] (process pool, {os.cpu_count()} workers) / one solve (wall)",
+        f"before {BEFORE['200-W acoustic sweep / one solve']}x", f"now {w_sw / one:.1f}x ({w_sw:.1f} s / {one:.3f} s)",
+        f"target <= {TARGETS['200-W acoustic sweep / one solve']:.0f}x", f"load {load()}")
+    root = os.path.join(os.path.dirname(__file__), "..")
+    runs = (((["--quick"], "reproduce --quick"),) + (((), "reproduce"),) * bool(full)) if reproduce else ()
+    for flag, key in runs:
+        with tempfile.TemporaryDirectory() as out:
+            w = time.perf_counter()
+            proc = subprocess.run([sys.executable, "-m", "fsilib", "reproduce", "--out", out, *flag], cwd=root,
+                                  capture_output=True, text=True)
+            row("f", key, f"before {BEFORE[key]:.0f} s wall", f"now {time.perf_counter() - w:.1f} s wall (exit {proc.returncode})",
+                f"target <= {TARGETS[key]:.0f} s", f"load {load()}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--full", action="store_true", help="also time the full reproduce run")
     ap.add_argument("--skip-reproduce", action="store_true")
     ap.add_argument("--acoustic-sweep", action="store_true", help="also sweep the acoustic model (slow)")
+    ap.add_argument("--targets", action="store_true", help="only the speed targets (part f; with --full the full reproduce too)")
     args = ap.parse_args()
     warnings.simplefilter("ignore")
     from fsilib.parallel import blas_threads
@@ -303,6 +338,10 @@ def main():
 def run(args):
     print(f"machine: nproc = {os.cpu_count()}, load average {os.getloadavg()}, python {sys.version.split()[0]}")
     w = time.perf_counter()
+    if args.targets:
+        part_f(args.full, reproduce=not args.skip_reproduce)
+        print(f"\ntotal {time.perf_counter() - w:.0f} s")
+        return
     t0 = time.perf_counter()
     Potential(2.0, 0.2).added_mass(6)
     row("-", f"Potential(2, 0.2).added_mass(6), first call on a new instance: {time.perf_counter() - t0:.2f} s",
@@ -311,8 +350,7 @@ def run(args):
     part_b()
     part_a()
     part_c(acoustic=args.acoustic_sweep)
-    if not args.skip_reproduce:
-        part_d(args.full)
+    part_f(args.full, reproduce=not args.skip_reproduce)
     print(f"\ntotal {time.perf_counter() - w:.0f} s")
 
 

@@ -16,6 +16,7 @@ are (``numba.njit`` of the functions of :mod:`fsilib._generated.acoustic`), neve
 from __future__ import annotations
 
 import functools
+import math
 
 import numba
 import numpy as np
@@ -24,7 +25,7 @@ from .._generated import acoustic as _g
 from .._special import _hankel_coefficients
 from .._special import horner as _horner
 
-__all__ = ["radius", "cq1", "cq1_numpy"]
+__all__ = ["radius", "cq1", "cq1_grid", "cq1_numpy"]
 
 #: first omitted term of every truncated series, relative
 EPS = 1e-18
@@ -96,42 +97,71 @@ _expression = numba.njit(_g.cq1_hankel_np, inline="always")
 _expression_free = numba.njit(_g.cq1_hankel_free_np, inline="always")
 
 
+@numba.njit(cache=True, inline="always")
+def _term(k, q, alpha, p1, p2, f, lows, terms, eps):
+    """One term of :func:`cq1_numpy`: K from the |κ| schedule, E, the series, Δ_q."""
+    r = abs(k)
+    K = terms[0]
+    for j in range(lows.size - 1, 0, -1):
+        if r >= lows[j]:
+            K = terms[j]
+            break
+    u = 1.0 / k
+    # |E| = e^{-2(α-1) Re κ} < eps: evanescent, E not needed
+    if 2.0 * (alpha - 1.0) * k.real > -math.log(eps):
+        acc = f[K - 1] + 0j
+        for n in range(K - 2, -1, -1):
+            acc = acc * u + f[n]
+        return (1.0 if q == 0 else 2.0) * _expression_free(u, acc)
+    E = np.exp(-2.0 * (alpha - 1.0) * k)
+    if abs(E) < eps:
+        acc = f[K - 1] + 0j
+        for n in range(K - 2, -1, -1):
+            acc = acc * u + f[n]
+        v = _expression_free(u, acc)
+    else:
+        w = u * u
+        e1 = 0j
+        e2 = 0j
+        for n in range((K - 1) // 2 * 2, -1, -2):
+            e1 = e1 * w + p1[n]
+            e2 = e2 * w + p2[n]
+        o1 = 0j
+        o2 = 0j
+        for n in range((K - 2) // 2 * 2 + 1, 0, -2):
+            o1 = o1 * w + p1[n]
+            o2 = o2 * w + p2[n]
+        o1 *= u
+        o2 *= u
+        v = _expression(u, E, e1 + o1, e1 - o1, e2 + o2, e2 - o2)
+    return (1.0 if q == 0 else 2.0) * v
+
+
 @numba.njit(cache=True)
 def _cq1_loop(kappa, q, alpha, p1, p2, f, lows, terms, eps):
-    """The terms of :func:`cq1_numpy`, one at a time: K from the |κ| schedule, E, the series, Δ_q."""
+    """:func:`_term` for every element of the flat arrays κ, q."""
     out = np.empty(kappa.size, dtype=np.complex128)
     for i in range(kappa.size):
-        k = kappa[i]
-        r = abs(k)
-        K = terms[0]
-        for j in range(lows.size - 1, 0, -1):
-            if r >= lows[j]:
-                K = terms[j]
-                break
-        u = 1.0 / k
-        E = np.exp(-2.0 * (alpha - 1.0) * k)
-        if abs(E) < eps:
-            acc = f[K - 1] + 0j
-            for n in range(K - 2, -1, -1):
-                acc = acc * u + f[n]
-            v = _expression_free(u, acc)
-        else:
-            w = u * u
-            e1 = 0j
-            e2 = 0j
-            for n in range((K - 1) // 2 * 2, -1, -2):
-                e1 = e1 * w + p1[n]
-                e2 = e2 * w + p2[n]
-            o1 = 0j
-            o2 = 0j
-            for n in range((K - 2) // 2 * 2 + 1, 0, -2):
-                o1 = o1 * w + p1[n]
-                o2 = o2 * w + p2[n]
-            o1 *= u
-            o2 *= u
-            v = _expression(u, E, e1 + o1, e1 - o1, e2 + o2, e2 - o2)
-        out[i] = (1.0 if q[i] == 0 else 2.0) * v
+        out[i] = _term(kappa[i], q[i], alpha, p1, p2, f, lows, terms, eps)
     return out
+
+
+@numba.njit(cache=True)
+def _grid_loop(Omega_s, q, k2, alpha, p1, p2, f, lows, terms, eps):
+    """On the grid s × q: κ² = (Ωs)² + k_q², κ its principal root, and :func:`_term` where |κ| ≥ lows[0]."""
+    out = np.empty((Omega_s.size, k2.size), dtype=np.complex128)
+    done = np.empty((Omega_s.size, k2.size), dtype=np.bool_)
+    for i in range(Omega_s.size):
+        w = Omega_s[i] * Omega_s[i]
+        for j in range(k2.size):
+            k = np.sqrt(w + k2[j])
+            if abs(k) >= lows[0]:
+                out[i, j] = _term(k, q[j], alpha, p1, p2, f, lows, terms, eps)
+                done[i, j] = True
+            else:
+                out[i, j] = 0.0
+                done[i, j] = False
+    return out, done
 
 
 @functools.lru_cache(maxsize=32)
@@ -148,3 +178,14 @@ def cq1(kappa, q, alpha):
     flat_k = np.ascontiguousarray(kappa.ravel())
     flat_q = np.ascontiguousarray(np.broadcast_to(q, kappa.shape).ravel(), dtype=np.int64)
     return _cq1_loop(flat_k, flat_q, alpha, *_tables(alpha), EPS).reshape(kappa.shape)
+
+
+def cq1_grid(s, q, alpha, gamma, Omega):
+    """ĉ_q(1, s) on the grid s × q (1-d arrays, q integers ≥ 0) where |κ_q| ≥ radius(α),
+    and the mask of those elements: (values (s.size, q.size) complex, 0 elsewhere; mask)."""
+    alpha = float(alpha)
+    q = np.asarray(q, dtype=np.int64)
+    k2 = np.pi**2 * float(gamma) ** 2 * q.astype(float) ** 2
+    c, done = _grid_loop(np.ascontiguousarray(float(Omega) * np.asarray(s, dtype=complex)), q, k2, alpha,
+                         *_tables(alpha), EPS)
+    return c, done

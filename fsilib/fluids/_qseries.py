@@ -164,17 +164,17 @@ def binomial_tail_coefficients(w, g, gamma, Jg, I, P, backend):
     balls when python-flint imports).
     """
     if backend == "np":
-        G = np.zeros((w.size, P), dtype=complex)
+        # G = [w^i] @ C^T with C[p, i] = 2 g_j γ^{−j} binom(−j/2, i), j = p − 2i: one matrix product
+        C = np.zeros((P, I + 1))
         gam = float(gamma)
         for j in range(1, Jg + 1):
             base = 2 * float(g[j - 1]) * gam ** (-j)
-            wp = np.ones(w.size, dtype=complex)
             for i in range(I + 1):
-                p = j + 2 * i
-                if p < P:
-                    G[:, p] += base * _binom_half(j, i) * wp
-                wp = wp * w
-        return G
+                if j + 2 * i < P:
+                    C[j + 2 * i, i] += base * _binom_half(j, i)
+        powers = np.cumprod(np.concatenate([np.ones((w.size, 1), dtype=complex),
+                                            np.broadcast_to(np.asarray(w, dtype=complex)[:, None], (w.size, I))], axis=1), axis=1)
+        return powers @ C.T.astype(complex)
     if _arb.AVAILABLE:   # G_p = Σ_i C[p, i] w^i with the real table C cached: one Arb product
         # kept as balls: closed_form_tail checks the radius of the tail it forms from them
         return _arb.polynomial_rows(_binomial_table(g, gamma, Jg, I, P, mpmath.mp.prec), w, I, balls=True)

@@ -326,25 +326,26 @@ class Acoustic(FluidModel):
         ~20x cheaper per term at α = 2), and the generated kernel for what remains (α with too many
         poles)."""
         a, g, Om = float(self.alpha), float(self.gamma), float(self.Omega)
+        c, big = _hankel.cq1_grid(s, q, a, g, Om)
+        if big.all():
+            return c
+        # the few terms below the Hankel radius: small |Ωs| and q
+        small = ~big
         S, Qb = np.broadcast_arrays(s[:, None], q[None, :])
+        S, Qb = S[small], Qb[small]
         w = (Om * S) ** 2
         z = w + math.pi**2 * g**2 * Qb**2
-        kappa = np.sqrt(z)   # as the generated kernel (principal root)
-        big = np.abs(kappa) >= _hankel.radius(a)
-        if big.all():
-            return _hankel.cq1(kappa, Qb, a)
-        c = np.empty(S.shape, dtype=complex)
-        c[big] = _hankel.cq1(kappa[big], Qb[big], a)
-        small = ~big
-        series = small & _taylor.applies(w, Qb, a, g)
-        c[series] = _taylor.cq1(w[series], Qb[series], a, g)
-        rest = small & ~series
+        part = np.empty(S.shape, dtype=complex)
+        series = _taylor.applies(w, Qb, a, g)
+        part[series] = _taylor.cq1(w[series], Qb[series], a, g)
+        rest = ~series
         disc = np.zeros(S.shape, dtype=bool)
         disc[rest] = _poles.applies(z[rest], a)
         if disc.any():
-            c[disc] = _poles.cq1(z[disc], Qb[disc], a)
+            part[disc] = _poles.cq1(z[disc], Qb[disc], a)
         rest &= ~disc
-        c[rest] = _g.cq1_np(S[rest], Qb[rest], a, g, Om)
+        part[rest] = _g.cq1_np(S[rest], Qb[rest], a, g, Om)
+        c[small] = part
         return c
 
     def _kernels_np(self, s, N, Q):
@@ -398,10 +399,9 @@ class Acoustic(FluidModel):
             W = G @ at[ii].T
             aco, bco = parts.coefficients(J)
             jl = 4 * (np.arange(J)[:, None] + np.arange(J)[None, :])
-            T = (np.einsum("mj,sjl,nl->smn", aco, Z[:, jl + 4], aco)
-                 + np.einsum("mj,sjl,nl->smn", bco, Z[:, jl + 8], bco)
-                 + np.einsum("mj,sjl,nl->smn", aco, W[:, jl + 6], bco)
-                 + np.einsum("mj,sjl,nl->smn", bco, W[:, jl + 6], aco))
+            # Σ_jl a_mj Z_jl a_nl etc. as batched matrix products over s
+            T = (aco @ Z[:, jl + 4] @ aco.T + bco @ Z[:, jl + 8] @ bco.T
+                 + aco @ W[:, jl + 6] @ bco.T + bco @ W[:, jl + 6] @ aco.T)
             C[idx] = Cb + T
             # rounding of the direct sum (random walk over Q₀ terms) dominates the tail truncation
             est = max(est, math.sqrt(Q0) * 1.1e-16 * float(np.max(np.abs(Cb + T))))
