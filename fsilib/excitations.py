@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import mpmath
+import numba
 import numpy as np
 
 __all__ = ["Piece", "PieceShape", "SinePiece", "DeltaPiece", "StepPiece", "RampPiece", "Excitation", "SineShock",
@@ -109,6 +110,11 @@ class SinePiece(PieceShape):
         With δ = Ω − 1, sin(δt)/δ = t sinc(δt) and 2 sin²(δt/2)/δ = (δt²/2) sinc²(δt/2) remove the
         0/0 of (Ω sin t − sin Ωt)/(Ω(Ω² − 1)) at the resonance Ω = 1.
         """
+        if digits is None and np.ndim(Omega) == 2 and np.ndim(t) == 2 and np.shape(Omega)[0] == 1 \
+                and np.shape(t)[1] == 1 and 0 <= derivative <= 4:
+            # the grid times x modes of the modal solution: one compiled loop (the formulas below)
+            return _sine_duhamel_grid(np.ascontiguousarray(np.ravel(Omega), dtype=float),
+                                      np.ascontiguousarray(np.ravel(t), dtype=float), derivative)
         sin, cos, sinc = _funcs(digits)
         d = Omega - 1
         st, ct = sin(t), cos(t)
@@ -126,6 +132,45 @@ class SinePiece(PieceShape):
         if derivative == 4:   # (sin t − Ω³ sin Ωt)/(Ω²−1) = −sin t − Ω² (Ω sin Ωt − sin t)/(Ω²−1)
             return -st - Omega**2 * (-st * s2 + st * c_dt + (1 + d) * ct * s1) / (2 + d)
         raise ValueError(f"derivative = {derivative!r} is out of range: derivative must be 0, 1, 2, 3 or 4")
+
+
+@numba.njit(cache=True, inline="always")
+def _sinc(x):
+    """sin x / x as numpy's sinc(x/π) forms it (its argument through π·(x/π), 1e-20 at 0)."""
+    y = x / np.pi
+    if y == 0:
+        y = 1.0e-20
+    y = np.pi * y
+    return np.sin(y) / y
+
+
+@numba.njit(cache=True)
+def _sine_duhamel_grid(Omega, t, derivative):
+    """:meth:`SinePiece.duhamel` on the grid t (rows) x Ω (columns), double precision, the same
+    formulas term by term (the numpy version runs ~25 array passes with a temporary each)."""
+    out = np.empty((t.size, Omega.size))
+    for i in range(t.size):
+        ti = t[i]
+        st, ct = np.sin(ti), np.cos(ti)
+        for n in range(Omega.size):
+            Om = Omega[n]
+            d = Om - 1
+            s1 = ti * _sinc(d * ti)
+            sh = _sinc(d * ti / 2)
+            s2 = (d * ti * ti / 2) * (sh * sh)
+            c_dt = 1 - d * s2
+            if derivative == 0:
+                v = (st * (1 + s2) - ct * s1) / ((2 + d) * Om)
+            elif derivative == 1:
+                v = (ct * s2 + st * s1) / (2 + d)
+            elif derivative == 2:
+                v = (-st * s2 + st * c_dt + (1 + d) * ct * s1) / (2 + d)
+            elif derivative == 3:
+                v = ct - Om**2 * (ct * s2 + st * s1) / (2 + d)
+            else:
+                v = -st - Om**2 * (-st * s2 + st * c_dt + (1 + d) * ct * s1) / (2 + d)
+            out[i, n] = v
+    return out
 
 
 @dataclass(frozen=True)
