@@ -406,7 +406,7 @@ def record_response(fluid, N, W, M, record, t, Q=None, method=None):
     """
     from .modal import ModalSolution
     from .precision import for_precision
-    from .responses import InvertedSolution
+    from .inverted import InvertedSolution
     from .validation import check_array, check_int, check_real
 
     N = check_int("N", N, lo=1, what="number of beam modes")

@@ -21,7 +21,7 @@ R, U, H, H' (:mod:`fsilib.records`):
 with S_k the slope changes and J_k the end jumps of the interpolant. r, u, h, h' are closed forms of
 the coupled modes (Eqs. 36–42 with a constant added mass: in vacuo, potential flow) or one Laplace
 inversion of the tip-projected transforms on the fixed window (viscous, acoustic), so every W of a
-sweep shares the fluid kernels (:class:`fsilib.responses.SharedKernels`). The maxima are sampled at
+sweep shares the fluid kernels (:class:`fsilib.inverted.SharedKernels`). The maxima are sampled at
 24 points per period of the highest mode and each of the largest local maxima is refined by nested
 grid search (robust at the kinks ẍ_a has at the knots).
 

@@ -6,7 +6,7 @@
   are grouped into chunks sharing one s-grid (:func:`chunk_W`: the chunk's largest window and
   highest frequency, its sample count within ``ratio`` of every member's own; ``CHUNK_RATIO``:
   2 for the acoustic model, 1 — no sharing — for the viscous one, whose kernels are cheap), and the
-  kernels are computed once per chunk (:class:`fsilib.responses.SharedKernels`), in the worker
+  kernels are computed once per chunk (:class:`fsilib.inverted.SharedKernels`), in the worker
   that solves the chunk's points (one task per chunk; kernels are never pickled).
 * Each worker process keeps one fluid instance per parameter set (the potential added mass, ~1 s
   per instance, is cached on the instance).
@@ -163,7 +163,7 @@ def chunk_W(W_values, N, ratio=2.0, t_end=None):
 
 def _chunk(fluid_name, params, W_list, M, N, quantity, t_max, max_frequency):
     """The points of one chunk of a W sweep, on one shared s-grid (kernels computed once)."""
-    from .responses import SharedKernels
+    from .inverted import SharedKernels
 
     fluid = _cached_fluid(fluid_name, params)
     shared = SharedKernels(fluid, N, t_max, max_frequency)
@@ -190,7 +190,7 @@ def _record_points(fluid_name, params, W_list, M, N, quantity, kernels, record):
 
 def _record_chunk(fluid_name, params, W_list, M, N, quantity, t_max, max_frequency, record):
     """The points of one chunk of a record's W sweep, on one shared s-grid."""
-    from .responses import SharedKernels
+    from .inverted import SharedKernels
 
     fluid = _cached_fluid(fluid_name, params)
     shared = SharedKernels(fluid, N, t_max, max_frequency)
@@ -210,7 +210,7 @@ def design_curve_W(fluid, W_values, M, N=6, quantity="max_tip_acceleration_ratio
     (refined when its estimate is ≥ POINT_TOL); the estimates themselves: :func:`sweep`.
     """
     from .modal import instantaneous_kernels
-    from .responses import SharedKernels
+    from .inverted import SharedKernels
 
     W_values = np.asarray(W_values, dtype=float)
     out = np.empty(W_values.size)

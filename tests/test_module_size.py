@@ -10,7 +10,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent / "fsilib"
 LIMIT = 600
 # modules over the limit today: this list must only shrink (split a module, then delete its entry)
-STILL_OVER = {"responses.py", "spectra.py"}
+STILL_OVER = {"spectra.py"}
 
 
 def _modules():
@@ -34,3 +34,13 @@ def test_still_over_lists_only_modules_over_the_limit():
     present = {str(p.relative_to(ROOT)): _lines(p) for p in _modules()}
     stale = sorted(n for n in STILL_OVER if present.get(n, 0) <= LIMIT)
     assert stale == [], f"remove from STILL_OVER: {stale}"
+
+
+def test_split_modules_keep_the_names_their_readers_import():
+    """A split module re-exports what moved out of it: the same objects, under the old import path."""
+    import fsilib.inverted
+    import fsilib.responses
+
+    for name in ("InvertedSolution", "SharedKernels", "MAX_INVERSION_PERIODS"):
+        assert getattr(fsilib.responses, name) is getattr(fsilib.inverted, name), name
+    assert {"InvertedSolution", "SharedKernels"} <= set(fsilib.responses.__all__)

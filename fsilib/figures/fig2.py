@@ -2,7 +2,7 @@
 
 (a) potential flow against in vacuo (exact modal solutions, :mod:`fsilib.modal`);
 (b) potential flow against the viscous boundary-layer model (Eqs. 54–56) for β = 1000 and 250,
-obtained by de Hoog inversion of Ĥ_1(s) (:class:`fsilib.responses.InvertedSolution`).
+obtained by de Hoog inversion of Ĥ_1(s) (:class:`fsilib.inverted.InvertedSolution`).
 """
 from __future__ import annotations
 
@@ -62,7 +62,7 @@ def fig2b(t_end=30.0, points=1201, N=6, betas=(1000.0, 250.0), Q=None):
     """
     from ..fluids import Potential, Viscous
     from ..modal import ModalSolution
-    from ..responses import InvertedSolution
+    from ..inverted import InvertedSolution
 
     p = cases.FIG2
     t = np.linspace(0.0, t_end, points)

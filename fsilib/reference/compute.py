@@ -131,7 +131,7 @@ def _compute(res):
             info["Q"] = modal.info["Q"]
             info["settings"]["modal"] = modal.info
         elif rec is None or o.get("response_functions"):
-            from ..responses import InvertedSolution
+            from ..inverted import InvertedSolution
 
             inv = InvertedSolution(fluid, res.N, _values(res)["W"], _values(res)["M"], max(float(t.max()), 1e-3),
                                    Q=res.Q, digits=res.digits, method=res.method)

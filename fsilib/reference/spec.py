@@ -248,7 +248,7 @@ def _check_feasible(res, others):
     except ValueError as exc:
         raise SpecError(f"{source} (fluid {res.fluid!r}, numerics.N = {res.N}): {str(exc).splitlines()[0]}") from None
     if res.t is not None and others & {"tip_displacement", "tip_acceleration", "response_functions", "field"}:
-        from ..responses import MAX_INVERSION_PERIODS
+        from ..inverted import MAX_INVERSION_PERIODS
 
         omega_N = res.params["W"] * float(beam.eigenvalue(res.N)) ** 2
         phase = (omega_N if res.method == "modal" else max(omega_N, 1.0)) * float(res.t.max())  # as InvertedSolution
