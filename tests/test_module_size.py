@@ -10,7 +10,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent / "fsilib"
 LIMIT = 600
 # modules over the limit today: this list must only shrink (split a module, then delete its entry)
-STILL_OVER = {"spectra.py"}
+STILL_OVER = set()
 
 
 def _modules():
@@ -44,3 +44,9 @@ def test_split_modules_keep_the_names_their_readers_import():
     for name in ("InvertedSolution", "SharedKernels", "MAX_INVERSION_PERIODS"):
         assert getattr(fsilib.responses, name) is getattr(fsilib.inverted, name), name
     assert {"InvertedSolution", "SharedKernels"} <= set(fsilib.responses.__all__)
+
+    import fsilib.spectra
+    import fsilib.tip_basis
+
+    assert fsilib.spectra.TipEvaluator is fsilib.tip_basis.TipEvaluator
+    assert all(hasattr(fsilib.spectra, name) for name in fsilib.spectra.__all__)
