@@ -1,7 +1,8 @@
 """Every hand-written module of fsilib stays within 600 lines (the generated code in fsilib/_generated/ aside).
 
-A module over the limit is split into a package whose ``__init__`` re-exports the names its
-readers use; the modules still over it today are listed in ``STILL_OVER``.
+A module over the limit is split along its concepts, into a package whose ``__init__`` re-exports
+the names its readers use or into a sibling module it re-exports from (responses → inverted,
+spectra → tip_basis); the modules still over it today are listed in ``STILL_OVER``.
 """
 from pathlib import Path
 
@@ -26,7 +27,7 @@ def test_module_within_the_line_limit(path):
     name = str(path.relative_to(ROOT))
     if name in STILL_OVER:
         pytest.skip(f"{name} is still over {LIMIT} lines (STILL_OVER)")
-    assert _lines(path) <= LIMIT, f"{name}: {_lines(path)} lines; split it into a package"
+    assert _lines(path) <= LIMIT, f"{name}: {_lines(path)} lines; split it along its concepts"
 
 
 def test_still_over_lists_only_modules_over_the_limit():
