@@ -34,7 +34,7 @@ import numpy as np
 from . import fluids
 from .parameters import compressibility_number, stokes_number  # noqa: F401  (Eqs. 16-17 over omega_i arrays)
 
-from .validation import check_modes, check_array, check_choice, check_int, check_real
+from .validation import check_modes, check_array, check_choice, check_real
 
 #: the fluid models by their CLI names (the registry :data:`fsilib.fluids.NAMES`); the parameters
 #: each one may sweep besides W are its ``swept_parameters``
