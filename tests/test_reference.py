@@ -11,6 +11,7 @@ import hashlib
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -383,6 +384,15 @@ def test_record_spec_from_sidecar_and_changed_record(tmp_path):
     assert d["tip_absolute_acceleration_dimensionless"][0] == 0 and d["tip_displacement_dimensionless"][0] == 0
     new, same = reference.regenerate(tmp_path / "one" / "small.json", tmp_path / "two")
     assert all(same.values())
+    # the sidecar names the record relative to its own folder: the folders moved together regenerate
+    stored = json.loads((tmp_path / "one" / "small.json").read_text())
+    assert stored["spec"]["excitation"]["file"] == stored["excitation"]["file"] == "../shock.csv"
+    moved = tmp_path / "moved"
+    moved.mkdir()
+    shutil.copytree(tmp_path / "one", moved / "one")
+    shutil.copy(tmp_path / "shock.csv", moved / "shock.csv")
+    new, same = reference.regenerate(moved / "one" / "small.json", moved / "two")
+    assert all(same.values()) and new["excitation"]["file"] == "../shock.csv"
     _write(tmp_path / "shock.csv", "t,acc\n" + rows.replace("0.0,0.0", "0.0,0.001"))
     with pytest.raises(ValueError, match="has changed since the sidecar"):
         reference.regenerate(tmp_path / "one" / "small.json", tmp_path / "three")

@@ -112,7 +112,7 @@ def generate(spec, out, command_line=None, source=None):
         for tmp, final in temps.pending:
             meta_files[final.name]["sha256"] = sha256_file(tmp)
             meta_files[final.name]["bytes"] = os.path.getsize(tmp)
-        sidecar = _sidecar(res, info, meta_files, command_line, source)
+        sidecar = _portable(_sidecar(res, info, meta_files, command_line, source), out)
         fname = res.name + ".json"
         tmp = temps.temporary(fname)
         Path(tmp).write_text(exact_json(sidecar) + "\n")
@@ -121,6 +121,31 @@ def generate(spec, out, command_line=None, source=None):
         # files are a mixture of two runs), the new one last
         temps.commit(remove_first=[out / (res.name + ".json")])
     return sidecar
+
+
+def _relative(path, base):
+    """``path`` relative to the folder ``base`` (forward slashes), or as it is where no relative path
+    exists (another drive)."""
+    try:
+        return Path(os.path.relpath(path, base)).as_posix()
+    except ValueError:  # pragma: no cover - Windows, another drive
+        return str(path)
+
+
+def _portable(sidecar, out):
+    """The sidecar with its file paths (the record of a record excitation, the spec file) relative to
+    the sidecar's own folder: a dataset folder moved together with its inputs regenerates anywhere."""
+    side = dict(sidecar)
+    ex = side["spec"].get("excitation") if isinstance(side.get("spec"), dict) else None
+    if isinstance(ex, dict) and isinstance(ex.get("file"), str) and os.path.isabs(ex["file"]):
+        side["spec"] = {**side["spec"], "excitation": {**ex, "file": _relative(ex["file"], out)}}
+    ex = side.get("excitation")
+    if isinstance(ex, dict) and isinstance(ex.get("file"), str) and os.path.isabs(ex["file"]):
+        side["excitation"] = {**ex, "file": _relative(ex["file"], out)}
+    src = side.get("source")
+    if isinstance(src, dict) and isinstance(src.get("spec_file"), str) and os.path.isabs(src["spec_file"]):
+        side["source"] = {**src, "spec_file": _relative(src["spec_file"], out)}
+    return side
 
 
 def regenerate(sidecar_path, out):
@@ -143,9 +168,12 @@ def regenerate(sidecar_path, out):
     ex = old["spec"].get("excitation") or {}
     if isinstance(ex, dict) and ex.get("kind") == "record":
         want = old.get("excitation").get("sha256") if isinstance(old.get("excitation"), dict) else None
-        file = ex.get("file")
+        given = ex.get("file")
+        # a relative path is relative to the sidecar's folder (as generate writes it)
+        file = str(Path(sidecar_path).parent / given) if isinstance(given, str) and not os.path.isabs(given) else given
         if not isinstance(file, str) or not os.path.isfile(file):
-            raise SpecError(f"excitation.file {file!r} (from the sidecar) does not exist")
+            raise SpecError(f"excitation.file {given!r} (from the sidecar, relative to its folder) does not exist")
+        old["spec"] = {**old["spec"], "excitation": {**ex, "file": file}}
         if want and sha256_file(file) != want:
             raise SpecError(f"excitation.file {file!r} has changed since the sidecar was written (sha256 differs)")
     cmd = ["python", "-m", "fsilib", "reference", "--from-sidecar", str(sidecar_path), "--out", str(out)]
