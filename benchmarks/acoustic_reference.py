@@ -5,6 +5,7 @@
     python benchmarks/acoustic_reference.py --max      # also the 30/40-digit shock maximum (~4 min CPU)
     python benchmarks/acoustic_reference.py --acc      # also the acceleration maximum (~4 min CPU)
     python benchmarks/acoustic_reference.py --n2       # also N = 2 (~6 min CPU)
+    python benchmarks/acoustic_reference.py --others   # also two other fluids at 20 digits (~3 min CPU)
 
 Case: α = 1.6, γ = 0.25, Ω = 0.7, W = 0.6, M = 0.15, window t_max = 15.2 (the default window of
 W = 0.6 is 15.218), N = 1 beam mode (the issue's case has N = 6: see the note for why it is not
@@ -51,6 +52,14 @@ sine-shock maximum of the absolute acceleration, max|ẍ_a(1, t)|/(1/2), N = 1:
 
 displacement maximum, N = 2 (omega_2 = 13.2), D = 30: coverage 320 (143 s, 859 samples) and 480 (195 s,
 1246 samples) both 0.269352394498594271965430380078033; solve_shock double 0.2693523967201765
+
+displacement maxima, N = 1, two other fluids (--others; load ~1):
+
+    alpha, gamma, Omega = 1.6, 0.25, 2; W = 0.6, M = 0.15: D = 20, coverage 60 (24 s, 350 samples) and 100
+    (33 s, 544 samples) both 0.30966045659145791102418; solve_shock double 0.309660448796683
+    alpha, gamma, Omega = 3, 0.25, 0.5; W = 1, M = 0.3: D = 20, coverage 60 (16 s, 282 samples)
+    0.11649509747073544252416, coverage 100 (23 s, 430 samples) 0.11649509747073538701301;
+    solve_shock double 0.11649501108950153
 """
 from __future__ import annotations
 
@@ -156,12 +165,35 @@ def n2_runs(runs=((30, 320), (30, 480))):
                   flush=True)
 
 
+#: fluids whose first resonances lie just above the default coverage (benchmarks/acoustic_coverage.py):
+#: (α, γ, Ω), W, M; N = 1, displacement maximum
+OTHERS = ((("1.6", "0.25", "2"), "0.6", "0.15"), (("3", "0.25", "0.5"), "1", "0.3"))
+
+
+def other_runs(runs=((20, 60), (20, 100))):
+    import mpmath
+
+    from fsilib.responses import default_window, solve_shock
+
+    for params, W_, M_ in OTHERS:
+        fl = Acoustic(*params)
+        double = solve_shock(Acoustic(*map(float, params)), float(W_), float(M_), N=1)
+        window = float(default_window(float(W_)))
+        for D, cov in runs:
+            val, tv, cpu, n = shock_displacement_max(fl, 1, W_, M_, window, D, cov, double.time_of_max_displacement)
+            with mpmath.workdps(D + 5):
+                print(f"alpha, gamma, Omega = {', '.join(params)}, W = {W_}, M = {M_}, N = 1: max|x|, D = {D}, "
+                      f"coverage {cov}: {mpmath.nstr(val, D + 3)} ({cpu:.0f} s CPU, {n} samples); "
+                      f"solve_shock double {double.max_tip_displacement!r}", flush=True)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mp", action="store_true", help="the 30/40-digit unit-piece runs")
     ap.add_argument("--max", action="store_true", help="the 30/40-digit shock maximum")
     ap.add_argument("--acc", action="store_true", help="the 20/30/40-digit acceleration maximum")
     ap.add_argument("--n2", action="store_true", help="the N = 2 displacement maximum at 30 digits")
+    ap.add_argument("--others", action="store_true", help="two other fluids' displacement maxima at 20 digits")
     args = ap.parse_args(argv)
     double_table()
     if args.mp:
@@ -172,6 +204,8 @@ def main(argv=None):
         acc_runs()
     if args.n2:
         n2_runs()
+    if args.others:
+        other_runs()
     return 0
 
 

@@ -72,3 +72,42 @@ def test_singular_time_derivatives_are_derivatives(fronts, derivative):
     t, h = np.array([1.0, 3.3, 9.1]), 1e-5   # between fronts (j u = 0.42 j)
     fd = (fronts.singular_time(t + h, derivative - 1) - fronts.singular_time(t - h, derivative - 1)) / (2 * h)
     assert np.allclose(fronts.singular_time(t, derivative), fd, rtol=1e-7, atol=1e-7)
+
+
+#: sine-shock maxima of the coupled-fronts method at 20-30 digits, each confirmed by a second setting
+#: (coverage, digits) to every printed digit, except the last case's (its coverages 60 and 100 differ
+#: by 5.6e-17): benchmarks/acoustic_reference.py (--max, --acc, --n2,
+#: --others) and docs/acoustic_reference.md
+FRONTS_MAXIMA = [
+    ((1.6, 0.25, 0.7), 0.6, 0.15, 1, "max_tip_displacement", 0.271206995962402996891427164882771),
+    ((1.6, 0.25, 0.7), 0.6, 0.15, 1, "max_tip_acceleration_ratio", 2.17954814385074158167299174237996),
+    ((1.6, 0.25, 0.7), 0.6, 0.15, 2, "max_tip_displacement", 0.269352394498594271965430380078033),
+    ((1.6, 0.25, 2.0), 0.6, 0.15, 1, "max_tip_displacement", 0.30966045659145791102418),
+    ((3.0, 0.25, 0.5), 1.0, 0.3, 1, "max_tip_displacement", 0.11649509747073538701301),
+]
+
+
+@pytest.mark.parametrize("params, W, M, N, quantity, reference", FRONTS_MAXIMA)
+def test_double_estimates_cover_the_distance_to_the_fronts_values(params, W, M, N, quantity, reference):
+    """The double path at its default coverage (error 2e-9 ... 9e-8 in max|x|, coverage-limited) and
+    its error estimate, whose second series must reach the fluid resonances above the coverage."""
+    from fsilib.responses import solve_shock
+
+    got = solve_shock(Acoustic(*params), W, M, N=N)
+    err = abs(float(getattr(got, quantity)) - reference)
+    assert err > 1e-12                         # the default coverage's error, not the double floor
+    assert err <= got.error_estimate[quantity]
+
+
+def test_double_estimate_covers_where_the_next_resonances_lie_past_twice_the_coverage():
+    """Ω = 0.35: the first band's resonances crowd just above the default coverage ω_1 = 2.11, and a
+    second series doubling it agrees with the first to 1e-10 while both are 4.5e-6 off. Reference:
+    the same path at coverage 400 (its estimate ~5e-13; coverage 200 agrees with it to 7e-12)."""
+    from fsilib.responses import solve_shock
+
+    fluid = Acoustic(1.6, 0.25, 0.35)
+    ref = solve_shock(fluid, 0.6, 0.15, N=1, max_frequency=400)
+    got = solve_shock(fluid, 0.6, 0.15, N=1)
+    assert ref.error_estimate["max_tip_displacement"] < 1e-11
+    err = abs(got.max_tip_displacement - ref.max_tip_displacement)
+    assert 1e-6 < err <= got.error_estimate["max_tip_displacement"]

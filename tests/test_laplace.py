@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import scipy.special as sc
 
-from fsilib.laplace import Inversion, invert, invert_delayed
+from fsilib.laplace import CHECK_COVERAGE_INFINITE, Inversion, invert, invert_delayed
 
 
 def vec(f):
@@ -179,7 +179,7 @@ def test_settings_reproduce_the_result():
 
 def test_infinite_poles_widen_the_second_series():
     """singularities="imaginary-axis-infinite": the midpoint series of the estimate gets its own head
-    covering check_coverage·max_frequency (default 2), the value (trapezoid series) is unchanged.
+    covering check_coverage·max_frequency (default CHECK_COVERAGE_INFINITE), the value (trapezoid series) is unchanged.
     Test pair with poles at every s = ik, residues ~k^-3 (closed form on [0, 2π]):
     F = π²/(6s²) − (πs coth πs − 1)/(2s⁴), f = Σ sin(kt)/k³ = π²t/6 − πt²/4 + t³/12."""
     F = lambda s: np.pi ** 2 / (6 * s ** 2) - (np.pi * s / np.tanh(np.pi * s) - 1) / (2 * s ** 4)
@@ -187,7 +187,7 @@ def test_infinite_poles_widen_the_second_series():
     exact = np.pi ** 2 * t / 6 - np.pi * t ** 2 / 4 + t ** 3 / 12
     same = invert(F, t, max_frequency=10, singularities="imaginary-axis-infinite", check_coverage=1)
     wide = invert(F, t, max_frequency=10, singularities="imaginary-axis-infinite")
-    assert wide.settings["check_coverage"] == 2.0 and same.settings["check_coverage"] == 1.0
+    assert wide.settings["check_coverage"] == CHECK_COVERAGE_INFINITE > 1 and same.settings["check_coverage"] == 1.0
     assert wide.settings["n_samples"] > same.settings["n_samples"]
     assert np.array_equal(wide.values, same.values)              # the value is the trapezoid series'
     assert np.all(np.abs(wide.values - exact) <= wide.error_estimate)

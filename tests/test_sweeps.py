@@ -85,7 +85,7 @@ def _assert_estimate_covers(got, ref):
 def test_acoustic_error_estimate_covers_the_error_on_a_chunk_grid():
     """The shared s-grid of a chunk (window 27.73, coverage ω_3 = 18.5) for W = 0.3, N = 3, against
     a converged reference (window 60, coverage 100, which agrees with window 40, coverage 60 to
-    7e-11). The estimate's second series covers twice the frequencies (laplace.CHECK_COVERAGE_INFINITE),
+    7e-11). The estimate's second series covers more frequencies (laplace.CHECK_COVERAGE_INFINITE),
     so that it bounds the error of the displacement as well as of the acceleration."""
     from fsilib.fluids import Acoustic
     from fsilib.responses import SharedKernels

@@ -87,7 +87,7 @@ on the test pairs: max(estimate)/max(error) = 2–9, estimate ≥ error at ≥ 9
 When F has infinitely many poles on the axis (``singularities="imaginary-axis-infinite"``:
 acoustic kernels), both series at one frequency coverage share the error of the poles beyond it (no
 sign change, unlike aliasing): the second series then covers ``check_coverage`` (default
-``CHECK_COVERAGE_INFINITE`` = 2) times ``max_frequency`` with its own head, so that
+``CHECK_COVERAGE_INFINITE`` = 4) times ``max_frequency`` with its own head, so that
 |f_trap − f_mid| also measures the coverage error of f_trap (the value returned); the extra cost is
 the longer head of the second series.
 ``estimate="order"`` uses only the order difference plus a priori rounding and aliasing bounds

@@ -23,11 +23,10 @@ M_DOUBLE = 24
 #: 24: 3e-4, 30: 2e-2 of the peak — about 0.6 digits lost per unit of c. Hence the head.
 QD_DOUBLE_MAX_COVERAGE = 10
 #: singularities="imaginary-axis-infinite": the second series of the error estimate covers this many
-#: times max_frequency. Both series at one coverage miss the poles above it alike (measured, acoustic
-#: tip response α = 2, γ = 0.2, Ω = 1, W = 0.1, N = 3: error of max|x| 1.4e-6 against a converged
-#: reference, trapezoid-midpoint estimate 1.6e-7; the error falls like coverage^-3 to ^-5 — 1.4e-6,
-#: 4.4e-7, 2.9e-8, 9e-10 at 1, 2, 4, 8 x ω_N — so one doubling sees it)
-CHECK_COVERAGE_INFINITE = 2.0
+#: times max_frequency. Both series at one coverage miss the poles above it alike, so the second must
+#: reach far enough past it to see them; one doubling is not always enough, where the next fluid
+#: resonances lie beyond 2x (the measured cases are in benchmarks/acoustic_coverage.py)
+CHECK_COVERAGE_INFINITE = 4.0
 #: Wynn ε order p (2p+1 partial sums) for "fourier" in double precision
 P_DOUBLE = 20  # measured: p = 12 leaves 1.6e-10 at ω = 50, p ≥ 16 reaches the 1e-11 floor
 #: mpmath: QD order M per target digit, and guard digits for the QD table

@@ -98,7 +98,7 @@ def fourier_settings(spec, digits, common, settings, t_max):
                        what="terms summed directly beyond the resonance index")
     key = acc.order_key
     order = check_int(key, settings.get(key, acc.default_order(digits)), lo=acc.min_order, what=acc.order_what)
-    # infinitely many poles on the axis: the second series also covers twice the frequencies
+    # infinitely many poles on the axis: the second series also covers four times the frequencies
     # (CHECK_COVERAGE_INFINITE), or it shares the truncation error of the first (see "Error estimate")
     default_check = CHECK_COVERAGE_INFINITE if common.singularities == "imaginary-axis-infinite" else 1.0
     check_coverage = float(check_real("check_coverage", settings.get("check_coverage", default_check), lo=1,
