@@ -38,7 +38,9 @@ ACOUSTIC_DIGITS_REFUSAL = (
     "--digits {digits} with --fluid acoustic is refused: the acoustic inversion's accuracy is limited by its "
     "frequency coverage, not by the digits (about 2e-8 relative at the default coverage, falling like "
     "coverage^-5 for the tip displacement), {cost}; run it in double precision and read error_estimate, or use "
-    "kernel --digits (seconds){tail}")
+    "kernel --digits (seconds); for 1 or 2 beam modes the research route fsilib.coupled_fronts (shock maxima with "
+    "the coupled fronts subtracted; compare two coverages) reached 20-30 digits in 16-195 s CPU per setting at "
+    "Omega = 0.5-2 (docs/acoustic_reference.md){tail}")
 ACOUSTIC_DIGITS_COST = {
     "solve": "and a {digits}-digit acoustic solve takes very long (N = 3 at 20 digits did not finish in 5 minutes)",
     "response": "so a {digits}-digit acoustic response does not carry {digits} correct digits, and costs very long "
