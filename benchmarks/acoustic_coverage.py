@@ -6,7 +6,8 @@ The acoustic model has undamped poles at every frequency, so the error of a sine
 depends on how far beyond max(ω_N, 1) the inversion sums (``solve_shock(max_frequency=)``). For
 α = 2, γ = 0.2, Ω = 1, M = 1/8 and (W, N) = (0.1, 3), (0.3, 3), (0.3, 6), (1, 3), and for fluids whose
 first resonances lie just above the default coverage (α = 1.6, γ = 0.25, Ω = 0.35, 0.7, 2 with W = 0.6,
-M = 0.15, N = 1 and 2; α = 3, γ = 0.25, Ω = 0.5 with W = 1, M = 0.3), this prints, per
+M = 0.15, N = 1 and 2; α = 3, γ = 0.25, Ω = 0.5 with W = 1, M = 0.3; α = 2, γ = 0.2, Ω = 0.1 and 0.01),
+this prints, per
 coverage factor 1, 2, 4, 8 of max(ω_N, 1): the error of max|x(1,t)| and of max|ẍ_a(1,t)|/(1/2)
 against a reference at 32 × (on the same window), the error estimate of each (it must bound the
 error: "ok" / "UNDER"), the samples drawn and the CPU time. ``--quick``: the first case only.
@@ -27,7 +28,8 @@ from fsilib.responses import SharedKernels, solve_shock  # noqa: E402
 #: (α, γ, Ω), W, M, N
 CASES = [((2.0, 0.2, 1.0), 0.1, 0.125, 3), ((2.0, 0.2, 1.0), 0.3, 0.125, 3), ((2.0, 0.2, 1.0), 0.3, 0.125, 6),
          ((2.0, 0.2, 1.0), 1.0, 0.125, 3), ((1.6, 0.25, 0.35), 0.6, 0.15, 1), ((1.6, 0.25, 0.7), 0.6, 0.15, 1),
-         ((1.6, 0.25, 0.7), 0.6, 0.15, 2), ((1.6, 0.25, 2.0), 0.6, 0.15, 1), ((3.0, 0.25, 0.5), 1.0, 0.3, 1)]
+         ((1.6, 0.25, 0.7), 0.6, 0.15, 2), ((1.6, 0.25, 2.0), 0.6, 0.15, 1), ((3.0, 0.25, 0.5), 1.0, 0.3, 1),
+         ((2.0, 0.2, 0.1), 0.1, 0.125, 3), ((2.0, 0.2, 0.01), 0.3, 0.125, 3)]
 FACTORS = (1, 2, 4, 8)
 REFERENCE_FACTOR = 32
 QUANTITIES = (("max_tip_displacement", "max|x|"), ("max_tip_acceleration_ratio", "acc. ratio"))

@@ -174,7 +174,15 @@ class InvertedSolution:
     def _settings(self):
         # the fluid's singularity class (FluidModel.singularities): poles within |Im s| <= max(ω_N, 1), or
         # infinitely many on the imaginary axis (acoustic: Talbot refuses them)
-        return {"max_frequency": self.omega_max, "singularities": self.fluid.singularities}
+        from .laplace._registry import lookup
+
+        kw = {"max_frequency": self.omega_max, "singularities": self.fluid.singularities}
+        reach = self.fluid.estimate_reach(self.omega_max)
+        if reach is not None and "check_coverage" in lookup(self.method).keys:
+            # the estimate's second series reaches the poles the first misses (FluidModel.estimate_reach);
+            # a method without one (Talbot) refuses these singularities itself
+            kw["check_coverage"] = reach / self.omega_max
+        return kw
 
     def _relative(self, s):
         """φ(1)ᵀ (s² Ĥ(s) − G∞), the decaying part of the tip acceleration's transform."""

@@ -96,6 +96,23 @@ def test_acoustic_error_estimate_covers_the_error_on_a_chunk_grid():
     _assert_estimate_covers(got, ref)
 
 
+def test_acoustic_error_estimate_reaches_the_next_resonance_bands():
+    """Ω = 0.1: the annulus bands start at 6.77 and 32.8, just above and far above the default coverage
+    ω_3 = 6.17 of W = 0.1. A second series at 4 ω_3 (24.7) stops short of the second band and bounds
+    the acceleration ratio's error 1.1e-3 by only 5e-4; the fluid's reach (max(4c, 1.5 × 32.8)) sees it.
+    Reference: window as solved, coverage 64 ω_3 (coverage 32 ω_3 agrees with it to 1.3e-6)."""
+    from fsilib.fluids import Acoustic
+    from fsilib.responses import SharedKernels
+
+    f = Acoustic(2.0, 0.2, 0.1)
+    got = solve_shock(f, 0.1, 0.125, N=3)
+    assert got.settings["max_frequency"] * 4 < f.estimate_reach(got.settings["max_frequency"])
+    ref = solve_shock(f, 0.1, 0.125, N=3,
+                      kernels=SharedKernels(f, 3, got.settings["inversion_window"], 64 * got.settings["max_frequency"]))
+    assert abs(got.max_tip_acceleration_ratio - ref.max_tip_acceleration_ratio) > 1e-4   # the coverage error
+    _assert_estimate_covers(got, ref)
+
+
 @pytest.mark.parametrize("N", [3, 6])
 def test_acoustic_error_estimate_covers_the_error_at_default_settings(N):
     """solve_shock's defaults, W = 0.1, Ω = 1, against a converged reference (window 60, coverage 100;

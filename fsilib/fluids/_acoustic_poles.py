@@ -185,3 +185,25 @@ def cq1(z, q, alpha):
         D = 1.0 / (X * X + (y * y)[:, None])
         out[k:k + chunk] = acc + ((X * D) @ rho - 1j * y * (D @ rho))
     return np.where(np.asarray(q) == 0, 1.0, 2.0) * out.reshape(z.shape)
+
+
+#: the estimate series reaches between 4 and 8 times the coverage (estimate_reach)
+REACH_MIN, REACH_MAX = 4.0, 8.0
+
+
+def estimate_reach(alpha, Omega, coverage):
+    """How far the inversion's error-estimate series must reach: 1.5 μ₊/Ω, kept within 4 to 8 × coverage.
+
+    The rigid-wall annulus resonates at √(μ_j² + (qπγ)²)/Ω, a band per zero μ_j of the cross product
+    F, onsets ~π/((α − 1)Ω) apart; μ₊ is the second μ_j with μ_j/Ω above the coverage. Where the bands
+    above the coverage are sparse (small Ω, low coverage) a series that stops short of them misses
+    them as the value does. The cap: as Ω → 0 the bands move out like 1/Ω (Fig. 10 reaches
+    Ω ~ 1e-7), and 8 × was enough wherever measured (benchmarks/acoustic_coverage.py)."""
+    coverage, alpha, Omega = float(coverage), float(alpha), float(Omega)
+    if coverage * Omega * REACH_MAX / 1.5 < math.pi / (alpha - 1):
+        return REACH_MAX * coverage          # the second band (μ₊ > π/(α − 1)) lies beyond the cap
+    spacing = math.pi / (alpha - 1)
+    mu, _ = poles(alpha, coverage * Omega + 3 * spacing + 1)
+    onsets = mu[mu / Omega > coverage] / Omega
+    band = onsets[1] if onsets.size > 1 else coverage + 2 * spacing / Omega
+    return min(max(REACH_MIN * coverage, 1.5 * float(band)), REACH_MAX * coverage)

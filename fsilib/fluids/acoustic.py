@@ -126,6 +126,11 @@ class Acoustic(FluidModel):
         """The potential flow of the same annulus (its q-series tail start sets Q0)."""
         return self._potential
 
+    def estimate_reach(self, coverage):
+        """1.5 μ₊/Ω within 4 to 8 × coverage, μ₊/Ω the second radial band onset of the annulus
+        resonances above the coverage (:func:`fsilib.fluids._acoustic_poles.estimate_reach`)."""
+        return _poles.estimate_reach(self.alpha, self.Omega, coverage)
+
     def time_kernel(self, name, t, m, n, N, Q=None, digits=None, method="dehoog", max_frequency=None,
                     order=None):
         """c_i(t) (Eq. 61), C_i^n(t) and C_m^n(t) (Eq. 62) by inversion (:mod:`fsilib.kernels`)."""

@@ -116,6 +116,12 @@ class FluidModel:
         sets the number of vertical fluid modes), or None."""
         return None
 
+    def estimate_reach(self, coverage):
+        """The frequency the inversion's error-estimate series must reach to see the poles of Ĥ(s) that
+        a series covering ``coverage`` misses, or None for the default of :mod:`fsilib.laplace`
+        (poles within the coverage: nothing beyond it to see)."""
+        return None
+
     def warn_validity(self, t_max, stacklevel=3):
         """Issue the model's :class:`~fsilib.warnings.ValidityWarning` for a solution over 0 <= t <= t_max;
         returns the margin checked (None when the model has no such check)."""

@@ -86,10 +86,11 @@ neighbouring times (the difference crosses zero where the error does not) and do
 on the test pairs: max(estimate)/max(error) = 2–9, estimate ≥ error at ≥ 99 % of the points.
 When F has infinitely many poles on the axis (``singularities="imaginary-axis-infinite"``:
 acoustic kernels), both series at one frequency coverage share the error of the poles beyond it (no
-sign change, unlike aliasing): the second series then covers ``check_coverage`` (default
-``CHECK_COVERAGE_INFINITE`` = 4) times ``max_frequency`` with its own head, so that
-|f_trap − f_mid| also measures the coverage error of f_trap (the value returned); the extra cost is
-the longer head of the second series.
+sign change, unlike aliasing): the second series then covers ``check_coverage`` ×
+``max_frequency`` with its own head (default ``CHECK_COVERAGE_INFINITE`` = 4; the solvers make the
+product the fluid model's ``FluidModel.estimate_reach``), so that |f_trap − f_mid| also measures
+the coverage error of f_trap (the value returned); the extra cost is the longer head of the second
+series.
 ``estimate="order"`` uses only the order difference plus a priori rounding and aliasing bounds
 (same samples, cheaper, less reliable). When |a_k| shows a resonance peak inside the accelerated
 tail (a pole above ``max_frequency``; ``singularities="imaginary-axis-infinite"``) no accelerator

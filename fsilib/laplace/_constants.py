@@ -23,9 +23,10 @@ M_DOUBLE = 24
 #: 24: 3e-4, 30: 2e-2 of the peak — about 0.6 digits lost per unit of c. Hence the head.
 QD_DOUBLE_MAX_COVERAGE = 10
 #: singularities="imaginary-axis-infinite": the second series of the error estimate covers this many
-#: times max_frequency. Both series at one coverage miss the poles above it alike, so the second must
-#: reach far enough past it to see them; one doubling is not always enough, where the next fluid
-#: resonances lie beyond 2x (the measured cases are in benchmarks/acoustic_coverage.py)
+#: times max_frequency, unless the caller sets check_coverage (the solvers ask the fluid model:
+#: FluidModel.estimate_reach). Both series at one coverage miss the poles above it alike, so the second
+#: must reach far enough past it to see them; one doubling is not always enough
+#: (benchmarks/acoustic_coverage.py)
 CHECK_COVERAGE_INFINITE = 4.0
 #: Wynn ε order p (2p+1 partial sums) for "fourier" in double precision
 P_DOUBLE = 20  # measured: p = 12 leaves 1.6e-10 at ω = 50, p ≥ 16 reaches the 1e-11 floor
