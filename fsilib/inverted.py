@@ -173,15 +173,10 @@ class InvertedSolution:
 
     def _settings(self):
         # the fluid's singularity class (FluidModel.singularities): poles within |Im s| <= max(ω_N, 1), or
-        # infinitely many on the imaginary axis (acoustic: Talbot refuses them)
-        from .laplace._registry import lookup
-
+        # infinitely many on the imaginary axis, whose estimate must reach past the coverage
+        # (FluidModel.estimate_settings)
         kw = {"max_frequency": self.omega_max, "singularities": self.fluid.singularities}
-        reach = self.fluid.estimate_reach(self.omega_max)
-        if reach is not None and "check_coverage" in lookup(self.method).keys:
-            # the estimate's second series reaches the poles the first misses (FluidModel.estimate_reach);
-            # a method without one (Talbot) refuses these singularities itself
-            kw["check_coverage"] = reach / self.omega_max
+        kw.update(self.fluid.estimate_settings(self.omega_max, self.method))
         return kw
 
     def _relative(self, s):

@@ -477,7 +477,8 @@ def _acoustic_kernel(fluid, name, t, m, n, N, Q, digits, method, max_frequency, 
                 "fronts": [float(tj) for tj, _ in fronts], "jumps": [float(d[0]) for _, d in fronts]}
     if np.any(pos):
         res = invert(F, tf[pos], method=method, digits=digits, max_frequency=max_frequency,
-                     singularities="imaginary-axis-infinite", t_max=t_max)
+                     singularities="imaginary-axis-infinite", t_max=t_max,
+                     **fluid.estimate_settings(max_frequency, method))
         err[pos] = np.asarray(res.error_estimate, dtype=float)
         settings["inversion"] = res.settings
         with mpmath.workdps(digits or 15):

@@ -110,3 +110,21 @@ def test_double_kernels_disc_path_equals_generated_kernel_sum(alpha):
     c = G.cq1_np(s[:, None], q[None, :], alpha, 0.2, 1.0)
     ref = np.einsum("sq,mq,nq->smn", c, Pm, Pm)
     assert np.max(np.abs(got - ref)) <= 1e-14 * np.max(np.abs(ref))
+
+
+def test_estimate_settings_only_where_there_is_a_reach_and_a_second_series():
+    from fsilib.fluids import Potential
+
+    f = Acoustic(2.0, 0.2, 0.1)
+    assert f.estimate_settings(6.17, "dehoog") == {"check_coverage": f.estimate_reach(6.17) / 6.17}
+    assert f.estimate_settings(6.17, "fourier") == {"check_coverage": f.estimate_reach(6.17) / 6.17}
+    assert f.estimate_settings(6.17, "talbot") == {}           # no second series: Talbot refuses these poles
+    assert Potential(2.0, 0.2).estimate_settings(6.17, "dehoog") == {}
+
+
+def test_fluid_kernel_inversion_uses_the_fluid_reach():
+    from fsilib.kernels import fluid_kernel
+
+    f = Acoustic(2.0, 0.2, 1.0)
+    k = fluid_kernel(f, "c_i", np.linspace(0.1, 2.0, 5), max_frequency=20.0)
+    assert k.settings["inversion"]["check_coverage"] == pytest.approx(f.estimate_reach(20.0) / 20.0)

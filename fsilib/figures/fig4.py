@@ -54,7 +54,7 @@ def pressure_kernel_time(fluid, m, r, z, t, Q=40, max_frequency=60.0):
         return out
 
     res = invert(F, t, method="dehoog", max_frequency=max_frequency, singularities="imaginary-axis-infinite",
-                 t_max=t_max)
+                 t_max=t_max, **fluid.estimate_settings(max_frequency, "dehoog"))
     vals = np.real(res.values)
     for tf in fronts:
         on = t[:, None] >= tf[None, :]                                      # (nt, nr)

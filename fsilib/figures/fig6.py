@@ -41,7 +41,7 @@ def acoustic_response_function(fluid, W, M, t, N=4, scale=None):
     wmax = 1.2 * max(float(system.omega[-1]), 1.0)
     kw = {} if scale is None else {"scale": scale}
     res = invert(F, t[pos], method="dehoog", max_frequency=wmax, singularities="imaginary-axis-infinite",
-                 t_max=float(t.max()), band_ratio=1e12, **kw)
+                 t_max=float(t.max()), band_ratio=1e12, **kw, **fluid.estimate_settings(wmax, "dehoog"))
     values[pos] = np.real(res.values)
     err[pos] = res.error_estimate
     return values, err

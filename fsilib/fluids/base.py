@@ -122,6 +122,18 @@ class FluidModel:
         (poles within the coverage: nothing beyond it to see)."""
         return None
 
+    def estimate_settings(self, coverage, method):
+        """The error-estimate settings of an inversion of this model's transforms covering ``coverage``
+        by ``method``: ``{"check_coverage": reach / coverage}`` (reach from :meth:`estimate_reach`) when
+        the model has a reach and the method a second series, else ``{}`` (the default of
+        :mod:`fsilib.laplace`; Talbot refuses such singularities itself)."""
+        from ..laplace._registry import lookup
+
+        reach = self.estimate_reach(coverage)
+        if reach is None or "check_coverage" not in lookup(method).keys:
+            return {}
+        return {"check_coverage": reach / float(coverage)}
+
     def warn_validity(self, t_max, stacklevel=3):
         """Issue the model's :class:`~fsilib.warnings.ValidityWarning` for a solution over 0 <= t <= t_max;
         returns the margin checked (None when the model has no such check)."""
