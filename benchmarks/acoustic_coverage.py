@@ -1,12 +1,13 @@
 """Accuracy and cost of the acoustic inversion against its frequency coverage.
 
-    python benchmarks/acoustic_coverage.py [--quick]
+    python benchmarks/acoustic_coverage.py [--quick] [--cases I,J,...]
 
 The acoustic model has undamped poles at every frequency, so the error of a sine-shock maximum
 depends on how far beyond max(ω_N, 1) the inversion sums (``solve_shock(max_frequency=)``). For
 α = 2, γ = 0.2, Ω = 1, M = 1/8 and (W, N) = (0.1, 3), (0.3, 3), (0.3, 6), (1, 3), and for fluids whose
 first resonances lie just above the default coverage (α = 1.6, γ = 0.25, Ω = 0.35, 0.7, 2 with W = 0.6,
-M = 0.15, N = 1 and 2; α = 3, γ = 0.25, Ω = 0.5 with W = 1, M = 0.3; α = 2, γ = 0.2, Ω = 0.1 and 0.01),
+M = 0.15, N = 1 and 2; α = 3, γ = 0.25, Ω = 0.5 with W = 1, M = 0.3; α = 2, γ = 0.2, Ω = 0.1 and 0.01;
+and Ω = 1e-3 and 1e-5, whose first band lies beyond 8 × the coverage save for W = 1, N = 6 at 1e-3),
 this prints, per
 coverage factor 1, 2, 4, 8 of max(ω_N, 1): the error of max|x(1,t)| and of max|ẍ_a(1,t)|/(1/2)
 against a reference at 32 × (on the same window), the error estimate of each (it must bound the
@@ -29,7 +30,8 @@ from fsilib.responses import SharedKernels, solve_shock  # noqa: E402
 CASES = [((2.0, 0.2, 1.0), 0.1, 0.125, 3), ((2.0, 0.2, 1.0), 0.3, 0.125, 3), ((2.0, 0.2, 1.0), 0.3, 0.125, 6),
          ((2.0, 0.2, 1.0), 1.0, 0.125, 3), ((1.6, 0.25, 0.35), 0.6, 0.15, 1), ((1.6, 0.25, 0.7), 0.6, 0.15, 1),
          ((1.6, 0.25, 0.7), 0.6, 0.15, 2), ((1.6, 0.25, 2.0), 0.6, 0.15, 1), ((3.0, 0.25, 0.5), 1.0, 0.3, 1),
-         ((2.0, 0.2, 0.1), 0.1, 0.125, 3), ((2.0, 0.2, 0.01), 0.3, 0.125, 3)]
+         ((2.0, 0.2, 0.1), 0.1, 0.125, 3), ((2.0, 0.2, 0.01), 0.3, 0.125, 3),
+         ((2.0, 0.2, 1e-3), 0.1, 0.125, 3), ((2.0, 0.2, 1e-3), 1.0, 0.125, 6), ((2.0, 0.2, 1e-5), 1.0, 0.125, 6)]
 FACTORS = (1, 2, 4, 8)
 REFERENCE_FACTOR = 32
 QUANTITIES = (("max_tip_displacement", "max|x|"), ("max_tip_acceleration_ratio", "acc. ratio"))
@@ -38,12 +40,16 @@ QUANTITIES = (("max_tip_displacement", "max|x|"), ("max_tip_acceleration_ratio",
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="the first case only")
+    ap.add_argument("--cases", help="comma-separated indices into CASES (default: all)")
     args = ap.parse_args(argv)
+    cases = CASES[:1] if args.quick else CASES
+    if args.cases:
+        cases = [CASES[int(i)] for i in args.cases.split(",")]
     print(f"load average {os.getloadavg()[0]:.1f}; reference: coverage {REFERENCE_FACTOR} x max(omega_N, 1)")
     print("alpha, gamma, Omega | W | M | N | coverage | " + " | ".join(f"{label} error | estimate" for _, label in QUANTITIES)
           + " | samples | CPU s")
     held = total = 0
-    for params, W, M, N in CASES[:1] if args.quick else CASES:
+    for params, W, M, N in cases:
         fluid = Acoustic(*params)
         t0 = time.process_time()
         default = solve_shock(fluid, W, M, N=N)

@@ -112,6 +112,40 @@ def test_double_kernels_disc_path_equals_generated_kernel_sum(alpha):
     assert np.max(np.abs(got - ref)) <= 1e-14 * np.max(np.abs(ref))
 
 
+def _band_onsets(alpha, Omega, above, count=2):
+    """The first ``count`` onsets μ_j/Ω > ``above`` of the annulus bands, μ_j the zeros of
+    F = J₁'(μ)Y₁'(αμ) − Y₁'(μ)J₁'(αμ) by mpmath (a scan of step 1/50 of the spacing, then findroot)."""
+    a = mpmath.mpf(alpha)
+
+    def F(mu):
+        d = lambda f, x: f(1, x, derivative=1)   # noqa: E731
+        return d(mpmath.besselj, mu) * d(mpmath.bessely, a * mu) - d(mpmath.bessely, mu) * d(mpmath.besselj, a * mu)
+
+    h = mpmath.pi / (50 * (a - 1))
+    mu, f0, found = h, F(h), []
+    while len(found) < count:
+        f1 = F(mu + h)
+        if mpmath.sign(f0) != mpmath.sign(f1):
+            root = mpmath.findroot(F, (mu, mu + h), solver="anderson")
+            if root / Omega > above:
+                found.append(float(root / Omega))
+        mu, f0 = mu + h, f1
+    return found
+
+
+@pytest.mark.parametrize("alpha, Omega, coverage", [
+    (2.0, 0.1, 6.17),    # second band 32.8: 1.5 × it inside [4c, 8c]
+    (1.5, 0.3, 10.0),    # bands 20.9, 41.9: inside
+    (2.0, 1.0, 20.0),    # dense bands (spacing π): the floor 4c
+    (2.0, 0.02, 6.0),    # first band 33.9 within the cap, second 190: the cap 8c
+    (2.0, 1e-4, 6.0),    # no band within the cap (first at 6.8e3): the floor 4c
+])
+def test_estimate_reach_is_one_and_a_half_second_band_within_four_to_eight_coverages(alpha, Omega, coverage):
+    first, second = _band_onsets(alpha, Omega, coverage)
+    expected = 4 * coverage if first > 8 * coverage else min(max(4 * coverage, 1.5 * second), 8 * coverage)
+    assert Acoustic(alpha, 0.2, Omega).estimate_reach(coverage) == pytest.approx(expected, rel=1e-9)
+
+
 def test_estimate_settings_only_where_there_is_a_reach_and_a_second_series():
     from fsilib.fluids import Potential
 

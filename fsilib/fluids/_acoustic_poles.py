@@ -198,12 +198,19 @@ def estimate_reach(alpha, Omega, coverage):
     F, onsets ~π/((α − 1)Ω) apart; μ₊ is the second μ_j with μ_j/Ω above the coverage. Where the bands
     above the coverage are sparse (small Ω, low coverage) a series that stops short of them misses
     them as the value does. The cap: as Ω → 0 the bands move out like 1/Ω (Fig. 10 reaches
-    Ω ~ 1e-7), and 8 × was enough wherever measured (benchmarks/acoustic_coverage.py)."""
+    Ω ~ 1e-7), and 8 × was enough wherever measured (benchmarks/acoustic_coverage.py). Where even the
+    first band above the coverage starts beyond the cap, a series reaching the cap sees no resonance
+    that one reaching the floor misses, and the floor is kept (benchmarks/acoustic_coverage.py, the
+    cases at Ω = 1e-3 and 1e-5)."""
     coverage, alpha, Omega = float(coverage), float(alpha), float(Omega)
-    if coverage * Omega * REACH_MAX / 1.5 < math.pi / (alpha - 1):
-        return REACH_MAX * coverage          # the second band (μ₊ > π/(α − 1)) lies beyond the cap
     spacing = math.pi / (alpha - 1)
+    if 1.5 * (coverage + 3 * spacing / Omega) <= REACH_MIN * coverage:
+        return REACH_MIN * coverage          # dense bands: the next two start within three spacings
     mu, _ = poles(alpha, coverage * Omega + 3 * spacing + 1)
     onsets = mu[mu / Omega > coverage] / Omega
+    if onsets.size == 0:
+        return REACH_MAX * coverage
+    if onsets[0] > REACH_MAX * coverage:
+        return REACH_MIN * coverage          # no band within the cap
     band = onsets[1] if onsets.size > 1 else coverage + 2 * spacing / Omega
     return min(max(REACH_MIN * coverage, 1.5 * float(band)), REACH_MAX * coverage)
