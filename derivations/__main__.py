@@ -11,9 +11,12 @@ import argparse
 import difflib
 import importlib
 import pkgutil
+import re
 import sys
 import time
 from pathlib import Path
+
+import sympy as sp
 
 import derivations
 from derivations.codegen import render_module
@@ -45,6 +48,17 @@ def rendered(only=None):
     return out
 
 
+def _recorded_sympy(files):
+    """The SymPy releases named in the headers of the committed generated files."""
+    found = set()
+    for path in files:
+        if path.exists():
+            m = re.search(r"^# SymPy (\S+);", path.read_text(), flags=re.M)
+            if m:
+                found.add(m.group(1))
+    return found
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m derivations", description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="compare with the committed files, write nothing")
@@ -67,6 +81,10 @@ def main(argv=None) -> int:
                 status = 1
         print(("generated code matches its derivations" if status == 0 else "generated code is stale")
               + f" ({len(files)} files, {time.perf_counter() - start:.1f} s)")
+        recorded = _recorded_sympy(files)
+        if status and recorded - {sp.__version__}:
+            print(f"the committed files were printed by SymPy {', '.join(sorted(recorded))}, this is SymPy "
+                  f"{sp.__version__}: install the pinned release (pip install -r environment.txt) and check again")
         return status
     GENERATED.mkdir(parents=True, exist_ok=True)
     init = GENERATED / "__init__.py"
