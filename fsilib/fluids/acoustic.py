@@ -128,7 +128,8 @@ class Acoustic(FluidModel):
 
     def estimate_reach(self, coverage):
         """1.5 μ₊/Ω within 4 to 8 × coverage, μ₊/Ω the second radial band onset of the annulus
-        resonances above the coverage (:func:`fsilib.fluids._acoustic_poles.estimate_reach`)."""
+        resonances above the coverage; 4 × where no band starts within 8 ×
+        (:func:`fsilib.fluids._acoustic_poles.estimate_reach`)."""
         return _poles.estimate_reach(self.alpha, self.Omega, coverage)
 
     def time_kernel(self, name, t, m, n, N, Q=None, digits=None, method="dehoog", max_frequency=None,
