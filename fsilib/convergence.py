@@ -85,20 +85,24 @@ class ConvergedShock:
         return getattr(self.result, name)
 
 
-def _widen_coverage(result, errors, tol, quantities, history, fluid, W, M, N, t_max, digits, Q, method):
+def _widen_coverage(result, errors, tol, quantities, history, fluid, W, M, N, t_max, digits, Q, method,
+                    kernels=None):
     """Double the inversion's frequency coverage (≤ COVERAGE_DOUBLINGS times) until, for every
     quantity, the error estimate *and* the change from the previous coverage are below tol (relative);
     ``errors`` returned are the larger of the two per quantity. The last result is returned either
     way (the caller raises). The change is needed because the acoustic estimate alone is not always a
-    bound at small W (measured: the comment of fsilib.sweeps.POINT_TOL)."""
+    bound at small W (measured: the comment of fsilib.sweeps.POINT_TOL). ``kernels``: the
+    :class:`~fsilib.inverted.SharedKernels` of the first solve (a sweep chunk's), whose wider
+    coverages (:meth:`~fsilib.inverted.SharedKernels.at_coverage`) the chunk's points then share."""
     from .responses import solve_shock
 
     coverage = float(result.settings["max_frequency"])
     for _ in range(COVERAGE_DOUBLINGS):
         coverage *= 2
         previous = result
+        shared = None if kernels is None else kernels.at_coverage(coverage)
         result = solve_shock(fluid, W, M, N=N, t_max=t_max, digits=digits, Q=Q, method=method,
-                             max_frequency=coverage)
+                             max_frequency=coverage, kernels=shared)
         errors = {q: max(_relative_error(result, q), _relative_change(result, previous, q)) for q in quantities}
         history = history + [dict(N=N, max_frequency=coverage, **{q: float(getattr(result, q)) for q in quantities})]
         if max(errors.values()) < tol:

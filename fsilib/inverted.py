@@ -54,7 +54,18 @@ class SharedKernels:
         self.max_frequency = float(check_real("max_frequency", max_frequency, lo=0, lo_open=True,
                                               what="highest frequency of the shared s-grid"))
         self._memo = {}
+        self._wider = {}
         self.evaluations = 0
+
+    def at_coverage(self, max_frequency):
+        """The kernels of this window at a higher frequency coverage (one object per coverage, kept
+        here): the widened solves of a chunk's points then share their s-grids too."""
+        max_frequency = float(max_frequency)
+        if max_frequency <= self.max_frequency:
+            return self
+        if max_frequency not in self._wider:
+            self._wider[max_frequency] = SharedKernels(self.fluid, self.N, self.t_max, max_frequency, self.Q)
+        return self._wider[max_frequency]
 
     def kernels(self, s, digits=None):
         """The fluid kernels on the array s, computed once per distinct array."""

@@ -95,7 +95,7 @@ def _solve_point(fluid, W, M, N, quantity, kernels):
     if res.method == "modal" or rel < POINT_TOL:
         return _value_and_error(res, quantity)
     res, errors, _ = _widen_coverage(res, {quantity: rel}, POINT_TOL, (quantity,), [], fluid, W, M, N,
-                                     None, None, None, None)
+                                     None, None, None, None, kernels=kernels)
     value = float(getattr(res, quantity))
     return value, errors[quantity] * abs(value)
 

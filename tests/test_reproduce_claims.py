@@ -278,3 +278,23 @@ def test_a_neighbouring_peaks_flank_is_not_a_mode_peak():
     r = claims.refine(e, lambda xs: 1 + 3.0 * np.exp(-(np.log(np.asarray(xs) / centres[2]) / 0.5) ** 2)
                       + 0.3 * np.exp(-(np.log(np.asarray(xs) / centres[3]) / 0.05) ** 2), W, v, scan=24, span=3)
     assert abs(np.log(r.x / e.x)) < 0.05 and r.value >= e.value
+
+
+def test_refiner_solves_an_acoustic_bracket_on_one_grid():
+    """On a bracket of W the acoustic curve is solved on the bracket's one s-grid: the scan split over
+    two workers gives the single-point values of this process bit for bit (same grid, same kernels),
+    each within its error estimate of the figure's sweep, and a W outside the bracket is refused."""
+    from fsilib.parallel import process_pool
+    from fsilib.sweeps import sweep
+
+    col = "max_acc_ratio_acoustic_Omega1_dimensionless"
+    W = np.array([0.31, 0.33])
+    direct = sweep("acoustic", "W", W, M=0.125, alpha=2.0, gamma=0.2, Omega=1.0, N=3, executor="serial", progress=False)
+    with process_pool(2) as pool:
+        scan = claims.Refiner(N=3, executor=pool).curve("W_dimensionless", col, bracket=(0.3, 0.34))(W)
+    single = claims.Refiner(N=3).curve("W_dimensionless", col, bracket=(0.3, 0.34))
+    one = np.array([single(W[:1])[0], single(W[1:])[0]])
+    assert np.array_equal(scan, one)
+    assert np.all(np.abs(one - direct.values) <= direct.error_estimate.values)
+    with pytest.raises(ValueError, match="outside the bracket"):
+        single(np.array([0.35]))

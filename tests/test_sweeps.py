@@ -181,3 +181,34 @@ def test_a_point_with_a_large_estimate_is_refined_until_estimate_and_change_agre
         "method": "dehoog", "max_tip_displacement": 2.0, "error_estimate": {"max_tip_displacement": 1e-9},
         "settings": {"max_frequency": 1.0}})())[1])
     assert sweeps._solve_point(None, 0.1, 0.125, 3, "max_tip_displacement", None) == (2.0, 1e-9) and seen == [1]
+
+
+def test_widened_solves_of_a_chunk_share_their_kernels(monkeypatch):
+    # the coverage-doubling of a chunk's points draws its kernels once per wider coverage: the second
+    # point's widened solve adds only the bands its own times ask for (its maxima lie elsewhere), and each
+    # widened value is that of a solve at the same window and coverage with kernels of its own
+    import fsilib.convergence as C
+    from fsilib.convergence import _widen_coverage
+    from fsilib.fluids import Viscous
+    from fsilib.inverted import SharedKernels
+    from fsilib.sweeps import chunk_W
+
+    fluid = Viscous(alpha=2.0, gamma=0.2, beta=1000.0)
+    Ws = [0.3, 0.31]
+    (idx, t_max, wmax), = chunk_W(Ws, 3, ratio=2.0)
+    shared = SharedKernels(fluid, 3, t_max, wmax)
+    assert shared.at_coverage(wmax) is shared and shared.at_coverage(wmax / 2) is shared
+    assert shared.at_coverage(2 * wmax) is shared.at_coverage(2 * wmax)
+    wider = shared.at_coverage(2 * wmax)
+    counts = []
+    for W in Ws:
+        first = solve_shock(fluid, W, 0.125, N=3, kernels=shared)
+        # tol 1e-15 is never met: the loop doubles as often as allowed, once here
+        monkeypatch.setattr(C, "COVERAGE_DOUBLINGS", 1)
+        got, _, _ = _widen_coverage(first, {"max_tip_displacement": 1.0}, 1e-15, ("max_tip_displacement",), [],
+                                    fluid, W, 0.125, 3, None, None, None, None, kernels=shared)
+        counts.append(wider.evaluations)
+        own = solve_shock(fluid, W, 0.125, N=3, kernels=SharedKernels(fluid, 3, t_max, 2 * wmax))
+        assert got.settings["max_frequency"] == 2 * wmax and got.settings["inversion_window"] == t_max
+        assert got.max_tip_displacement == own.max_tip_displacement
+    assert counts[0] > 0 and counts[1] - counts[0] < counts[0] / 4   # measured: 2136, then 180 more

@@ -150,6 +150,25 @@ def mode_peaks(W, values, modes=5):
     return out
 
 
+def _bracket(extreme, x, v, span):
+    """(lo, hi): the grid indices :func:`refine` scans between (its docstring says which)."""
+    k = int(np.flatnonzero(x == extreme.grid_x)[0])
+    sign = 1.0 if extreme.kind == "max" else -1.0
+    window = extreme.within
+
+    def reach(step):
+        j = k
+        while abs(j + step - k) <= span and 0 <= j + step < x.size:
+            nxt = j + step
+            beyond = sign * (v[nxt] - v[k]) > 0 or (window is not None and not window[0] < x[nxt] <= window[1])
+            if abs(nxt - k) > 1 and beyond:
+                break
+            j = nxt
+        return j
+
+    return reach(-1), reach(+1)
+
+
 def refine(extreme, evaluate, x, values, scan=12, maxiter=10, xatol=2e-4, span=1):
     """Locate ``extreme`` (found at a grid point of the curve ``x``, ``values``) by the solver.
 
@@ -168,21 +187,9 @@ def refine(extreme, evaluate, x, values, scan=12, maxiter=10, xatol=2e-4, span=1
     from scipy.optimize import minimize_scalar
 
     x, v = np.asarray(x, dtype=float), np.asarray(values, dtype=float)
-    k = int(np.flatnonzero(x == extreme.grid_x)[0])
     sign = 1.0 if extreme.kind == "max" else -1.0
     window = extreme.within
-
-    def reach(step):
-        j = k
-        while abs(j + step - k) <= span and 0 <= j + step < x.size:
-            nxt = j + step
-            beyond = sign * (v[nxt] - v[k]) > 0 or (window is not None and not window[0] < x[nxt] <= window[1])
-            if abs(nxt - k) > 1 and beyond:
-                break
-            j = nxt
-        return j
-
-    lo, hi = reach(-1), reach(+1)
+    lo, hi = _bracket(extreme, x, v, span)
     xs, vs = list(x[lo:hi + 1]), list(v[lo:hi + 1])
     count = 0
     if scan:
@@ -253,9 +260,16 @@ class Refiner:
         (an acoustic solve costs 2-7 s at W = 0.3, measured)."""
         return cls(N, executor, scan=6, maxiter=4, span=1, fluids=("vacuo", "potential", "viscous"))
 
-    def curve(self, x_name, column):
-        """``evaluate(xs)`` of the curve ``column`` over ``x_name`` (names as in the figures' data)."""
-        from ..sweeps import sweep
+    def curve(self, x_name, column, bracket=None):
+        """``evaluate(xs)`` of the curve ``column`` over ``x_name`` (names as in the figures' data).
+
+        ``bracket`` (lo, hi): the range of W every ``xs`` lies in. A W curve of a fluid with memory
+        whose sweeps share kernels (``chunk_ratio`` > 1: the acoustic model) is then solved on the bracket's one s-grid (the chunk of
+        :func:`fsilib.sweeps.chunk_W` holding lo and hi): the scan in contiguous parts, one per
+        worker, and each single point of the search in this process, where the bracket's kernels are
+        computed once for all of them.
+        """
+        from ..sweeps import _cached_fluid, sweep
         from ..warnings import ValidityWarning
 
         m = _COLUMN.match(column)
@@ -277,6 +291,11 @@ class Refiner:
 
         if closure is not None:
             fixed["closure"] = closure
+        params = {k: v for k, v in fixed.items() if k not in ("W", "M")}
+        if quantity == "acc" and bracket is not None:  # a W curve: its fluid is made of the fixed parameters alone
+            model = _cached_fluid(fluid, params)
+            if not model.instantaneous and model.chunk_ratio > 1:
+                return self._bracket_curve(fluid, params, fixed["M"], name, bracket)
 
         def evaluate(xs):
             ex = self.executor if len(xs) > 1 else "serial"
@@ -284,6 +303,38 @@ class Refiner:
                 warnings.simplefilter("ignore", ValidityWarning)
                 return np.asarray(sweep(fluid, param, np.asarray(xs, dtype=float), N=self.N, quantity=name, executor=ex,
                                         progress=False, **fixed).values) * scale
+
+        return evaluate
+
+    def _bracket_curve(self, fluid, params, M, quantity, bracket):
+        """``evaluate(xs)`` over W in ``bracket`` on the bracket's one s-grid (see :meth:`curve`)."""
+        from ..inverted import SharedKernels
+        from ..parallel import cores
+        from ..sweeps import _cached_fluid, _chunk, _solve_point, _Serial, _window_and_coverage
+        from ..warnings import ValidityWarning
+
+        (t_lo, w_lo), (t_hi, w_hi) = (_window_and_coverage(b, self.N) for b in bracket)
+        t_max, max_frequency = max(t_lo, t_hi), max(w_lo, w_hi)
+        local = {}
+
+        def evaluate(xs):
+            xs = np.asarray(xs, dtype=float)
+            if not np.all((xs >= bracket[0] * (1 - 1e-12)) & (xs <= bracket[1] * (1 + 1e-12))):
+                raise ValueError(f"W = {xs} is outside the bracket [{bracket[0]:.6g}, {bracket[1]:.6g}] of this curve")
+            # the search's exp(log W) may leave the bracket by an ulp: clipped, so that its window stays the bracket's
+            xs = [float(w) for w in np.clip(xs, *bracket)]
+            with warnings.catch_warnings():  # the figure's own points near these carry the same validity warnings
+                warnings.simplefilter("ignore", ValidityWarning)
+                if len(xs) > 1:
+                    ex = _Serial() if self.executor in (None, "serial") else self.executor
+                    parts = np.array_split(np.arange(len(xs)), 1 if isinstance(ex, _Serial) else min(cores(), len(xs)))
+                    futures = [ex.submit(_chunk, fluid, params, [xs[i] for i in part], M, self.N, quantity, t_max,
+                                         max_frequency) for part in parts if part.size]
+                    return np.array([value for f in futures for value, _ in f.result()])
+                if "kernels" not in local:
+                    local["kernels"] = SharedKernels(_cached_fluid(fluid, params), self.N, t_max, max_frequency)
+                return np.array([_solve_point(_cached_fluid(fluid, params), xs[0], M, self.N, quantity,
+                                              local["kernels"])[0]])
 
         return evaluate
 
@@ -305,7 +356,13 @@ class Refiner:
     def __call__(self, extreme, x_name, column, x, values):
         if not self.locates(column):
             return extreme
-        return refine(extreme, self.curve(x_name, column), x, values, self.scan, self.maxiter, self.xatol, self.span)
+        bracket = None
+        if extreme.resolved:
+            xv = np.asarray(x, dtype=float)
+            lo, hi = _bracket(extreme, xv, np.asarray(values, dtype=float), self.span)
+            bracket = (float(xv[lo]), float(xv[hi]))
+        return refine(extreme, self.curve(x_name, column, bracket), x, values, self.scan, self.maxiter, self.xatol,
+                      self.span)
 
 
 def locate(data, column, kind="max", within=None, refiner=None):
