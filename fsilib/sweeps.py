@@ -67,7 +67,8 @@ def _cached_fluid(name, params):
 
 
 #: a point of a design curve whose relative error estimate is at or above POINT_TOL is solved again
-#: on its own s-grid with the frequency coverage doubled, until its estimate *and* the change from
+#: with the frequency coverage doubled (a chunk's window and twice its coverage: the chunk's points share
+#: the kernels of each doubling), until its estimate *and* the change from
 #: the previous coverage are below POINT_TOL (at most convergence.COVERAGE_DOUBLINGS times); the
 #: error reported is then the larger of the two. The claims compare values ≥ 0.5 % apart.
 #: Measured (Fig. 8, acoustic, 200 W in [0.003, 10]): at the default coverage 72 of the 400
