@@ -216,6 +216,13 @@ def part_b(n=400):
         f"Hankel form: numpy {c_n / big.sum() * 1e6:.3f}, compiled {c_h / big.sum() * 1e6:.3f} us/term cpu",
         f"ratio AMOS/compiled {c_g / c_h:.1f}x", f"max rel. difference {np.max(np.abs(g_val - h_val) / np.abs(g_val)):.1e} "
         f"(compiled vs numpy {np.max(np.abs(n_val - h_val) / np.abs(n_val)):.1e})", f"load {load()}")
+    # the beam's projections φ_n^q (the q-series' tables): double over 10^5 q, 30 digits over 400
+    from fsilib import beam
+
+    beam.projections(9, 10), beam.projections(9, 10, digits=30)  # the per-N tables built once, not timed
+    _, w_d, _ = timed(lambda: beam.projections(9, 100_000))
+    _, w_p, _ = timed(lambda: beam.projections(9, 400, digits=30))
+    row("b", "beam.projections(9, Q)", f"double, Q = 1e5: {w_d:.3f} s", f"30 digits, Q = 400: {w_p:.3f} s", f"load {load()}")
     try:
         import flint
     except ImportError:

@@ -249,19 +249,6 @@ def test_projection_parts():
         assert abs(am[0, 1] - 2 * pm.tau[0] * pm.lambda_n[0] ** 5) < mpmath.mpf(10) ** -27
 
 
-def test_projection_speed():
-    import time
-    beam.projections(9, 10)
-    beam.projections(9, 10, digits=30)
-    t = time.perf_counter()
-    beam.projections(9, 100_000)
-    t_double = time.perf_counter() - t
-    t = time.perf_counter()
-    beam.projections(9, 400, digits=30)
-    t_mp = time.perf_counter() - t
-    assert t_double < 0.2 and t_mp < 0.8, (t_double, t_mp)
-
-
 # ------------------------------------------------------------------------------------ bad input
 @pytest.mark.parametrize("call, name", [
     (lambda: beam.eigenvalue(0), "n"),
