@@ -326,6 +326,12 @@ def part_f(full=False, reproduce=True, sweep_points=200):
                                   capture_output=True, text=True)
             row("f", key, f"before {BEFORE[key]:.0f} s wall", f"now {time.perf_counter() - w:.1f} s wall (exit {proc.returncode})",
                 f"target <= {TARGETS[key]:.0f} s", f"load {load()}")
+            report = os.path.join(out, "REPORT.md")
+            if os.path.exists(report):  # where the run's time went, and its verdicts (they must not change)
+                text = open(report).read()
+                run_line = next((ln for ln in text.splitlines() if ln.startswith("Run:")), "Run: -")
+                counts = {v: text.count(f"**{v}**") for v in ("PASS", "DIFFERS", "NOT RESOLVED", "FAIL")}
+                row("f", f"{key}: {run_line}", ", ".join(f"{n} {v}" for v, n in counts.items()))
 
 
 def main():
