@@ -145,7 +145,8 @@ BAD = [  # (argument line, a word the one stderr line must contain)
 ]
 
 
-@pytest.mark.parametrize("line, word", BAD, ids=[b[0] or "<empty>" for b in BAD])
+# ids without the temporary directory's random name: every test process collects the same tests
+@pytest.mark.parametrize("line, word", BAD, ids=[(b[0] or "<empty>").replace(str(GARBAGE), "<garbage file>") for b in BAD])
 def test_every_subcommand_rejects_bad_values_in_one_line(line, word):
     argv = shlex.split(line)
     rc, out, err = run(argv)

@@ -295,6 +295,8 @@ def test_refiner_solves_an_acoustic_bracket_on_one_grid():
     single = claims.Refiner(N=3).curve("W_dimensionless", col, bracket=(0.3, 0.34))
     one = np.array([single(W[:1])[0], single(W[1:])[0]])
     assert np.array_equal(scan, one)
+    own_pool = claims.Refiner(N=3, executor=None).curve("W_dimensionless", col, bracket=(0.3, 0.34))(W)  # as sweep's None
+    assert np.array_equal(own_pool, one)
     assert np.all(np.abs(one - direct.values) <= direct.error_estimate.values)
     with pytest.raises(ValueError, match="outside the bracket"):
         single(np.array([0.35]))

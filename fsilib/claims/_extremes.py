@@ -309,13 +309,19 @@ class Refiner:
     def _bracket_curve(self, fluid, params, M, quantity, bracket):
         """``evaluate(xs)`` over W in ``bracket`` on the bracket's one s-grid (see :meth:`curve`)."""
         from ..inverted import SharedKernels
-        from ..parallel import cores
+        from ..parallel import cores, process_pool
         from ..sweeps import _cached_fluid, _chunk, _solve_point, _Serial, _window_and_coverage
         from ..warnings import ValidityWarning
 
         (t_lo, w_lo), (t_hi, w_hi) = (_window_and_coverage(b, self.N) for b in bracket)
         t_max, max_frequency = max(t_lo, t_hi), max(w_lo, w_hi)
         local = {}
+
+        def scan(xs, ex):
+            parts = np.array_split(np.arange(len(xs)), 1 if isinstance(ex, _Serial) else min(cores(), len(xs)))
+            futures = [ex.submit(_chunk, fluid, params, [xs[i] for i in part], M, self.N, quantity, t_max,
+                                 max_frequency) for part in parts if part.size]
+            return np.array([value for f in futures for value, _ in f.result()])
 
         def evaluate(xs):
             xs = np.asarray(xs, dtype=float)
@@ -326,11 +332,10 @@ class Refiner:
             with warnings.catch_warnings():  # the figure's own points near these carry the same validity warnings
                 warnings.simplefilter("ignore", ValidityWarning)
                 if len(xs) > 1:
-                    ex = _Serial() if self.executor in (None, "serial") else self.executor
-                    parts = np.array_split(np.arange(len(xs)), 1 if isinstance(ex, _Serial) else min(cores(), len(xs)))
-                    futures = [ex.submit(_chunk, fluid, params, [xs[i] for i in part], M, self.N, quantity, t_max,
-                                         max_frequency) for part in parts if part.size]
-                    return np.array([value for f in futures for value, _ in f.result()])
+                    if self.executor is None:  # as sweep: a pool of its own for this call
+                        with process_pool(min(cores(), len(xs))) as pool:
+                            return scan(xs, pool)
+                    return scan(xs, _Serial() if self.executor == "serial" else self.executor)
                 if "kernels" not in local:
                     local["kernels"] = SharedKernels(_cached_fluid(fluid, params), self.N, t_max, max_frequency)
                 return np.array([_solve_point(_cached_fluid(fluid, params), xs[0], M, self.N, quantity,
