@@ -264,8 +264,9 @@ class Refiner:
         """``evaluate(xs)`` of the curve ``column`` over ``x_name`` (names as in the figures' data).
 
         ``bracket`` (lo, hi): the range of W every ``xs`` lies in. A W curve of a fluid with memory
-        whose sweeps share kernels (``chunk_ratio`` > 1: the acoustic model) is then solved on the bracket's one s-grid (the chunk of
-        :func:`fsilib.sweeps.chunk_W` holding lo and hi): the scan in contiguous parts, one per
+        whose sweeps share kernels (``chunk_ratio`` > 1: the acoustic model) is then solved on the
+        bracket's one s-grid (the larger window and the higher coverage of lo and hi, as a chunk of
+        :func:`fsilib.sweeps.chunk_W` takes its members'): the scan in contiguous parts, one per
         worker, and each single point of the search in this process, where the bracket's kernels are
         computed once for all of them.
         """
@@ -295,7 +296,7 @@ class Refiner:
         if quantity == "acc" and bracket is not None:  # a W curve: its fluid is made of the fixed parameters alone
             model = _cached_fluid(fluid, params)
             if not model.instantaneous and model.chunk_ratio > 1:
-                return self._bracket_curve(fluid, params, fixed["M"], name, bracket)
+                return self._bracket_curve(fluid, model, params, fixed["M"], name, bracket)
 
         def evaluate(xs):
             ex = self.executor if len(xs) > 1 else "serial"
@@ -306,16 +307,17 @@ class Refiner:
 
         return evaluate
 
-    def _bracket_curve(self, fluid, params, M, quantity, bracket):
-        """``evaluate(xs)`` over W in ``bracket`` on the bracket's one s-grid (see :meth:`curve`)."""
+    def _bracket_curve(self, fluid, model, params, M, quantity, bracket):
+        """``evaluate(xs)`` over W in ``bracket`` on the bracket's one s-grid (see :meth:`curve`);
+        ``fluid`` the model's name and ``params`` its parameters (for the workers), ``model`` the instance."""
         from ..inverted import SharedKernels
         from ..parallel import cores, process_pool
-        from ..sweeps import _cached_fluid, _chunk, _solve_point, _Serial, _window_and_coverage
+        from ..sweeps import _chunk, _solve_point, _Serial, _window_and_coverage
         from ..warnings import ValidityWarning
 
         (t_lo, w_lo), (t_hi, w_hi) = (_window_and_coverage(b, self.N) for b in bracket)
         t_max, max_frequency = max(t_lo, t_hi), max(w_lo, w_hi)
-        local = {}
+        shared = SharedKernels(model, self.N, t_max, max_frequency)  # nothing is computed until a solve asks
 
         def scan(xs, ex):
             parts = np.array_split(np.arange(len(xs)), 1 if isinstance(ex, _Serial) else min(cores(), len(xs)))
@@ -336,10 +338,7 @@ class Refiner:
                         with process_pool(min(cores(), len(xs))) as pool:
                             return scan(xs, pool)
                     return scan(xs, _Serial() if self.executor == "serial" else self.executor)
-                if "kernels" not in local:
-                    local["kernels"] = SharedKernels(_cached_fluid(fluid, params), self.N, t_max, max_frequency)
-                return np.array([_solve_point(_cached_fluid(fluid, params), xs[0], M, self.N, quantity,
-                                              local["kernels"])[0]])
+                return np.array([_solve_point(model, xs[0], M, self.N, quantity, shared)[0]])
 
         return evaluate
 
