@@ -147,13 +147,18 @@ def _cq1_loop(kappa, q, alpha, p1, p2, f, lows, terms, eps):
 
 
 @numba.njit(cache=True)
-def _grid_loop(Omega_s, q, k2, alpha, p1, p2, f, lows, terms, eps):
-    """On the grid s × q: κ² = (Ωs)² + k_q², κ its principal root, and :func:`_term` where |κ| ≥ lows[0]."""
+def _grid_loop(Omega_s, q, k2, limit, alpha, p1, p2, f, lows, terms, eps):
+    """On the grid s × q: κ² = (Ωs)² + k_q², κ its principal root, and :func:`_term` where |κ| ≥ lows[0];
+    0 (and done) where q ≥ limit[i], the row's first q not summed."""
     out = np.empty((Omega_s.size, k2.size), dtype=np.complex128)
     done = np.empty((Omega_s.size, k2.size), dtype=np.bool_)
     for i in range(Omega_s.size):
         w = Omega_s[i] * Omega_s[i]
         for j in range(k2.size):
+            if q[j] >= limit[i]:
+                out[i, j] = 0.0
+                done[i, j] = True
+                continue
             k = np.sqrt(w + k2[j])
             if abs(k) >= lows[0]:
                 out[i, j] = _term(k, q[j], alpha, p1, p2, f, lows, terms, eps)
@@ -180,12 +185,17 @@ def cq1(kappa, q, alpha):
     return _cq1_loop(flat_k, flat_q, alpha, *_tables(alpha), EPS).reshape(kappa.shape)
 
 
-def cq1_grid(s, q, alpha, gamma, Omega):
+def cq1_grid(s, q, alpha, gamma, Omega, limit=None):
     """ĉ_q(1, s) on the grid s × q (1-d arrays, q integers ≥ 0) where |κ_q| ≥ radius(α),
-    and the mask of those elements: (values (s.size, q.size) complex, 0 elsewhere; mask)."""
+    and the mask of those elements: (values (s.size, q.size) complex, 0 elsewhere; mask).
+
+    ``limit`` (integers, one per s): the terms q ≥ limit of a row are not computed, but set to 0
+    and marked in the mask (a row's q-sum stops there)."""
     alpha = float(alpha)
     q = np.asarray(q, dtype=np.int64)
+    Omega_s = np.ascontiguousarray(float(Omega) * np.asarray(s, dtype=complex))
+    if limit is None:
+        limit = np.full(Omega_s.size, np.iinfo(np.int64).max, dtype=np.int64)
+    limit = np.ascontiguousarray(np.broadcast_to(limit, Omega_s.shape), dtype=np.int64)
     k2 = np.pi**2 * float(gamma) ** 2 * q.astype(float) ** 2
-    c, done = _grid_loop(np.ascontiguousarray(float(Omega) * np.asarray(s, dtype=complex)), q, k2, alpha,
-                         *_tables(alpha), EPS)
-    return c, done
+    return _grid_loop(Omega_s, q, k2, limit, alpha, *_tables(alpha), EPS)

@@ -18,8 +18,8 @@ import numpy as np
 from .. import _arb, beam
 from .._generated import potential as _g
 
-__all__ = ["binomial_tail_coefficients", "closed_form_tail", "cq1_static", "g_coefficients", "hurwitz_tables",
-           "tail_leading"]
+__all__ = ["binomial_coefficients_np", "binomial_tail_coefficients", "closed_form_tail", "cq1_static",
+           "g_coefficients", "hurwitz_tables", "scaled_hurwitz_tables", "tail_leading"]
 
 
 @functools.lru_cache(maxsize=8)
@@ -55,6 +55,55 @@ def hurwitz_tables(Q0, P, dps):
         zt = tuple(_hurwitz(p, Q0) / mpmath.pi**p if p > 1 else mpmath.mpf(0) for p in range(P))
         at = tuple(_alt_hurwitz(p, Q0) / mpmath.pi**p if p > 1 else mpmath.mpf(0) for p in range(P))
     return zt, at
+
+
+#: the largest Q of :func:`scaled_hurwitz_tables`: above every tail start of the double-precision
+#: acoustic kernels (fluids.acoustic.DIRECT_CAP, rounded up)
+SCALED_TOP = 2048
+
+
+@functools.lru_cache(maxsize=4)
+def scaled_hurwitz_tables(P, top=SCALED_TOP):
+    """(Z, Y), float arrays (top + 1, P): Z[Q, p] = Σ_{q≥Q} (Q/q)^p and Y[Q, p] = Σ_{q≥Q} (−1)^{q−Q} (Q/q)^p
+    for 1 ≤ Q ≤ top, 2 ≤ p < P (row 0 and the divergent columns p ≤ 1 are 0, never used).
+
+    They are the tables of :func:`hurwitz_tables` scaled to order one, ζ̃_p(Q) = (Qπ)^{−p} Z[Q, p] and
+    η̃_p(Q) = (−1)^Q (Qπ)^{−p} Y[Q, p], so that a tail start Q of the double path can be any integer and
+    high orders p neither under- nor overflow. The row ``top`` is the Hurwitz table at 30 digits; the rows
+    below follow by the recurrences Z(Q) = 1 + r Z(Q+1), Y(Q) = 1 − r Y(Q+1), r = (Q/(Q+1))^p, in
+    ``np.longdouble``: the carried relative error is multiplied by (Z−1)/Z < 1, resp. (1−Y)/Y ≤ 1
+    (Y ≥ 1/2), per step, and each step adds one rounding, so every entry keeps ≤ top·ε relative error
+    (ε of longdouble: 1.1e-19 with the 64-bit significand of x86-64, 1e-16 · 2048 where it is double).
+    """
+    zt, at = hurwitz_tables(top, P, 30)
+    with mpmath.workdps(30):
+        scale = [(top * mpmath.pi) ** p for p in range(P)]
+        Zt = np.array([float(z * c) for z, c in zip(zt, scale)], dtype=np.longdouble)
+        Yt = np.array([float(a * c) * (1 if top % 2 == 0 else -1) for a, c in zip(at, scale)], dtype=np.longdouble)
+    # the 30-digit row rounded to longdouble through double: refine by one exact step from top + 1
+    Z = np.zeros((top + 1, P))
+    Y = np.zeros((top + 1, P))
+    p = np.arange(P, dtype=np.longdouble)
+    live = p >= 2
+    Z[top], Y[top] = np.where(live, Zt, 0), np.where(live, Yt, 0)
+    z, y = Zt, Yt
+    for Q in range(top - 1, 0, -1):
+        r = np.exp(p * np.log1p(np.longdouble(-1) / (Q + 1)))
+        z = 1 + r * z
+        y = 1 - r * y
+        Z[Q], Y[Q] = np.where(live, z, 0), np.where(live, y, 0)
+    return Z, Y
+
+
+@functools.lru_cache(maxsize=16)
+def binomial_coefficients_np(Jg, I):
+    """B[j − 1, i] = 2 g_j binom(−j/2, i), j = 1..Jg, i = 0..I (floats): the acoustic tail
+    ĉ_q(1, s) = Σ_{j,i} B[j − 1, i] (γk)^{−j} (w/k²)^i, w = (Ωs/γ)², k = qπ (Eq. 62 beyond the cutoff)."""
+    g = g_coefficients(26)
+    B = np.empty((Jg, I + 1))
+    for j in range(1, Jg + 1):
+        B[j - 1] = 2 * float(g[j - 1]) * np.concatenate([[1.0], np.cumprod((-j / 2 - np.arange(I)) / (np.arange(I) + 1))])
+    return B
 
 
 #: digits above the target at which the base tables of :func:`_arb_hurwitz_tables` are computed

@@ -7,7 +7,8 @@ Re s < 0 (Talbot contours) and on the imaginary axis, and no exponential grows.
 
 Modal kernels (Eq. 62): Ĉ_i^n(s) = φ_n^0 ĉ_i(1, s), Ĉ_m^n(s) = Σ_q φ_m^q φ_n^q ĉ_q(1, s).
 With ``Q=None`` the q-series is summed directly for q < Q₀(s) and the tail in closed form: for
-q ≥ Q₀(s) ≥ 2|Ωs|/(πγ), ĉ_q(1, s) = 2 Σ_j g_j κ_q^{−j} (exponentially small reflections dropped)
+q ≥ Q₀(s) (≥ 2|Ωs|/(πγ) at mpmath precision, ≥ 1.25|Ωs|/(πγ) in double:
+:mod:`fsilib.fluids._acoustic_double`), ĉ_q(1, s) = 2 Σ_j g_j κ_q^{−j} (exponentially small reflections dropped)
 with κ_q^{−j} = (γk)^{−j} Σ_i binom(−j/2, i) (Ωs/γ)^{2i} k^{−2i}, k = qπ, and the sums over q are
 Hurwitz zeta values (as in :mod:`fsilib.fluids.potential`). Large |s|: ĉ_q(1, s) → +Δ_q/(Ωs)
 (radiation) for qπγ ≪ |Ωs|, and the q-sum then reproduces Σ_q Δ_q φ_m^q φ_n^q /(Ωs) = δ_mn/(Ωs).
@@ -24,18 +25,16 @@ from .. import _arb, beam
 from .._generated import acoustic as _g
 from .._generated import potential as _gp
 from ..validation import check_array, check_digits, check_int, check_real
-from . import _acoustic_hankel as _hankel
+from . import _acoustic_double as _double
 from . import _acoustic_poles as _poles
-from . import _acoustic_taylor as _taylor
-from ._qseries import (binomial_tail_coefficients, closed_form_tail, cq1_static, g_coefficients, hurwitz_tables,
-                       tail_leading)
+from ._acoustic_double import DIRECT_CAP  # noqa: F401  (re-exported: the double path's cap)
+from ._qseries import binomial_tail_coefficients, closed_form_tail, cq1_static, g_coefficients, tail_leading
 from .base import FluidKernels, FluidModel
 from .potential import Potential
 
 __all__ = ["Acoustic"]
 
-_CHUNK = 256
-#: double precision: kernels are computed for at most this many s at once (memory ~ S_BLOCK x _CHUNK
+#: double precision: kernels are computed for at most this many s at once (memory ~ S_BLOCK x 256
 #: complex temporaries, ~100 MB)
 S_BLOCK = 4096
 
@@ -70,9 +69,6 @@ def _round_up(Q0):
     return -(-Q0 // 2 ** e) * 2 ** e
 
 
-#: largest number of directly summed vertical modes in double precision; beyond it (|Ωs| ≳ 300 for
-#: γ = 0.2) the closed-form tail is replaced by a bound (see Acoustic._kernels_np)
-DIRECT_CAP = 1024
 
 class Acoustic(FluidModel):
     """Compressible (acoustic) flow in the annulus (paper §3.3, §4.4).
@@ -241,7 +237,8 @@ class Acoustic(FluidModel):
 
     # ------------------------------------------------------------------ modal kernels (Eq. 62)
     def tail_start(self, s, N, digits=None):
-        """Q₀(s): first q of the closed-form tail (array over s, integers)."""
+        """Q₀(s) ≥ 2|Ωs|/(πγ): first q of the closed-form tail at mpmath precision (array over s, integers;
+        the double path's start is :func:`fsilib.fluids._acoustic_double.tail_start`)."""
         base = self._potential.tail_start(N, digits)
         base = int(math.ceil(base / 0.8))
         need = np.array([2 * abs(complex(v)) * float(self.Omega) / (math.pi * float(self.gamma)) for v in np.ravel(s)])
@@ -293,7 +290,7 @@ class Acoustic(FluidModel):
         if digits is None:
             if s.size <= S_BLOCK:
                 return self._kernels_np(s, N, Q)
-            # blocks of s: the (s, q) grids of the direct sum stay ~S_BLOCK x _CHUNK (memory: a
+            # blocks of s: the (s, q) grids of the direct sum stay ~S_BLOCK x 256 (memory: a
             # 200 000-sample grid in one piece took 24 GB and was killed)
             parts = [self._kernels_np(s[i:i + S_BLOCK], N, Q) for i in range(0, s.size, S_BLOCK)]
             settings = dict(parts[0].settings)
@@ -306,115 +303,15 @@ class Acoustic(FluidModel):
             return self._kernels_mp(s, N, Q, digits)
 
     def _direct_np(self, s, N, Q):
-        """Σ_{q<Q} φ_m^q φ_n^q ĉ_q(1, s) for all s (double), in q-chunks; pole check on the axis."""
-        P = beam.projections(N, Q - 1)
-        C = np.zeros((s.size, N, N), dtype=complex)
-        a, g, Om = float(self.alpha), float(self.gamma), float(self.Omega)
-        zero = s == 0
-        for q0 in range(0, Q, _CHUNK):
-            q = np.arange(q0, min(Q, q0 + _CHUNK))
-            self._check_poles(s, q, None)
-            ss = np.where(zero, 1.0, s)
-            c = self._cq1_np(ss, q)
-            if np.any(zero):   # s = 0: the potential limit c_q(1)
-                c[zero, :] = np.where(q == 0, _gp.c0_np(1.0, a), _gp.cq1_np(np.maximum(q, 1), a, g))[None, :]
-            Pq = P[:, q]
-            # Σ_q c_sq φ_m^q φ_n^q as two real matrix products (BLAS) with the table φ_m^q φ_n^q
-            PP = (Pq[:, None, :] * Pq[None, :, :]).reshape(N * N, q.size).T
-            C += (c.real @ PP + 1j * (c.imag @ PP)).reshape(s.size, N, N)
-        return C
+        """Σ_{q<Q} φ_m^q φ_n^q ĉ_q(1, s) for all s (double; :func:`fsilib.fluids._acoustic_double.direct`)."""
+        return _double.direct(self, s, N, Q)
 
     def _cq1_np(self, s, q):
-        """ĉ_q(1, s) on the grid s × q (double): the Hankel form where |κ_q| ≥ 22.6
-        (:mod:`fsilib.fluids._acoustic_hankel`, ~8x cheaper per term), below it the Taylor series in
-        (Ωs)² where |Ωs|² ≤ k_q²/4 (:mod:`fsilib.fluids._acoustic_taylor`: small Ω), the poles and
-        Taylor series of G(κ_q²) elsewhere in |κ_q| < 22.6 (:mod:`fsilib.fluids._acoustic_poles`,
-        ~20x cheaper per term at α = 2), and the generated kernel for what remains (α with too many
-        poles)."""
-        a, g, Om = float(self.alpha), float(self.gamma), float(self.Omega)
-        c, big = _hankel.cq1_grid(s, q, a, g, Om)
-        if big.all():
-            return c
-        # the few terms below the Hankel radius: small |Ωs| and q
-        small = ~big
-        S, Qb = np.broadcast_arrays(s[:, None], q[None, :])
-        S, Qb = S[small], Qb[small]
-        w = (Om * S) ** 2
-        z = w + math.pi**2 * g**2 * Qb**2
-        part = np.empty(S.shape, dtype=complex)
-        series = _taylor.applies(w, Qb, a, g)
-        part[series] = _taylor.cq1(w[series], Qb[series], a, g)
-        rest = ~series
-        disc = np.zeros(S.shape, dtype=bool)
-        disc[rest] = _poles.applies(z[rest], a)
-        if disc.any():
-            part[disc] = _poles.cq1(z[disc], Qb[disc], a)
-        rest &= ~disc
-        part[rest] = _g.cq1_np(S[rest], Qb[rest], a, g, Om)
-        c[small] = part
-        return c
+        """ĉ_q(1, s) on the grid s × q (double; :func:`fsilib.fluids._acoustic_double.cq1`)."""
+        return _double.cq1(self, s, q)
 
     def _kernels_np(self, s, N, Q):
-        a, Om = float(self.alpha), float(self.Omega)
-        ci1 = np.empty(s.size, dtype=complex)
-        nz = s != 0
-        ci1[~nz] = 1.0
-        self._check_poles(s, np.array([0]), None)
-        ci1[nz] = _g.ci1_np(s[nz], a, Om)
-        C_i = beam.phi0(N)[None, :] * ci1[:, None]
-        if Q is not None:
-            C = self._direct_np(s, N, Q)
-            tail = tail_leading(N, Q, self.gamma)
-            return FluidKernels(C_i=C_i, C=(C + np.swapaxes(C, 1, 2)) / 2, Q=Q, tail_estimate=tail,
-                                settings={**self.parameters(), "tail": False})
-        Q0s, base = self.tail_start(s, N)
-        C = np.empty((s.size, N, N), dtype=complex)
-        est = 0.0
-        # Large |s|: the binomial tail needs q > 2|Ωs|/(πγ), i.e. Q₀ ∝ |s| (1e5..1e7 terms for the
-        # samples of small time bands). Beyond DIRECT_CAP the plain sum over q < DIRECT_CAP is used
-        # with the leading-order bound of the omitted tail, |φ_m^q φ_n^q ĉ_q| ≲ 4λ²τ²/(π⁴q⁴)·2/|κ_q|,
-        # |κ_q| ≥ |Ωs| sin(arg) ... bounded here by the potential-flow tail times |Ωs|/(Q πγ) + 1.
-        big = Q0s > DIRECT_CAP
-        if np.any(big):
-            sb = s[big]
-            C[big] = self._direct_np(sb, N, DIRECT_CAP)
-            lead = tail_leading(N, DIRECT_CAP, self.gamma)
-            ratio = float(np.max(np.abs(Om * sb))) / (DIRECT_CAP * math.pi * float(self.gamma)) + 1
-            est = max(est, lead * ratio, math.sqrt(DIRECT_CAP) * 1.1e-16 * float(np.max(np.abs(C[big]))))
-        Q0s = np.where(big, base, Q0s)
-        # buckets of Q₀ = base·2^b so that every s in a bucket shares its zeta tables
-        b = np.maximum(0, np.ceil(np.log2(Q0s / base))).astype(int)
-        b[big] = -1
-        parts = beam.projection_parts(N)
-        g = g_coefficients(26)
-        for bb in np.unique(b[b >= 0]):
-            idx = np.nonzero(b == bb)[0]
-            Q0 = int(base * 2 ** bb)
-            sb = s[idx]
-            Cb = self._direct_np(sb, N, Q0)
-            smax = float(np.max(np.abs(sb)))
-            J, Jg, I = self._tail_orders(Q0, smax, N, 16)
-            PG = Jg + 2 * I + 1
-            P = 8 * J + 8 + PG
-            zt, at = hurwitz_tables(Q0, P, 26)
-            zt, at = np.array([float(v) for v in zt]), np.array([float(v) for v in at])
-            w = (Om * sb / float(self.gamma)) ** 2
-            G = binomial_tail_coefficients(w, g, self.gamma, Jg, I, PG, "np")            # (S, PG)
-            ii = np.arange(8 * J + 8)[:, None] + np.arange(PG)[None, :]
-            Z = G @ zt[ii].T                                                          # (S, 8J+8)
-            W = G @ at[ii].T
-            aco, bco = parts.coefficients(J)
-            jl = 4 * (np.arange(J)[:, None] + np.arange(J)[None, :])
-            # Σ_jl a_mj Z_jl a_nl etc. as batched matrix products over s
-            T = (aco @ Z[:, jl + 4] @ aco.T + bco @ Z[:, jl + 8] @ bco.T
-                 + aco @ W[:, jl + 6] @ bco.T + bco @ W[:, jl + 6] @ aco.T)
-            C[idx] = Cb + T
-            # rounding of the direct sum (random walk over Q₀ terms) dominates the tail truncation
-            est = max(est, math.sqrt(Q0) * 1.1e-16 * float(np.max(np.abs(Cb + T))))
-        C = (C + np.swapaxes(C, 1, 2)) / 2
-        Qmax = max(int(np.max(Q0s)), DIRECT_CAP if np.any(big) else 0)
-        return FluidKernels(C_i=C_i, C=C, Q=Qmax, tail_estimate=est,
-                            settings={**self.parameters(), "tail": True, "direct_cap_used": bool(np.any(big))})
+        return _double.kernels(self, s, N, Q)
 
     def _kernels_mp(self, s, N, Q, D):
         a, gm, Om = mpmath.mpf(self.alpha), mpmath.mpf(self.gamma), mpmath.mpf(self.Omega)
