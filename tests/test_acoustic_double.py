@@ -96,3 +96,21 @@ def test_rows_stop_at_their_own_limit():
         one = double.direct(f, s[k:k + 1], 4, int(limits[k]))[0]
         # equal but for the rounding of the BLAS products (their summation order depends on the rows)
         assert np.abs(got[k] - one).max() <= 1e-15 * np.abs(one).max()
+
+
+def test_compiled_root_is_numpys_principal_root():
+    """κ from :func:`_acoustic_hankel._root` is numpy's principal complex sqrt to an ulp (both are half-angle
+    formulas; equal bit for bit off the imaginary axis of κ², measured), branch cut included, and |κ| is
+    abs(κ) to two ulp, over 14 decades of |κ²|."""
+    from fsilib.fluids import _acoustic_hankel as hankel
+
+    rng = np.random.default_rng(7)
+    z = (rng.normal(size=4000) * 10 ** rng.uniform(-4, 10, 4000)
+         + 1j * rng.normal(size=4000) * 10 ** rng.uniform(-4, 10, 4000))
+    z = np.concatenate([z, [-4.0 + 0j, -4.0 - 0j, 9.0 + 0j, 1j, -1j]])
+    roots = [hankel._root(v) for v in z]
+    k, ref = np.array([r[0] for r in roots]), np.sqrt(z)
+    assert np.all(np.abs(k - ref) <= 2.3e-16 * np.abs(ref))
+    assert np.array_equal(k[z.real != 0], ref[z.real != 0])
+    assert np.array_equal(np.signbit(k.imag), np.signbit(ref.imag))       # −4 ± 0i → ∓2i: the cut's sides
+    assert np.allclose([r[1] for r in roots], np.abs(ref), rtol=4.5e-16, atol=0)

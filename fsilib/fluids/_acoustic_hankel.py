@@ -93,65 +93,75 @@ def cq1_numpy(kappa, q, alpha):
     return np.where(np.asarray(q) == 0, 1.0, 2.0) * out
 
 
-_expression = numba.njit(_g.cq1_hankel_np, inline="always")
-_expression_free = numba.njit(_g.cq1_hankel_free_np, inline="always")
+# error_model="numpy": a division is a plain division (no zero check: |κ| ≥ 22.6 here), ~30 % of a term
+_expression = numba.njit(_g.cq1_hankel_np, inline="always", error_model="numpy")
+_expression_free = numba.njit(_g.cq1_hankel_free_np, inline="always", error_model="numpy")
 
 
-@numba.njit(cache=True, inline="always")
-def _term(k, q, alpha, p1, p2, f, lows, terms, eps):
-    """One term of :func:`cq1_numpy`: K from the |κ| schedule, E, the series, Δ_q."""
-    r = abs(k)
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _term(k, r, q, alpha, p1, p2, f, lows, terms, L):
+    """One term of :func:`cq1_numpy` at κ = k, |κ| = r: K from the |κ| schedule, E, the series, Δ_q;
+    L = −ln(EPS)."""
     K = terms[0]
     for j in range(lows.size - 1, 0, -1):
         if r >= lows[j]:
             K = terms[j]
             break
     u = 1.0 / k
-    # |E| = e^{-2(α-1) Re κ} < eps: evanescent, E not needed
-    if 2.0 * (alpha - 1.0) * k.real > -math.log(eps):
+    # |E| = e^{-2(α-1) Re κ} < EPS: evanescent, E not needed (otherwise |E| ≥ EPS)
+    if 2.0 * (alpha - 1.0) * k.real > L:
         acc = f[K - 1] + 0j
         for n in range(K - 2, -1, -1):
             acc = acc * u + f[n]
         return (1.0 if q == 0 else 2.0) * _expression_free(u, acc)
     E = np.exp(-2.0 * (alpha - 1.0) * k)
-    if abs(E) < eps:
-        acc = f[K - 1] + 0j
-        for n in range(K - 2, -1, -1):
-            acc = acc * u + f[n]
-        v = _expression_free(u, acc)
-    else:
-        w = u * u
-        e1 = 0j
-        e2 = 0j
-        for n in range((K - 1) // 2 * 2, -1, -2):
-            e1 = e1 * w + p1[n]
-            e2 = e2 * w + p2[n]
-        o1 = 0j
-        o2 = 0j
-        for n in range((K - 2) // 2 * 2 + 1, 0, -2):
-            o1 = o1 * w + p1[n]
-            o2 = o2 * w + p2[n]
-        o1 *= u
-        o2 *= u
-        v = _expression(u, E, e1 + o1, e1 - o1, e2 + o2, e2 - o2)
-    return (1.0 if q == 0 else 2.0) * v
+    w = u * u
+    e1 = 0j
+    e2 = 0j
+    for n in range((K - 1) // 2 * 2, -1, -2):
+        e1 = e1 * w + p1[n]
+        e2 = e2 * w + p2[n]
+    o1 = 0j
+    o2 = 0j
+    for n in range((K - 2) // 2 * 2 + 1, 0, -2):
+        o1 = o1 * w + p1[n]
+        o2 = o2 * w + p2[n]
+    o1 *= u
+    o2 *= u
+    return (1.0 if q == 0 else 2.0) * _expression(u, E, e1 + o1, e1 - o1, e2 + o2, e2 - o2)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _cq1_loop(kappa, q, alpha, p1, p2, f, lows, terms, eps):
     """:func:`_term` for every element of the flat arrays κ, q."""
     out = np.empty(kappa.size, dtype=np.complex128)
+    L = -math.log(eps)
     for i in range(kappa.size):
-        out[i] = _term(kappa[i], q[i], alpha, p1, p2, f, lows, terms, eps)
+        out[i] = _term(kappa[i], abs(kappa[i]), q[i], alpha, p1, p2, f, lows, terms, L)
     return out
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _root(z):
+    """(κ, |κ|) for κ² = z: the principal square root and its modulus from one hypot (the half-angle
+    formula that numpy's complex sqrt uses, without its second modulus)."""
+    x, y = z.real, z.imag
+    h = math.hypot(x, y)
+    t = math.sqrt((h + abs(x)) * 0.5)
+    if t == 0.0:
+        return 0j, 0.0
+    if x >= 0.0:
+        return complex(t, y / (2.0 * t)), math.sqrt(h)
+    return complex(abs(y) / (2.0 * t), math.copysign(t, y)), math.sqrt(h)
+
+
+@numba.njit(cache=True, error_model="numpy")
 def _grid_loop(Omega_s, q, k2, limit, alpha, p1, p2, f, lows, terms, eps):
     """On the grid s × q: κ² = (Ωs)² + k_q², κ its principal root, and :func:`_term` where |κ| ≥ lows[0];
     0 (and done) where q ≥ limit[i], the row's first q not summed."""
     out = np.empty((Omega_s.size, k2.size), dtype=np.complex128)
     done = np.empty((Omega_s.size, k2.size), dtype=np.bool_)
+    L = -math.log(eps)
     for i in range(Omega_s.size):
         w = Omega_s[i] * Omega_s[i]
         for j in range(k2.size):
@@ -159,9 +169,9 @@ def _grid_loop(Omega_s, q, k2, limit, alpha, p1, p2, f, lows, terms, eps):
                 out[i, j] = 0.0
                 done[i, j] = True
                 continue
-            k = np.sqrt(w + k2[j])
-            if abs(k) >= lows[0]:
-                out[i, j] = _term(k, q[j], alpha, p1, p2, f, lows, terms, eps)
+            k, r = _root(w + k2[j])
+            if r >= lows[0]:
+                out[i, j] = _term(k, r, q[j], alpha, p1, p2, f, lows, terms, L)
                 done[i, j] = True
             else:
                 out[i, j] = 0.0
