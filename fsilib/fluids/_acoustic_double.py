@@ -26,7 +26,7 @@ from .._generated import potential as _gp
 from . import _acoustic_hankel as _hankel
 from . import _acoustic_poles as _poles
 from . import _acoustic_taylor as _taylor
-from ._qseries import (SCALED_TOP, binomial_coefficients_np, g_coefficients, scaled_hurwitz_tables,
+from ._qseries import (SCALED_TOP, binomial_coefficients_np, g_coefficients, round_up, scaled_hurwitz_tables,
                        tail_leading)
 from .base import FluidKernels
 
@@ -44,10 +44,7 @@ _EPS = 1e-16
 
 def _round_up(Q0):
     """Q₀ rounded up to m·2^e with 32 ≤ m < 64 (integer arrays)."""
-    Q0 = np.asarray(Q0, dtype=np.int64)
-    e = np.maximum(0, np.floor(np.log2(np.maximum(Q0, 1))).astype(np.int64) - 5)
-    step = 2**e
-    return -(-Q0 // step) * step
+    return round_up(Q0, 6)
 
 
 def tail_start(fluid, s, N):

@@ -19,7 +19,7 @@ from .. import _arb, beam
 from .._generated import potential as _g
 
 __all__ = ["binomial_coefficients_np", "binomial_tail_coefficients", "closed_form_tail", "cq1_static",
-           "g_coefficients", "hurwitz_tables", "scaled_hurwitz_tables", "tail_leading"]
+           "g_coefficients", "hurwitz_tables", "round_up", "scaled_hurwitz_tables", "tail_leading"]
 
 
 @functools.lru_cache(maxsize=8)
@@ -57,6 +57,15 @@ def hurwitz_tables(Q0, P, dps):
     return zt, at
 
 
+def round_up(Q0, bits):
+    """Q₀ rounded up to m·2^e with 2^(bits−1) ≤ m < 2^bits (≤ 2^(1−bits) more direct terms), for an integer or an
+    integer array: the samples of a band then share a few tail starts, hence their tail tables."""
+    Q0 = np.asarray(Q0, dtype=np.int64)
+    e = np.maximum(0, np.frexp(np.maximum(Q0, 1).astype(float))[1] - bits)   # frexp's exponent is the bit length
+    step = np.left_shift(np.int64(1), e)
+    return -(-Q0 // step) * step
+
+
 #: the largest Q of :func:`scaled_hurwitz_tables`: above every tail start of the double-precision
 #: acoustic kernels (fluids.acoustic.DIRECT_CAP, rounded up)
 SCALED_TOP = 2048
@@ -72,26 +81,26 @@ def scaled_hurwitz_tables(P, top=SCALED_TOP):
     high orders p neither under- nor overflow. The row ``top`` is the Hurwitz table at 30 digits; the rows
     below follow by the recurrences Z(Q) = 1 + r Z(Q+1), Y(Q) = 1 − r Y(Q+1), r = (Q/(Q+1))^p, in
     ``np.longdouble``: the carried relative error is multiplied by (Z−1)/Z < 1, resp. (1−Y)/Y ≤ 1
-    (Y ≥ 1/2), per step, and each step adds one rounding, so every entry keeps ≤ top·ε relative error
-    (ε of longdouble: 1.1e-19 with the 64-bit significand of x86-64, 1e-16 · 2048 where it is double).
+    (Y ≥ 1/2), per step, and each step adds one rounding: every entry keeps the starting row's rounding
+    to double (1.1e-16) plus ≤ top·ε (ε of longdouble: 1.1e-19 with the 64-bit significand of x86-64;
+    where longdouble is double, 2048 · 1.1e-16).
     """
     zt, at = hurwitz_tables(top, P, 30)
     with mpmath.workdps(30):
         scale = [(top * mpmath.pi) ** p for p in range(P)]
         Zt = np.array([float(z * c) for z, c in zip(zt, scale)], dtype=np.longdouble)
         Yt = np.array([float(a * c) * (1 if top % 2 == 0 else -1) for a, c in zip(at, scale)], dtype=np.longdouble)
-    # the 30-digit row rounded to longdouble through double: refine by one exact step from top + 1
     Z = np.zeros((top + 1, P))
     Y = np.zeros((top + 1, P))
     p = np.arange(P, dtype=np.longdouble)
-    live = p >= 2
-    Z[top], Y[top] = np.where(live, Zt, 0), np.where(live, Yt, 0)
+    Z[top], Y[top] = Zt, Yt
     z, y = Zt, Yt
     for Q in range(top - 1, 0, -1):
         r = np.exp(p * np.log1p(np.longdouble(-1) / (Q + 1)))
         z = 1 + r * z
         y = 1 - r * y
-        Z[Q], Y[Q] = np.where(live, z, 0), np.where(live, y, 0)
+        Z[Q], Y[Q] = z, y
+    Z[:, :2] = Y[:, :2] = 0.0                     # the divergent columns
     return Z, Y
 
 
@@ -197,33 +206,12 @@ def tail_leading(N, Q, gamma):
     return float(np.max(np.outer(a, a)) * 2 / float(gamma) * float(mpmath.zeta(5, Q)) / math.pi**5)
 
 
-def _binom_half(j, i):
-    """binom(−j/2, i) as a float recursion (exact enough for i ≤ 60)."""
-    out = 1.0
-    for k in range(i):
-        out *= (-j / 2 - k) / (k + 1)
-    return out
-
-
-def binomial_tail_coefficients(w, g, gamma, Jg, I, P, backend):
+def binomial_tail_coefficients(w, g, gamma, Jg, I, P):
     """Coefficients G_p (p < P) of the acoustic ĉ_q(1, s) ~ Σ_p G_p k^{−p} for q ≥ Q₀ (Eq. 62), w = (Ωs/γ)²:
-    2 Σ_{j≤Jg} g_j κ_q^{−j} with κ_q^{−j} = (γk)^{−j} Σ_{i≤I} binom(−j/2, i) w^i k^{−2i}.
-
-    ``backend="np"``: w a complex array, G of shape (len(w), P); "mp": w one number, G a list (Arb
-    balls when python-flint imports).
+    2 Σ_{j≤Jg} g_j κ_q^{−j} with κ_q^{−j} = (γk)^{−j} Σ_{i≤I} binom(−j/2, i) w^i k^{−2i}, at mpmath precision:
+    w one number, G a list (Arb balls when python-flint imports). The double path's coefficients are
+    :func:`binomial_coefficients_np`.
     """
-    if backend == "np":
-        # G = [w^i] @ C^T with C[p, i] = 2 g_j γ^{−j} binom(−j/2, i), j = p − 2i: one matrix product
-        C = np.zeros((P, I + 1))
-        gam = float(gamma)
-        for j in range(1, Jg + 1):
-            base = 2 * float(g[j - 1]) * gam ** (-j)
-            for i in range(I + 1):
-                if j + 2 * i < P:
-                    C[j + 2 * i, i] += base * _binom_half(j, i)
-        powers = np.cumprod(np.concatenate([np.ones((w.size, 1), dtype=complex),
-                                            np.broadcast_to(np.asarray(w, dtype=complex)[:, None], (w.size, I))], axis=1), axis=1)
-        return powers @ C.T.astype(complex)
     if _arb.AVAILABLE:   # G_p = Σ_i C[p, i] w^i with the real table C cached: one Arb product
         # kept as balls: closed_form_tail checks the radius of the tail it forms from them
         return _arb.polynomial_rows(_binomial_table(g, gamma, Jg, I, P, mpmath.mp.prec), w, I, balls=True)

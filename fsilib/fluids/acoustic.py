@@ -28,7 +28,7 @@ from ..validation import check_array, check_digits, check_int, check_real
 from . import _acoustic_double as _double
 from . import _acoustic_poles as _poles
 from ._acoustic_double import DIRECT_CAP  # noqa: F401  (re-exported: the double path's cap)
-from ._qseries import binomial_tail_coefficients, closed_form_tail, cq1_static, g_coefficients, tail_leading
+from ._qseries import binomial_tail_coefficients, closed_form_tail, cq1_static, g_coefficients, round_up, tail_leading
 from .base import FluidKernels, FluidModel
 from .potential import Potential
 
@@ -65,8 +65,7 @@ def _round_up(Q0):
     then share a few tail starts, hence the Hurwitz and coefficient tables of the closed-form tail
     (a fresh table at a new Q₀ cost ~0.2 s at 53 digits, measured, against ~0.05 s for the direct
     sum of 700 terms in :mod:`fsilib.fluids._acoustic_arb`)."""
-    e = max(0, Q0.bit_length() - 5)
-    return -(-Q0 // 2 ** e) * 2 ** e
+    return int(round_up(Q0, 5))
 
 
 
@@ -393,7 +392,7 @@ class Acoustic(FluidModel):
             smax = max(smax, (Q0 - 1) * math.pi * float(self.gamma) / (2 * float(self.Omega)))
         J, Jg, I = self._tail_orders(Q0, smax, N, D)
         G = binomial_tail_coefficients((self.Omega * sv / self.gamma) ** 2, g_coefficients(mpmath.mp.dps), self.gamma,
-                                       Jg, I, Jg + 2 * I + 1, "mp")
+                                       Jg, I, Jg + 2 * I + 1)
         cache = self.__dict__.setdefault("_parts_mp", {})
         key = (N, mpmath.mp.dps, J)
         if key not in cache:   # the same arrays every call (fsilib._arb caches their Arb matrices by id)
