@@ -212,8 +212,12 @@ def part_b(n=400):
     H.cq1(kap[big][:8], Qg[big][:8], 2.0)  # the compiled loop loaded (or compiled) once, not timed
     h_val, w_h, c_h = timed(lambda: H.cq1(kap[big], Qg[big], 2.0))
     n_val, w_n, c_n = timed(lambda: H.cq1_numpy(kap[big], Qg[big], 2.0))
+    # the production path: the s × q grid (κ formed in the loop), as the kernels' direct sum calls it
+    H.cq1_grid(S[:2, 0], np.arange(1024), 2.0, 0.2, 1.0)
+    (grid_val, _), w_gr, c_gr = timed(lambda: H.cq1_grid(S[:, 0], np.arange(1024), 2.0, 0.2, 1.0))
     row("b", f"acoustic q-terms (|kappa| >= 22.6, {big.sum()} terms)", f"generated kernel (AMOS) {c_g / big.sum() * 1e6:.2f} us/term cpu",
-        f"Hankel form: numpy {c_n / big.sum() * 1e6:.3f}, compiled {c_h / big.sum() * 1e6:.3f} us/term cpu",
+        f"Hankel form: numpy {c_n / big.sum() * 1e6:.3f}, compiled {c_h / big.sum() * 1e6:.3f}, "
+        f"compiled on the s x q grid {c_gr / big.sum() * 1e6:.3f} us/term cpu",
         f"ratio AMOS/compiled {c_g / c_h:.1f}x", f"max rel. difference {np.max(np.abs(g_val - h_val) / np.abs(g_val)):.1e} "
         f"(compiled vs numpy {np.max(np.abs(n_val - h_val) / np.abs(n_val)):.1e})", f"load {load()}")
     # the beam's projections φ_n^q (the q-series' tables): double over 10^5 q, 30 digits over 400

@@ -204,7 +204,6 @@ def test_double_hankel_form_against_30_digits(alpha):
     routes lose digits alike there (measured: 1e-13 at |κ| ~ 1e3 for both); elsewhere ~1e-15.
     The compiled loop and its numpy twin are held to it each.
     """
-    import mpmath
     from fsilib.fluids import _acoustic_hankel as H
 
     rng = np.random.default_rng(int(alpha * 100))
@@ -213,23 +212,54 @@ def test_double_hankel_form_against_30_digits(alpha):
     kappa = np.sqrt(s**2 + np.pi**2 * 0.04 * q**2)
     keep = np.abs(kappa) >= H.radius(alpha)
     assert keep.sum() >= 10
-    val = H.cq1(kappa[keep], q[keep], alpha)
-    twin = H.cq1_numpy(kappa[keep], q[keep], alpha)
-    gen = G.cq1_np(s[keep], q[keep], alpha, 0.2, 1.0)
+    s, q, kappa = s[keep], q[keep], kappa[keep]
+    ref, tol = _hankel_reference(s, q, kappa, alpha)
+    for name, got in (("compiled", H.cq1(kappa, q, alpha)), ("numpy twin", H.cq1_numpy(kappa, q, alpha)),
+                      ("generated (AMOS)", G.cq1_np(s, q, alpha, 0.2, 1.0))):
+        err = np.abs(got - ref) / np.abs(ref)
+        assert np.all(err <= tol), (name, s[err > tol], q[err > tol], err[err > tol], tol[err > tol])
+
+
+def _hankel_reference(s, q, kappa, alpha, gamma=0.2, Omega=1.0):
+    """(ĉ_q(1, s) at 30 digits by the generated kernel, the relative tolerance of a double evaluation)
+    for the pairs (s, q) with κ_q their double κ (the first-order bound of the 30-digit test's docstring)."""
+    import mpmath
+    from fsilib.fluids import _acoustic_hankel as H
+
     p1, p2, _ = H._series(alpha)
-    u = 1 / kappa[keep]
-    E = np.exp(-2 * (alpha - 1) * kappa[keep])
+    u = 1 / kappa
+    E = np.exp(-2 * (alpha - 1) * kappa)
     P2p, P2m = H._horner(p2[:26], u), H._horner(p2[:26], -u)
     cond = (np.abs(P2p) + np.abs(E * P2m)) / np.abs(P2p - E * P2m)
-    eps = 2.2e-16
+    m = (np.abs(Omega * s) ** 2 + (np.pi * gamma * q) ** 2) / np.abs(kappa) ** 2
+    tol = 4e-15 + 8 * 2.2e-16 * cond * (1 + 2 * (alpha - 1) * np.abs(kappa) * m)
     with mpmath.workdps(30):
-        for v, w, g, sv, qv, kv, c in zip(val, twin, gen, s[keep], q[keep], kappa[keep], cond):
-            ref = complex(G.cq1_mp(mpmath.mpc(sv), int(qv), mpmath.mpf(alpha), mpmath.mpf("0.2"), mpmath.mpf(1)))
-            m = (abs(sv) ** 2 + (np.pi * 0.2 * qv) ** 2) / abs(kv) ** 2
-            tol = 4e-15 + 8 * eps * c * (1 + 2 * (alpha - 1) * abs(kv) * m)
-            assert abs(v - ref) <= tol * abs(ref), (sv, qv, abs(v - ref) / abs(ref), tol)
-            assert abs(w - ref) <= tol * abs(ref), (sv, qv, abs(w - ref) / abs(ref), tol)
-            assert abs(g - ref) <= tol * abs(ref), (sv, qv, abs(g - ref) / abs(ref), tol)
+        ref = np.array([complex(G.cq1_mp(mpmath.mpc(sv), int(qv), mpmath.mpf(alpha), mpmath.mpf(str(gamma)),
+                                         mpmath.mpf(str(Omega)))) for sv, qv in zip(s, q)])
+    return ref, tol
+
+
+def test_double_hankel_grid_from_a_later_q_against_30_digits():
+    """cq1_grid on a q-chunk that starts past 0 (as the kernels' direct sum calls it): the terms q ≥ limit
+    are 0 and marked done; the others, sampled over every row, within the bound of the 30-digit test."""
+    from fsilib.fluids import _acoustic_hankel as H
+
+    alpha, gamma, Omega = 2.0, 0.2, 1.0
+    s = np.array([0.4 + 80j, 0.4 + 200j, 0.6 + 260j, 1.0 - 90j, 0.05 + 400j, 0.05 + 900j])
+    q = np.arange(300, 556)
+    limit = np.array([250, 300, 301, 420, 10**6, 10**6])
+    got, done = H.cq1_grid(s, q, alpha, gamma, Omega, limit)
+    beyond = q[None, :] >= limit[:, None]
+    assert np.all(got[beyond] == 0) and np.all(done[beyond])
+    assert np.all(done[~beyond])                         # |κ| ≥ 22.6 everywhere here
+    rows, cols = np.nonzero(~beyond)
+    pick = np.random.default_rng(3).choice(rows.size, 60, replace=False)
+    rows, cols = rows[pick], cols[pick]
+    S, Q = s[rows], q[cols]
+    kappa = np.sqrt((Omega * S) ** 2 + (np.pi * gamma * Q) ** 2)
+    ref, tol = _hankel_reference(S, Q, kappa, alpha, gamma, Omega)
+    err = np.abs(got[rows, cols] - ref) / np.abs(ref)
+    assert np.all(err <= tol), (S[err > tol], Q[err > tol], err[err > tol], tol[err > tol])
 
 
 def test_double_kernels_hankel_path_equals_generated_kernel_sum():

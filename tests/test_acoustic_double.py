@@ -98,19 +98,24 @@ def test_rows_stop_at_their_own_limit():
         assert np.abs(got[k] - one).max() <= 1e-15 * np.abs(one).max()
 
 
-def test_compiled_root_is_numpys_principal_root():
-    """κ from :func:`_acoustic_hankel._root` is numpy's principal complex sqrt to an ulp (both are half-angle
-    formulas; equal bit for bit off the imaginary axis of κ², measured), branch cut included, and |κ| is
-    abs(κ) to two ulp, over 14 decades of |κ²|."""
+def test_compiled_roots_are_numpys_principal_root():
+    """κ from :func:`_acoustic_hankel._roots` is numpy's principal complex sqrt within 4 ulp (both are
+    half-angle formulas; the modulus √(x² + y²) here, hypot in numpy: ≤ 1.25 ulp apart, ~3 ulp after
+    the half-angle steps), branch cut included, and |κ| is abs(κ) within 4 ulp, over 14 decades of |κ²|."""
     from fsilib.fluids import _acoustic_hankel as hankel
 
     rng = np.random.default_rng(7)
     z = (rng.normal(size=4000) * 10 ** rng.uniform(-4, 10, 4000)
          + 1j * rng.normal(size=4000) * 10 ** rng.uniform(-4, 10, 4000))
-    z = np.concatenate([z, [-4.0 + 0j, -4.0 - 0j, 9.0 + 0j, 1j, -1j]])
-    roots = [hankel._root(v) for v in z]
-    k, ref = np.array([r[0] for r in roots]), np.sqrt(z)
-    assert np.all(np.abs(k - ref) <= 2.3e-16 * np.abs(ref))
-    assert np.array_equal(k[z.real != 0], ref[z.real != 0])
-    assert np.array_equal(np.signbit(k.imag), np.signbit(ref.imag))       # −4 ± 0i → ∓2i: the cut's sides
-    assert np.allclose([r[1] for r in roots], np.abs(ref), rtol=4.5e-16, atol=0)
+    z = np.concatenate([z, [complex(-4.0, 0.0), complex(-4.0, -0.0), 9.0 + 0j, 1j, -1j]])
+    k, r = np.empty(z.size, dtype=complex), np.empty(z.size)
+    kr, ki, rr = np.empty(1), np.empty(1), np.empty(1)
+    for i, v in enumerate(z):                          # one row per value: w = z, k_q² = 0
+        hankel._roots(v.real, v.imag, np.zeros(1), 1, kr, ki, rr)
+        k[i], r[i] = complex(kr[0], ki[0]), rr[0]
+    ref = np.sqrt(z)
+    assert np.all(np.abs(k - ref) <= 4 * 2.23e-16 * np.abs(ref))
+    assert np.array_equal(np.signbit(k.imag), np.signbit(ref.imag))       # −4 ± 0i → ±2i: the cut's sides
+    assert k[-4] == -2j and k[-5] == 2j
+    assert np.all(np.abs(r - np.abs(ref)) <= 4 * 2.23e-16 * np.abs(ref))
+

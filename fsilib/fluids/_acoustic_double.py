@@ -57,7 +57,7 @@ def tail_start(fluid, s, N):
 
 def cq1(fluid, s, q, limit=None):
     """ĉ_q(1, s) on the grid s × q (double): the Hankel form where |κ_q| ≥ 22.6
-    (:mod:`fsilib.fluids._acoustic_hankel`, ~8x cheaper per term), below it the Taylor series in
+    (:mod:`fsilib.fluids._acoustic_hankel`, ~30x cheaper per term), below it the Taylor series in
     (Ωs)² where |Ωs|² ≤ k_q²/4 (:mod:`fsilib.fluids._acoustic_taylor`: small Ω), the poles and
     Taylor series of G(κ_q²) elsewhere in |κ_q| < 22.6 (:mod:`fsilib.fluids._acoustic_poles`,
     ~20x cheaper per term at α = 2), and the generated kernel for what remains (α with too many
