@@ -14,7 +14,8 @@ generated kernel).
 The coefficients come from the generated kernel itself (no new formula): D_{q,n} is the discrete
 Cauchy integral on the circle |w| = R_q/2 with ``NODES`` = 64 points, an FFT whose aliasing error is
 ≤ (1/2)^64 relative. The series is used where |w| = |Ωs|² ≤ R_q/4 (terms fall like 2^{−n} at
-least; ``TERMS`` = 56 leave < 1e-17) and |κ_q| is below the Hankel radius: there the generated kernel costs 8 AMOS
+least; ``TERMS`` = 56 leave < 1e-17 there, and an element with |w| < R_q/4 sums only the terms its own
+Cauchy bound needs to stay below that) and |κ_q| is below the Hankel radius: there the generated kernel costs 8 AMOS
 Bessel calls per term, the series ~60 complex multiply-adds. This is the regime of small
 compressibility numbers (on the default windows, for Ω ≲ 3e-3 most terms: ĉ_q close to its potential limit), which
 the dimensional sweep of Fig. 10 visits for half of its points.
@@ -22,7 +23,9 @@ the dimensional sweep of Fig. 10 visits for half of its points.
 from __future__ import annotations
 
 import functools
+import math
 
+import numba
 import numpy as np
 
 __all__ = ["coefficients", "cq1", "applies"]
@@ -64,16 +67,38 @@ def applies(w, q, alpha, gamma):
     return (q >= 1) & (np.abs(w) <= USE_FRACTION * R)
 
 
+@numba.njit(cache=True, error_model="numpy")
+def _series_loop(w, q, D, r):
+    """2 Σ_{n<n_e} D[q_e, n] w_e^n per element e: n_e the fewest terms with (|w_e|/r_q)^{n_e} ≤ 2^{−TERMS}, the
+    Cauchy bound of the omitted terms (|D_n| ≤ max|G|/r^n on the circle r = R_q/2) at its value for all
+    TERMS terms at the series' edge |w| = R_q/4: no element's bound exceeds that of the full series."""
+    out = np.empty(w.size, dtype=np.complex128)
+    budget = TERMS * math.log(2.0)
+    for e in range(w.size):
+        qe = q[e]
+        x = abs(w[e]) / r[qe]
+        n = TERMS
+        if x == 0.0:
+            n = 1
+        elif x < 0.5:
+            n = min(TERMS, max(1, int(math.ceil(budget / -math.log(x)))))
+        acc = D[qe, n - 1]
+        for k in range(n - 2, -1, -1):
+            acc = acc * w[e] + D[qe, k]
+        out[e] = 2.0 * acc   # Δ_q = 2 (q ≥ 1)
+    return out
+
+
 def cq1(w, q, alpha, gamma):
-    """ĉ_q(1, s) for w = (Ωs)² and q (same shape; every element with :func:`applies` true)."""
-    q = np.asarray(q, dtype=int)
+    """ĉ_q(1, s) for w = (Ωs)² and q (same shape; every element with :func:`applies` true), by the compiled
+    Horner loop :func:`_series_loop`."""
+    q = np.asarray(q, dtype=np.int64)
     w = np.asarray(w, dtype=complex)
     # tables of 64, 128, ... modes: one per (α, γ) in practice (|Ωs|² ≤ k_q²/4 and |κ_q| < 22.6 hold
     # for k_q < 26 only, i.e. q < 42 at γ = 0.2)
     top = int(q.max()) + 1 if q.size else 1
-    D = coefficients(float(alpha), float(gamma), max(64, 1 << (top - 1).bit_length()))
-    rows = D[q]                                          # (..., TERMS)
-    acc = rows[..., -1].copy()
-    for n in range(TERMS - 2, -1, -1):
-        acc = acc * w + rows[..., n]
-    return 2.0 * acc   # Δ_q = 2 (q ≥ 1)
+    Q = max(64, 1 << (top - 1).bit_length())
+    D = coefficients(float(alpha), float(gamma), Q)
+    r = (np.arange(Q) * np.pi * float(gamma)) ** 2 / 2
+    out = _series_loop(np.ascontiguousarray(w.ravel()), np.ascontiguousarray(q.ravel()), D, r)
+    return out.reshape(w.shape)
