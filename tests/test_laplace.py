@@ -394,18 +394,22 @@ def test_laplace_imports_none_of_the_models():
 
 
 def test_laplace_modules_import_only_the_package_and_the_neutral_checks():
-    """Statically: every module of fsilib/laplace imports from fsilib only itself and fsilib._checks."""
+    """Statically: every module of fsilib/laplace imports from fsilib only itself and the neutral modules
+    fsilib._checks and fsilib._vector_math (the latter imports nothing of fsilib)."""
     import ast
     import pathlib
 
     import fsilib.laplace
 
     root = pathlib.Path(fsilib.laplace.__file__).parent
+    NEUTRAL = ("_checks", "_vector_math")
+    tree = ast.parse((root.parent / "_vector_math.py").read_text())
+    assert not [n for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.level]
     for path in sorted(root.glob("*.py")):
         assert len(path.read_text().splitlines()) <= 600, path.name
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.ImportFrom) and node.level:
-                assert node.level == 1 or node.module == "_checks", (path.name, node.module)
+                assert node.level == 1 or node.module in NEUTRAL, (path.name, node.module)
             elif isinstance(node, (ast.Import, ast.ImportFrom)):
                 names = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module]
                 assert not any(n.startswith("fsilib") for n in names), (path.name, names)

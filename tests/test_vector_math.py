@@ -46,3 +46,24 @@ def test_sincos_within_an_ulp_and_the_reduction_error_beyond():
     s, c = _sincos_all(big)
     assert np.all(np.abs(s - np.sin(big)) <= ULP * (1 + np.abs(big)))
     assert np.all(np.abs(c - np.cos(big)) <= ULP * (1 + np.abs(big)))
+
+
+def test_fourier_phases_against_50_digits():
+    """exp(iπ k x) of the Fourier heads (fsilib/laplace/_heads.phase, built on :func:`sincos`) against the
+    exact value for k up to 10^6: the exact split k·x_hi keeps the error at ~eps, not k·eps. Bound: the
+    reduced phase p ∈ [0, 2) is rounded once (≤ 1.1ε absolute, π times that in the angle), the angle πp
+    once more (≤ 2ε) and by π's own rounding (≤ 2.2ε), and sin/cos add an ulp: ≤ 9ε, ε = 2⁻⁵³."""
+    import mpmath
+
+    from fsilib.laplace._heads import phase
+
+    rng = np.random.default_rng(4)
+    x = np.concatenate([rng.uniform(0, 2, 4), [0.0, 0.5, 1.0 / 3]])
+    k = np.concatenate([np.arange(50), rng.integers(50, 10**6, 50)])
+    got = phase(k, x)
+    assert got.shape == (k.size, x.size)
+    with mpmath.workdps(50):
+        for j, xv in enumerate(x):
+            for i, kv in enumerate(k):
+                ref = complex(mpmath.expjpi(int(kv) * mpmath.mpf(float(xv))))
+                assert abs(got[i, j] - ref) <= 9 * ULP / 2, (kv, xv, abs(got[i, j] - ref))

@@ -9,6 +9,7 @@ import mpmath
 import numba
 import numpy as np
 
+from .._vector_math import sincos
 from ._constants import SCALE
 
 
@@ -32,21 +33,25 @@ def phase(k, x):
     """
     x = np.ascontiguousarray(np.ravel(x), dtype=float)
     k = np.ascontiguousarray(np.ravel(k), dtype=float)
-    return _phase_loop(k, x)
+    return _phase_loop(k, x).T
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy", fastmath={"contract"})
 def _phase_loop(k, x):
-    """:func:`phase` as one compiled loop (its callers pass a few times at once: numpy's ~8 array
-    passes with temporaries would cost more than the arithmetic)."""
-    out = np.empty((k.size, x.size), dtype=np.complex128)
+    """:func:`phase` transposed, (len(x), len(k)), as one compiled loop over k that the compiler vectorises
+    (the sine and cosine of :mod:`fsilib._vector_math`: libm's complex exponential is one call per term)."""
+    out = np.empty((x.size, k.size), dtype=np.complex128)
+    re, im = np.empty(k.size), np.empty(k.size)
     for j in range(x.size):
         c = 134217729.0 * x[j]
         hi = c - (c - x[j])
         lo = x[j] - hi
         for i in range(k.size):
-            ph = np.mod(k[i] * hi, 2.0) + k[i] * lo
-            out[i, j] = np.exp(1j * np.pi * ph)
+            t = k[i] * hi                               # exact, and so is its reduction mod 2
+            ph = (t - 2.0 * np.floor(t * 0.5)) + k[i] * lo
+            im[i], re[i] = sincos(np.pi * ph)
+        for i in range(k.size):
+            out[j, i] = complex(re[i], im[i])
     return out
 
 
