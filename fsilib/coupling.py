@@ -20,6 +20,7 @@ import contextlib
 from dataclasses import dataclass
 
 import mpmath
+import numba
 import numpy as np
 
 from . import _arb, beam
@@ -95,10 +96,9 @@ class ModalSystem:
         with mpmath.workdps(self.digits or 15):  # object-array ** rounds to the *current* precision
             omega2 = self.omega ** 2
         if self.digits is None:
-            s2 = (s * s)[:, None, None]
-            system = s2 * (np.eye(self.N) + self.M * kernels.C) + np.diag(omega2)[None]
-            rhs = self.M * kernels.C_i - phi0[None, :]
-            return np.linalg.solve(system, rhs[..., None])[..., 0]
+            return _solve_double(np.ascontiguousarray(s, dtype=complex), np.ascontiguousarray(kernels.C, dtype=complex),
+                                 np.ascontiguousarray(kernels.C_i, dtype=complex), float(self.M),
+                                 np.asarray(omega2, dtype=float), np.asarray(phi0, dtype=float))
         if arb is None:
             arb = _arb.AVAILABLE
         elif arb and not _arb.AVAILABLE:
@@ -131,3 +131,43 @@ class ModalSystem:
             sol = mpmath.lu_solve(mpmath.eye(self.N) + self.M * mpmath.matrix(C_inf.tolist()),
                                   mpmath.matrix([self.M * C_i_inf[n] - phi0[n] for n in range(self.N)]))
             return np.array(list(sol), dtype=object)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _solve_double(s, C, C_i, M, omega2, phi0):
+    """Ĥ(s_k) = [s_k² (I + M Ĉ(s_k)) + diag(ω²)]⁻¹ (M Ĉ_i(s_k) − φ⁰) for every sample, in double: each N×N
+    system assembled in place and solved by Gaussian elimination with partial pivoting on |Re| + |Im|
+    (LAPACK's zgesv, without its per-call overhead: the systems are small and many)."""
+    n, N = s.size, omega2.size
+    out = np.empty((n, N), dtype=np.complex128)
+    A = np.empty((N, N), dtype=np.complex128)
+    b = np.empty(N, dtype=np.complex128)
+    for k in range(n):
+        s2 = s[k] * s[k]
+        for i in range(N):
+            for j in range(N):
+                A[i, j] = s2 * (M * C[k, i, j] + (1.0 if i == j else 0.0))
+            A[i, i] += omega2[i]
+            b[i] = M * C_i[k, i] - phi0[i]
+        for c in range(N):
+            p, big = c, -1.0
+            for i in range(c, N):
+                v = abs(A[i, c].real) + abs(A[i, c].imag)
+                if v > big:
+                    p, big = i, v
+            if p != c:
+                for j in range(c, N):
+                    A[c, j], A[p, j] = A[p, j], A[c, j]
+                b[c], b[p] = b[p], b[c]
+            inv = 1.0 / A[c, c]
+            for i in range(c + 1, N):
+                f = A[i, c] * inv
+                for j in range(c + 1, N):
+                    A[i, j] -= f * A[c, j]
+                b[i] -= f * b[c]
+        for i in range(N - 1, -1, -1):
+            acc = b[i]
+            for j in range(i + 1, N):
+                acc -= A[i, j] * out[k, j]
+            out[k, i] = acc / A[i, i]
+    return out

@@ -99,3 +99,44 @@ def test_bad_arguments_are_named():
         ModalSystem(InVacuo(), 3, 1.0, float("nan"))
     with pytest.raises(ValueError, match="t"):
         ModalSolution(InVacuo(), 3, 1.0, 0.1).response_function([-1.0])
+
+
+def test_compiled_double_solve_against_30_digits():
+    """The assembled systems s²(I + M Ĉ) + diag(ω²) solved by the compiled elimination (coupling._solve_double)
+    against mpmath's LU at 30 digits: forward error within N²·ε·cond(A) (Gaussian elimination with partial
+    pivoting, growth ~1 here), over samples near and away from the in vacuo poles; a zero leading pivot is
+    exchanged."""
+    from fsilib.coupling import _solve_double
+
+    rng = np.random.default_rng(5)
+    n, Nm, M = 40, 5, 0.125
+    omega2 = beam.frequencies(Nm, 0.3) ** 2
+    s = np.concatenate([rng.uniform(0.01, 1, n - 5) + 1j * rng.uniform(-200, 200, n - 5),
+                        1e-6 + 1j * np.sqrt(omega2)])                     # next to ±iω_n of the beam alone
+    C = rng.normal(size=(n, Nm, Nm)) + 1j * rng.normal(size=(n, Nm, Nm))
+    C = 0.05 * (C + np.swapaxes(C, 1, 2))
+    C_i = rng.normal(size=(n, Nm)) + 1j * rng.normal(size=(n, Nm))
+    phi0 = beam.phi0(Nm)
+    got = _solve_double(s, C, C_i, M, omega2, phi0)
+    A = (s * s)[:, None, None] * (np.eye(Nm) + M * C) + np.diag(omega2)[None]
+    rhs = M * C_i - phi0[None, :]
+    cond = np.linalg.cond(A, p=np.inf)
+    with mpmath.workdps(30):
+        for k in range(n):
+            ref = mpmath.lu_solve(mpmath.matrix(A[k].tolist()), mpmath.matrix(rhs[k].tolist()))
+            ref = np.array([complex(v) for v in ref])
+            err = np.abs(got[k] - ref).max() / np.abs(ref).max()
+            assert err <= Nm**2 * 2.2e-16 * cond[k], (k, err, cond[k])
+    # an exact zero in the first pivot position (s = i: s² = −1, and 1 + M C₀₀ = ω₁² exactly): only a row
+    # exchange avoids the division by zero
+    s1 = np.array([1j])
+    C1 = 0.2 * np.eye(Nm)[None] + 0j
+    C1[0, 0, 0] = (omega2[0] - 1) / M
+    C1[0, 0, 1] = C1[0, 1, 0] = 1.0
+    A1 = -(np.eye(Nm) + M * C1[0]) + np.diag(omega2)
+    assert A1[0, 0] == 0
+    rhs1 = M * np.ones(Nm) - phi0
+    x = _solve_double(s1, C1, np.ones((1, Nm)) + 0j, M, omega2, phi0)[0]
+    with mpmath.workdps(30):
+        ref = np.array([complex(v) for v in mpmath.lu_solve(mpmath.matrix(A1.tolist()), mpmath.matrix(rhs1.tolist()))])
+    assert np.abs(x - ref).max() <= 1e-14 * np.abs(ref).max()
