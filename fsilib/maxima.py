@@ -73,8 +73,12 @@ def _newton(fp, fpp, x0, lo, hi, tol, iterations=12):
         with np.errstate(divide="ignore", invalid="ignore"):
             step = d1 / d2
         new = xa - step
+        # a step within tol is the root to the rounding of f': near the root the sign of f' is noise, so
+        # the bracket just narrowed may exclude xa − step by a hair, and bisecting would throw a
+        # converged candidate half a bracket away (then ~10 bisections, or Brent's method)
+        small = np.abs(step) <= tol[act]
         bad = ~np.isfinite(new) | (new <= lo[act]) | (new >= hi[act])
-        new = np.where(bad, (lo[act] + hi[act]) / 2, new)
+        new = np.where(bad & ~small, (lo[act] + hi[act]) / 2, np.clip(new, lo[act], hi[act]))
         new = np.where(root, xa, new)
         conv = (np.abs(new - xa) <= tol[act]) | (hi[act] - lo[act] <= tol[act]) | root
         x[act] = new

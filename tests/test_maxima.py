@@ -55,3 +55,21 @@ def test_a_refined_point_off_the_crest_goes_to_brent():
     value, t_at = max_abs(f, 2.0, 20, grid=grid, derivative=lambda t: -np.sin(np.asarray(t) - 1.0),
                           second_derivative=lambda t: -1e9 * np.cos(np.asarray(t) - 1.0))
     assert abs(value - 1.0) < 1e-12 and abs(t_at - 1.0) < 1e-5
+
+
+def test_newton_keeps_a_converged_candidate_whose_step_is_below_an_ulp():
+    """At the root the sign of f' is rounding noise: f' = max(r − x, 1e-300) is positive there, as at the
+    bracket's left end, so the bracket narrows to [r, hi] and the step −1e-300 leaves x = r on its edge.
+    Such a step is within tol: the candidate is converged at r (it was bisected away, then ~10 more steps)."""
+    from fsilib.maxima import _newton
+
+    r = 2.0 / 3.0
+    calls = []
+
+    def fp(x):
+        calls.append(np.size(x))
+        return np.maximum(r - np.asarray(x, dtype=float), 1e-300)
+
+    x, done = _newton(fp, lambda x: -np.ones(np.size(x)), [r, 0.25], [r - 0.5, 0.0], [r + 0.5, 1.0], tol=1e-9)
+    assert done.all() and x[0] == r and abs(x[1] - r) <= 1e-9
+    assert len(calls) <= 4          # the sign at lo, then Newton: two steps for the candidate started off the root
