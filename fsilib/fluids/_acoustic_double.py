@@ -30,7 +30,7 @@ from ._qseries import (SCALED_TOP, binomial_coefficients_np, g_coefficients, rou
                        tail_leading)
 from .base import FluidKernels
 
-__all__ = ["RHO", "DIRECT_CAP", "cq1", "direct", "kernels", "tail_start"]
+__all__ = ["RHO", "DIRECT_CAP", "cq1", "cq1_parts", "direct", "kernels", "tail_start"]
 
 #: the tail starts at ρ times the cut-off mode c(s): the binomial series then converges with ratio ≤ 1/ρ²
 RHO = 1.25
@@ -56,16 +56,22 @@ def tail_start(fluid, s, N):
 
 
 def cq1(fluid, s, q, limit=None):
-    """ĉ_q(1, s) on the grid s × q (double): the Hankel form where |κ_q| ≥ 22.6
-    (:mod:`fsilib.fluids._acoustic_hankel`, ~30x cheaper per term), below it the Taylor series in
+    """ĉ_q(1, s) on the grid s × q (double): :func:`cq1_parts` as one complex array."""
+    re, im = cq1_parts(fluid, s, q, limit)
+    return re + 1j * im
+
+
+def cq1_parts(fluid, s, q, limit=None):
+    """ĉ_q(1, s) on the grid s × q (double), as (real parts, imaginary parts): the Hankel form where
+    |κ_q| ≥ 22.6 (:mod:`fsilib.fluids._acoustic_hankel`, ~30x cheaper per term), below it the Taylor series in
     (Ωs)² where |Ωs|² ≤ k_q²/4 (:mod:`fsilib.fluids._acoustic_taylor`: small Ω), the poles and
     Taylor series of G(κ_q²) elsewhere in |κ_q| < 22.6 (:mod:`fsilib.fluids._acoustic_poles`,
     ~20x cheaper per term at α = 2), and the generated kernel for what remains (α with too many
     poles). ``limit`` (one integer per s): the terms q ≥ limit are 0."""
     a, g, Om = float(fluid.alpha), float(fluid.gamma), float(fluid.Omega)
-    c, done = _hankel.cq1_grid(s, q, a, g, Om, limit)
+    re, im, done = _hankel.cq1_grid_parts(s, q, a, g, Om, limit)
     if done.all():
-        return c
+        return re, im
     # the few terms below the Hankel radius: small |Ωs| and q
     small = ~done
     S, Qb = np.broadcast_arrays(s[:, None], q[None, :])
@@ -82,8 +88,8 @@ def cq1(fluid, s, q, limit=None):
         part[disc] = _poles.cq1(z[disc], Qb[disc], a)
     rest &= ~disc
     part[rest] = _g.cq1_np(S[rest], Qb[rest], a, g, Om)
-    c[small] = part
-    return c
+    re[small], im[small] = part.real, part.imag
+    return re, im
 
 
 def direct(fluid, s, N, Q):
@@ -103,15 +109,16 @@ def direct(fluid, s, N, Q):
         q = np.arange(q0, min(Qmax, q0 + _CHUNK))
         sr = s[rows]
         fluid._check_poles(sr, q, None)
-        c = cq1(fluid, ss[rows], q, limit[rows])
+        re, im = cq1_parts(fluid, ss[rows], q, limit[rows])
         z = zero[rows]
-        if np.any(z):   # s = 0: the potential limit c_q(1)
+        if np.any(z):   # s = 0: the potential limit c_q(1), real
             cz = np.where(q == 0, _gp.c0_np(1.0, a), _gp.cq1_np(np.maximum(q, 1), a, g))[None, :]
-            c[z, :] = np.where(q[None, :] < limit[rows][z][:, None], cz, 0.0)
+            re[z, :] = np.where(q[None, :] < limit[rows][z][:, None], cz, 0.0)
+            im[z, :] = 0.0
         Pq = P[:, q]
         # Σ_q c_sq φ_m^q φ_n^q as two real matrix products (BLAS) with the table φ_m^q φ_n^q
         PP = (Pq[:, None, :] * Pq[None, :, :]).reshape(N * N, q.size).T
-        C[rows] += (c.real @ PP + 1j * (c.imag @ PP)).reshape(rows.size, N, N)
+        C[rows] += (re @ PP + 1j * (im @ PP)).reshape(rows.size, N, N)
     return C
 
 

@@ -31,7 +31,7 @@ from .._generated import acoustic as _g
 from .._special import _hankel_coefficients
 from .._special import horner as _horner
 
-__all__ = ["radius", "cq1", "cq1_grid", "cq1_numpy"]
+__all__ = ["radius", "cq1", "cq1_grid", "cq1_grid_parts", "cq1_numpy"]
 
 #: first omitted term of every truncated series, relative
 EPS = 1e-18
@@ -213,7 +213,7 @@ def _grid_loop(Omega_s, qf, k2, n_row, alpha, p1, p2, lows, terms):
     """On the grid s × q: κ² = (Ωs)² + k_q², κ its principal root (:func:`_roots`) and :func:`_block` where
     |κ| ≥ lows[0]; 0 (and done) from the row's n_row[i]-th term on (the first q not summed)."""
     ns, nq = Omega_s.size, k2.size
-    out = np.zeros((ns, nq), dtype=np.complex128)
+    out_r, out_i = np.zeros((ns, nq)), np.zeros((ns, nq))
     done = np.ones((ns, nq), dtype=np.bool_)
     kr, ki, rr = np.empty(nq), np.empty(nq), np.empty(nq)
     vr, vi = np.empty(nq), np.empty(nq)
@@ -226,9 +226,10 @@ def _grid_loop(Omega_s, qf, k2, n_row, alpha, p1, p2, lows, terms):
         for j0 in range(0, n, BLOCK):
             _block(kr, ki, rr, qf, j0, min(BLOCK, n - j0), alpha, p1, p2, lows, terms, S, vr, vi)
         for j in range(n):
-            out[i, j] = complex(vr[j], vi[j])
+            out_r[i, j] = vr[j]
+            out_i[i, j] = vi[j]
             done[i, j] = rr[j] >= r0
-    return out, done
+    return out_r, out_i, done
 
 
 @functools.lru_cache(maxsize=32)
@@ -256,6 +257,14 @@ def cq1_grid(s, q, alpha, gamma, Omega, limit=None):
 
     ``limit`` (integers, one per s): the terms q ≥ limit of a row are not computed, but set to 0
     and marked in the mask (a row's q-sum stops there)."""
+    re, im, done = cq1_grid_parts(s, q, alpha, gamma, Omega, limit)
+    return re + 1j * im, done
+
+
+def cq1_grid_parts(s, q, alpha, gamma, Omega, limit=None):
+    """:func:`cq1_grid` as (real parts, imaginary parts, mask): contiguous float arrays, which BLAS
+    multiplies directly (the parts of a complex array are strided views: numpy's product then
+    takes a loop ~3x slower than the GEMM)."""
     alpha = float(alpha)
     q = np.asarray(q, dtype=np.int64)
     if q.ndim != 1 or np.any(np.diff(q) <= 0):
