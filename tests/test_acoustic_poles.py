@@ -1,4 +1,6 @@
 """ĉ_q(1, s) of Eq. (58) by the poles and Taylor series of G (fluids/_acoustic_poles.py) against 30 digits."""
+import math
+
 import mpmath
 import numpy as np
 import pytest
@@ -144,6 +146,18 @@ def test_estimate_reach_is_one_and_a_half_second_band_within_four_to_eight_cover
     first, second = _band_onsets(alpha, Omega, coverage)
     expected = 4 * coverage if first > 8 * coverage else min(max(4 * coverage, 1.5 * second), 8 * coverage)
     assert Acoustic(alpha, 0.2, Omega).estimate_reach(coverage) == pytest.approx(expected, rel=1e-9)
+
+
+@pytest.mark.parametrize("alpha, Omega, coverage", [(2.0, 1.0, 89.6), (1.5, 2.0, 30.0)])
+def test_estimate_reach_is_twice_the_coverage_where_nine_bands_start_below_it(alpha, Omega, coverage):
+    """Dense bands (c ≥ 9 spacings π/((α − 1)Ω)): the reach is 2c, and the bands found by root finding
+    start at least nine times in (c, 2c); just below the threshold the floor 4c holds."""
+    f = Acoustic(alpha, 0.2, Omega)
+    assert f.estimate_reach(coverage) == pytest.approx(2 * coverage, rel=1e-12)
+    onsets = _band_onsets(alpha, Omega, coverage, count=9)
+    assert onsets[-1] < 2 * coverage
+    threshold = 9 * math.pi / ((alpha - 1) * Omega)
+    assert f.estimate_reach(0.99 * threshold) >= 4 * 0.99 * threshold
 
 
 def test_estimate_settings_only_where_there_is_a_reach_and_a_second_series():

@@ -187,12 +187,14 @@ def cq1(z, q, alpha):
     return np.where(np.asarray(q) == 0, 1.0, 2.0) * out.reshape(z.shape)
 
 
-#: the estimate series reaches between 4 and 8 times the coverage (estimate_reach)
-REACH_MIN, REACH_MAX = 4.0, 8.0
+#: the estimate series reaches between 4 and 8 times the coverage (estimate_reach), or twice it where
+#: the bands are dense (REACH_DENSE)
+REACH_MIN, REACH_MAX, REACH_DENSE = 4.0, 8.0, 2.0
 
 
 def estimate_reach(alpha, Omega, coverage):
-    """How far the inversion's error-estimate series must reach: 1.5 μ₊/Ω, kept within 4 to 8 × coverage.
+    """How far the inversion's error-estimate series must reach: 1.5 μ₊/Ω, kept within 4 to 8 × coverage, or
+    2 × coverage where the bands are dense.
 
     The rigid-wall annulus resonates at √(μ_j² + (qπγ)²)/Ω, a band per zero μ_j of the cross product
     F, onsets ~π/((α − 1)Ω) apart; μ₊ is the second μ_j with μ_j/Ω above the coverage. Where the bands
@@ -204,6 +206,10 @@ def estimate_reach(alpha, Omega, coverage):
     cases at Ω = 1e-3 and 1e-5)."""
     coverage, alpha, Omega = float(coverage), float(alpha), float(Omega)
     spacing = math.pi / (alpha - 1)
+    if 1.5 * (coverage + 3 * spacing / Omega) <= REACH_DENSE * coverage:
+        # c ≥ 9 spacings/Ω: between c and 2c start ≥ 9 bands, the error above c falls smoothly (like
+        # c⁻³ … c⁻⁵), and a doubled series sees ≥ 87 % of it (benchmarks/acoustic_coverage.py)
+        return REACH_DENSE * coverage
     if 1.5 * (coverage + 3 * spacing / Omega) <= REACH_MIN * coverage:
         return REACH_MIN * coverage          # dense bands: the next two start within three spacings
     mu, _ = poles(alpha, coverage * Omega + 3 * spacing + 1)
