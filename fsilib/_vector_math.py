@@ -13,6 +13,10 @@ functions in straight-line arithmetic and selects, so that a loop over an array 
   x itself), then fdlibm's kernels __kernel_sin and __kernel_cos on |r| ≤ π/4 and the quadrant n mod 4.
 
 Both are within an ulp of libm (tests/test_vector_math.py).
+
+The loops that inline these are cached by numba beside their own modules, and numba's cache does not
+follow a change of this file: after editing it, delete the callers' ``__pycache__/*.nbi``/``*.nbc``
+(a clean clone, as in CI, compiles afresh).
 """
 from __future__ import annotations
 
