@@ -21,7 +21,6 @@ the costs). The generated expressions are compiled as they are (``numba.njit`` o
 from __future__ import annotations
 
 import functools
-import math
 
 import numba
 import numpy as np
