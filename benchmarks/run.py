@@ -214,7 +214,7 @@ def part_b(n=400):
     n_val, w_n, c_n = timed(lambda: H.cq1_numpy(kap[big], Qg[big], 2.0))
     # the production path: the s × q grid (κ formed in the loop), as the kernels' direct sum calls it
     H.cq1_grid(S[:2, 0], np.arange(1024), 2.0, 0.2, 1.0)
-    (grid_val, _), w_gr, c_gr = timed(lambda: H.cq1_grid(S[:, 0], np.arange(1024), 2.0, 0.2, 1.0))
+    _, w_gr, c_gr = timed(lambda: H.cq1_grid(S[:, 0], np.arange(1024), 2.0, 0.2, 1.0))
     row("b", f"acoustic q-terms (|kappa| >= 22.6, {big.sum()} terms)", f"generated kernel (AMOS) {c_g / big.sum() * 1e6:.2f} us/term cpu",
         f"Hankel form: numpy {c_n / big.sum() * 1e6:.3f}, compiled {c_h / big.sum() * 1e6:.3f}, "
         f"compiled on the s x q grid {c_gr / big.sum() * 1e6:.3f} us/term cpu",

@@ -118,4 +118,3 @@ def test_compiled_roots_are_numpys_principal_root():
     assert np.array_equal(np.signbit(k.imag), np.signbit(ref.imag))       # −4 ± 0i → ±2i: the cut's sides
     assert k[-4] == -2j and k[-5] == 2j
     assert np.all(np.abs(r - np.abs(ref)) <= 4 * 2.23e-16 * np.abs(ref))
-

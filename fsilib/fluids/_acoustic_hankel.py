@@ -98,7 +98,7 @@ def cq1_numpy(kappa, q, alpha):
     return np.where(np.asarray(q) == 0, 1.0, 2.0) * out
 
 
-# error_model="numpy": a division is a plain division (no zero check: |κ| ≥ 22.6 here), ~30 % of a term
+# error_model="numpy": a division is a plain division (no zero check: |κ| ≥ 22.6 where it is used)
 _expression = numba.njit(_g.cq1_hankel_np, inline="always", error_model="numpy")
 
 
@@ -215,7 +215,6 @@ def _grid_loop(Omega_s, qf, k2, n_row, alpha, p1, p2, lows, terms):
     out_r, out_i = np.zeros((ns, nq)), np.zeros((ns, nq))
     done = np.ones((ns, nq), dtype=np.bool_)
     kr, ki, rr = np.empty(nq), np.empty(nq), np.empty(nq)
-    vr, vi = np.empty(nq), np.empty(nq)
     S = np.empty((_SCRATCH, BLOCK))
     r0 = lows[0]
     for i in range(ns):
@@ -223,10 +222,8 @@ def _grid_loop(Omega_s, qf, k2, n_row, alpha, p1, p2, lows, terms):
         n = n_row[i]
         _roots(x * x - y * y, 2.0 * x * y, k2, n, kr, ki, rr)
         for j0 in range(0, n, BLOCK):
-            _block(kr, ki, rr, qf, j0, min(BLOCK, n - j0), alpha, p1, p2, lows, terms, S, vr, vi)
+            _block(kr, ki, rr, qf, j0, min(BLOCK, n - j0), alpha, p1, p2, lows, terms, S, out_r[i], out_i[i])
         for j in range(n):
-            out_r[i, j] = vr[j]
-            out_i[i, j] = vi[j]
             done[i, j] = rr[j] >= r0
     return out_r, out_i, done
 

@@ -206,11 +206,12 @@ def estimate_reach(alpha, Omega, coverage):
     cases at Ω = 1e-3 and 1e-5)."""
     coverage, alpha, Omega = float(coverage), float(alpha), float(Omega)
     spacing = math.pi / (alpha - 1)
-    if 1.5 * (coverage + 3 * spacing / Omega) <= REACH_DENSE * coverage:
+    near = 1.5 * (coverage + 3 * spacing / Omega)    # 1.5 × where the next two bands start, if dense
+    if near <= REACH_DENSE * coverage:
         # c ≥ 9 spacings/Ω: between c and 2c start ≥ 9 bands, the error above c falls smoothly (like
         # c⁻³ … c⁻⁵), and a doubled series sees ≥ 87 % of it (benchmarks/acoustic_coverage.py)
         return REACH_DENSE * coverage
-    if 1.5 * (coverage + 3 * spacing / Omega) <= REACH_MIN * coverage:
+    if near <= REACH_MIN * coverage:
         return REACH_MIN * coverage          # dense bands: the next two start within three spacings
     mu, _ = poles(alpha, coverage * Omega + 3 * spacing + 1)
     onsets = mu[mu / Omega > coverage] / Omega

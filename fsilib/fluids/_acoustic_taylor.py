@@ -44,13 +44,19 @@ def _G(z, alpha):
     return _g.cq1_np(np.sqrt(z), np.zeros(z.shape, dtype=int), float(alpha), 1.0, 1.0)
 
 
+def _circles(gamma, Q):
+    """The radii r_q = k_q²/2 of the Cauchy circles, q < Q (1 for q = 0, where the series is not used)."""
+    R = (np.arange(Q) * np.pi * float(gamma)) ** 2
+    return np.where(R > 0, R / 2, 1.0)
+
+
 @functools.lru_cache(maxsize=64)
 def coefficients(alpha, gamma, Q):
     """D[q, n] (q < Q, n < TERMS): the Taylor coefficients of G about k_q², on the radius R_q = k_q²
     (row q = 0: NaN, the series is not used there)."""
     alpha, gamma = float(alpha), float(gamma)
     R = (np.arange(Q) * np.pi * gamma) ** 2
-    r = np.where(R > 0, R / 2, 1.0)
+    r = _circles(gamma, Q)
     theta = 2 * np.pi * np.arange(NODES) / NODES
     vals = _G(R[:, None] + r[:, None] * np.exp(1j * theta)[None, :], alpha)        # (Q, NODES)
     c = np.fft.fft(vals, axis=1) / NODES                                           # c_n = D_n r^n
@@ -99,6 +105,5 @@ def cq1(w, q, alpha, gamma):
     top = int(q.max()) + 1 if q.size else 1
     Q = max(64, 1 << (top - 1).bit_length())
     D = coefficients(float(alpha), float(gamma), Q)
-    r = (np.arange(Q) * np.pi * float(gamma)) ** 2 / 2
-    out = _series_loop(np.ascontiguousarray(w.ravel()), np.ascontiguousarray(q.ravel()), D, r)
+    out = _series_loop(np.ascontiguousarray(w.ravel()), np.ascontiguousarray(q.ravel()), D, _circles(gamma, Q))
     return out.reshape(w.shape)
